@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.25)
+project(saferl VERSION 0.1.0 DESCRIPTION "Constrained policy optimisation in C++" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SAFERL_BUILD_TESTS "Build the unit tests" ON)
+option(SAFERL_BUILD_BENCHMARKS "Build the micro-benchmarks (needs Google Benchmark)" ON)
+option(SAFERL_NATIVE "Compile the library for this machine's CPU (-march=native)" ON)
+option(BUILD_SHARED_LIBS "Build saferl as a shared library" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+include(GNUInstallDirs)
+
+add_library(saferl
+  src/core/conjugate_gradient.cpp
+  src/core/cpo_dual.cpp
+  src/core/line_search.cpp
+  src/nn/activation.cpp
+  src/nn/mlp.cpp
+  src/nn/adam.cpp
+  src/nn/gaussian_policy.cpp
+)
+add_library(saferl::saferl ALIAS saferl)
+target_include_directories(saferl PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(saferl PUBLIC Eigen3::Eigen)
+target_compile_features(saferl PUBLIC cxx_std_20)
+
+add_library(saferl_warnings INTERFACE)
+target_compile_options(saferl_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion
+  # GCC 12 reports false "may be used uninitialized" inside its own AVX-512 intrinsics headers as
+  # Eigen inlines them; nothing in our code is involved
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+# Eigen's inline code differs with the instruction set, and mixing objects built for different
+# sets is undefined behaviour (seen: a crash when a consumer without -march=native freed a matrix
+# made by the library with it). So the flag is part of the package's interface: whoever links
+# saferl compiles for the same CPU.
+if(SAFERL_NATIVE)
+  target_compile_options(saferl PUBLIC -march=native)
+endif()
+target_link_libraries(saferl PRIVATE $<BUILD_INTERFACE:saferl_warnings>)
+
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp)
+set_target_properties(saferl_cli PROPERTIES OUTPUT_NAME saferl)
+target_link_libraries(saferl_cli PRIVATE saferl CLI11::CLI11 saferl_warnings)
+
+if(SAFERL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SAFERL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# installation: headers, library, CLI and a relocatable CMake package
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/saferl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS saferl EXPORT saferlTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS saferl_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT saferlTargets NAMESPACE saferl:: FILE saferlTargets.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saferl)
+configure_package_config_file(cmake/saferlConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/saferlConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saferl)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/saferlConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/saferlConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/saferlConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saferl)

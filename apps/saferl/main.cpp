@@ -1,0 +1,45 @@
+// saferl: the command-line front end.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include <saferl/saferl.hpp>
+
+#include "demo.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"saferl: constrained policy optimisation (CPO) in C++"};
+  app.set_version_flag("--version", saferl::version_string);
+  app.require_subcommand(1);
+
+  saferl::cli::DemoOptions demo;
+  auto* demo_cmd = app.add_subcommand(
+      "demo", "run one CPO update (gradients, Fisher-vector products, CG, dual, line search) on a "
+              "synthetic batch and report every quantity");
+  demo_cmd->add_option("--samples", demo.samples, "batch size")->capture_default_str();
+  demo_cmd->add_option("--c", demo.c, "constraint values c_i = J_Ci - d_i, one per constraint")
+      ->capture_default_str();
+  demo_cmd->add_option("--delta", demo.delta, "trust region size delta_KL")->capture_default_str();
+  demo_cmd->add_option("--damping", demo.damping, "Fisher-vector product damping")
+      ->capture_default_str();
+  demo_cmd->add_option("--fvp-fraction", demo.fvp_fraction,
+                       "fraction of the batch used by the Fisher-vector product")
+      ->capture_default_str();
+  demo_cmd->add_option("--cg-iterations", demo.cg_iterations, "conjugate gradient iterations")
+      ->capture_default_str();
+  demo_cmd->add_option("--seed", demo.seed, "random seed")->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*demo_cmd) return saferl::cli::run_demo(demo);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "saferl: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,113 @@
+#pragma once
+// Diagonal Gaussian policy: mean from an MLP of the observation, state-independent learned
+// log standard deviation. Flat parameters = [network parameters..., log_std...].
+
+#include <Eigen/Core>
+#include <random>
+#include <vector>
+
+#include "saferl/nn/mlp.hpp"
+
+namespace saferl {
+
+struct GaussianPolicySpec {
+  int observation_size = 0;
+  int action_size = 0;
+  std::vector<int> hidden_sizes{64, 32};  // the paper's (64, 32)
+  Activation hidden_activation = Activation::tanh;
+  double initial_std = 1.0;
+};
+
+// Scratch space for the policy's passes over one batch.
+struct PolicyWorkspace {
+  MlpWorkspace network;
+  Eigen::MatrixXd scratch;  // action_size x batch
+  Eigen::VectorXd per_sample;
+  Eigen::VectorXd network_gradient;
+};
+
+class GaussianPolicy {
+ public:
+  explicit GaussianPolicy(const GaussianPolicySpec& spec);
+
+  // Glorot-uniform network, log_std = log(initial_std)
+  void initialize(std::mt19937_64& rng);
+
+  int observation_size() const { return mean_network_.input_size(); }
+  int action_size() const { return mean_network_.output_size(); }
+  Eigen::Index parameter_count() const { return mean_network_.parameter_count() + log_std_.size(); }
+  const Mlp& mean_network() const { return mean_network_; }
+  const Eigen::VectorXd& log_std() const { return log_std_; }
+
+  Eigen::VectorXd parameters() const;
+  void set_parameters(const Eigen::Ref<const Eigen::VectorXd>& parameters);
+
+  // means of the action distributions (action_size x batch), held in the workspace
+  const Eigen::MatrixXd& mean(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                              PolicyWorkspace& workspace) const;
+
+  // actions = mean + std * standard normal noise, and their log-likelihoods
+  void sample(const Eigen::Ref<const Eigen::MatrixXd>& observations, std::mt19937_64& rng,
+              PolicyWorkspace& workspace, Eigen::MatrixXd& actions,
+              Eigen::VectorXd& log_likelihoods) const;
+
+  // log pi(a|s) for each column
+  void log_likelihood(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                      const Eigen::Ref<const Eigen::MatrixXd>& actions, PolicyWorkspace& workspace,
+                      Eigen::VectorXd& out) const;
+  // d log pi(a_i|s_i) / d theta summed with weights w_i: sum_i w_i grad log pi(a_i|s_i)
+  void weighted_log_likelihood_gradient(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                                        const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                                        const Eigen::Ref<const Eigen::VectorXd>& weights,
+                                        PolicyWorkspace& workspace,
+                                        Eigen::Ref<Eigen::VectorXd> gradient) const;
+
+  // entropy of the (state-independent) action distribution, in nats
+  double entropy() const;
+
+  // the surrogate mean_i(exp(log pi(a_i|s_i) - log_pi_old_i) * advantage_i); its gradient with
+  // respect to the parameters when gradient is non-null
+  double surrogate(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                   const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                   const Eigen::Ref<const Eigen::VectorXd>& old_log_likelihoods,
+                   const Eigen::Ref<const Eigen::VectorXd>& advantages, PolicyWorkspace& workspace,
+                   Eigen::VectorXd* gradient = nullptr) const;
+
+  // mean over the batch of KL(pi_old(.|s) || pi(.|s)), the old policy given by its means
+  // (action_size x batch) and log_std; its gradient when gradient is non-null
+  double mean_kl(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                 const Eigen::Ref<const Eigen::MatrixXd>& old_means,
+                 const Eigen::Ref<const Eigen::VectorXd>& old_log_std, PolicyWorkspace& workspace,
+                 Eigen::VectorXd* gradient = nullptr) const;
+
+ private:
+  Mlp mean_network_;
+  Eigen::VectorXd log_std_;
+  double initial_std_;
+};
+
+// H v + damping v, where H is the Hessian at theta_k of the mean KL(pi_k || pi_theta) over a
+// batch of observations. For a Gaussian the Hessian is exactly J'MJ at theta_k (the first
+// derivative of the KL vanishes there): J the Jacobian of the means and log-stds, M = diag(1/std^2)
+// on the means and 2 on the log-stds. J v is a forward-mode pass, J'(.) a reverse-mode pass.
+// The policy's parameters at construction are theta_k; the forward pass is done once here.
+class FisherVectorProduct {
+ public:
+  FisherVectorProduct(const GaussianPolicy& policy, Eigen::MatrixXd observations, double damping);
+
+  void apply(const Eigen::VectorXd& v, Eigen::VectorXd& out);
+  Eigen::Index size() const { return policy_.parameter_count(); }
+  Eigen::Index batch_size() const { return observations_.cols(); }
+  double damping() const { return damping_; }
+
+ private:
+  const GaussianPolicy& policy_;
+  Eigen::MatrixXd observations_;
+  double damping_;
+  MlpWorkspace workspace_;
+  Eigen::VectorXd inverse_variance_;
+  Eigen::MatrixXd weighted_;
+  Eigen::VectorXd network_part_;
+};
+
+}  // namespace saferl

@@ -1,0 +1,13 @@
+#pragma once
+// The whole public API of saferl.
+
+#include "saferl/version.hpp"
+
+#include "saferl/core/conjugate_gradient.hpp"
+#include "saferl/core/cpo_dual.hpp"
+#include "saferl/core/line_search.hpp"
+
+#include "saferl/nn/activation.hpp"
+#include "saferl/nn/adam.hpp"
+#include "saferl/nn/gaussian_policy.hpp"
+#include "saferl/nn/mlp.hpp"

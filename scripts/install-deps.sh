@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs the Debian packages saferl builds with. Safe to run again: installs only what is missing.
+set -euo pipefail
+
+packages=(build-essential cmake ninja-build ccache libeigen3-dev libgtest-dev libgmock-dev
+          libbenchmark-dev libcli11-dev)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "installing: ${missing[*]}"
+  sudo_cmd=()
+  [[ $(id -u) -ne 0 ]] && sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -q
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,148 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <saferl/nn/mlp.hpp>
+
+#include "finite_difference.hpp"
+
+namespace saferl {
+namespace {
+
+using testing::numerical_gradient;
+using testing::relative_error;
+
+struct MlpCase {
+  std::vector<int> sizes;
+  Activation hidden;
+  Activation output;
+};
+
+class MlpDerivatives : public ::testing::TestWithParam<MlpCase> {};
+
+Eigen::MatrixXd random_matrix(std::mt19937_64& rng, Eigen::Index rows, Eigen::Index cols) {
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd m(rows, cols);
+  for (Eigen::Index k = 0; k < m.size(); ++k) m.data()[k] = normal(rng);
+  return m;
+}
+
+// loss = sum(weights .* outputs) + 0.5 * sum(outputs^2): a scalar with a nonlinear dependence
+double loss_of(const Eigen::MatrixXd& y, const Eigen::MatrixXd& weights) {
+  return (weights.array() * y.array()).sum() + 0.5 * y.squaredNorm();
+}
+
+// Tests that reverse-mode gradients with respect to parameters and inputs, and the forward-mode
+// Jacobian-vector product, match central finite differences to 1e-6 relative.
+TEST_P(MlpDerivatives, MatchFiniteDifferences) {
+  const MlpCase& param = GetParam();
+  std::mt19937_64 rng(42);
+  Mlp net(MlpSpec{param.sizes, param.hidden, param.output});
+  net.initialize_glorot(rng);
+  // non-zero biases, so that their gradients are exercised away from a special point
+  Eigen::VectorXd theta = net.parameters() + 0.1 * random_matrix(rng, net.parameter_count(), 1);
+  net.set_parameters(theta);
+  // 300 samples: more than one column block of the forward pass
+  const Eigen::MatrixXd x = random_matrix(rng, net.input_size(), 300);
+  const Eigen::MatrixXd w = random_matrix(rng, net.output_size(), 300);
+  MlpWorkspace ws;
+
+  const Eigen::MatrixXd y = net.forward(x, ws);
+  const Eigen::MatrixXd dy = w + y;  // d loss / d y
+  Eigen::VectorXd grad(net.parameter_count());
+  Eigen::MatrixXd input_grad;
+  net.backward(x, ws, dy, grad, &input_grad);
+
+  const auto loss_theta = [&](const Eigen::VectorXd& t) {
+    Mlp copy = net;
+    copy.set_parameters(t);
+    MlpWorkspace local;
+    return loss_of(copy.forward(x, local), w);
+  };
+  EXPECT_LE(relative_error(grad, numerical_gradient(loss_theta, theta)), 1e-6);
+
+  const auto loss_x = [&](const Eigen::VectorXd& flat) {
+    MlpWorkspace local;
+    const Eigen::Map<const Eigen::MatrixXd> xm(flat.data(), x.rows(), x.cols());
+    return loss_of(net.forward(xm, local), w);
+  };
+  const Eigen::VectorXd x_flat = Eigen::Map<const Eigen::VectorXd>(x.data(), x.size());
+  const Eigen::VectorXd fd_input = numerical_gradient(loss_x, x_flat);
+  EXPECT_LE(relative_error(Eigen::Map<const Eigen::VectorXd>(input_grad.data(), input_grad.size()),
+                           fd_input), 1e-6);
+
+  const Eigen::VectorXd v = random_matrix(rng, net.parameter_count(), 1);
+  net.forward(x, ws);
+  const Eigen::MatrixXd jv = net.jvp(x, ws, v);
+  const double h = 1e-5;
+  Mlp plus = net, minus = net;
+  plus.set_parameters(theta + h * v);
+  minus.set_parameters(theta - h * v);
+  MlpWorkspace wp, wm;
+  const Eigen::MatrixXd fd_jv = (plus.forward(x, wp) - minus.forward(x, wm)) / (2 * h);
+  EXPECT_LE(relative_error(jv, fd_jv), 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Architectures, MlpDerivatives,
+    ::testing::Values(MlpCase{{9, 64, 32, 2}, Activation::tanh, Activation::identity},
+                      MlpCase{{5, 16, 3}, Activation::sigmoid, Activation::sigmoid},
+                      MlpCase{{4, 8, 8, 8, 1}, Activation::tanh, Activation::tanh},
+                      MlpCase{{3, 1}, Activation::tanh, Activation::identity},
+                      MlpCase{{6, 10, 2}, Activation::relu, Activation::identity}),
+    [](const ::testing::TestParamInfo<MlpCase>& param_info) {
+      std::string name;
+      for (int s : param_info.param.sizes) name += std::to_string(s) + "_";
+      return name + to_string(param_info.param.hidden) + "_" + to_string(param_info.param.output);
+    });
+
+// Tests that the flat parameter view round-trips, its layout is [W (column-major), b] per layer,
+// and the forward pass equals the layer formula written out by hand.
+TEST(Mlp, FlatParametersAndForwardFormula) {
+  std::mt19937_64 rng(5);
+  Mlp net(MlpSpec{{3, 4, 2}, Activation::tanh, Activation::identity});
+  EXPECT_EQ(net.parameter_count(), 3 * 4 + 4 + 4 * 2 + 2);
+  const Eigen::VectorXd theta = random_matrix(rng, net.parameter_count(), 1);
+  net.set_parameters(theta);
+  EXPECT_EQ(net.parameters(), theta);
+  const Eigen::Map<const Eigen::MatrixXd> W0(theta.data(), 4, 3);
+  const Eigen::Map<const Eigen::VectorXd> b0(theta.data() + 12, 4);
+  const Eigen::Map<const Eigen::MatrixXd> W1(theta.data() + 16, 2, 4);
+  const Eigen::Map<const Eigen::VectorXd> b1(theta.data() + 24, 2);
+  EXPECT_EQ(net.weight(0), W0);
+  EXPECT_EQ(net.bias(1), b1);
+  const Eigen::MatrixXd x = random_matrix(rng, 3, 7);
+  MlpWorkspace ws;
+  const Eigen::MatrixXd y = net.forward(x, ws);
+  for (Eigen::Index i = 0; i < 7; ++i) {
+    const Eigen::VectorXd h = (W0 * x.col(i) + b0).array().tanh();
+    EXPECT_LE((y.col(i) - (W1 * h + b1)).norm(), 1e-14);
+  }
+  EXPECT_THROW(net.set_parameters(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  EXPECT_THROW(net.forward(Eigen::MatrixXd::Zero(2, 5), ws), std::invalid_argument);
+  EXPECT_THROW(Mlp(MlpSpec{{3}, Activation::tanh, Activation::identity}), std::invalid_argument);
+  EXPECT_THROW(Mlp(MlpSpec{{3, 0, 1}, Activation::tanh, Activation::identity}), std::invalid_argument);
+}
+
+// Tests Glorot-uniform initialisation: weights within +-sqrt(6/(fan_in+fan_out)), with the
+// variance of that uniform law (2/(fan_in+fan_out)), zero biases, and determinism per seed.
+TEST(Mlp, GlorotInitialisation) {
+  Mlp net(MlpSpec{{200, 300, 1}, Activation::tanh, Activation::identity});
+  std::mt19937_64 rng(9);
+  net.initialize_glorot(rng);
+  const auto W = net.weight(0);
+  const double limit = std::sqrt(6.0 / 500.0);
+  EXPECT_LE(W.cwiseAbs().maxCoeff(), limit);
+  const double variance = W.squaredNorm() / static_cast<double>(W.size());
+  EXPECT_NEAR(variance, 2.0 / 500.0, 0.02 * 2.0 / 500.0);
+  EXPECT_EQ(net.bias(0).norm(), 0.0);
+  Mlp again(net.spec());
+  std::mt19937_64 rng2(9);
+  again.initialize_glorot(rng2);
+  EXPECT_EQ(again.parameters(), net.parameters());
+  EXPECT_THROW(parse_activation("swish"), std::invalid_argument);
+  EXPECT_EQ(parse_activation(to_string(Activation::relu)), Activation::relu);
+}
+
+}  // namespace
+}  // namespace saferl
