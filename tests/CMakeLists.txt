@@ -22,3 +22,16 @@ if(NOT BUILD_SHARED_LIBS)
     -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free
     -Wl,--wrap=posix_memalign -Wl,--wrap=aligned_alloc)
 endif()
+
+# the command line: the demo runs one CPO update end to end, and bad input is named
+add_test(NAME cli.demo_runs_a_cpo_update COMMAND saferl_cli demo --samples 5000 --c 0.05)
+set_tests_properties(cli.demo_runs_a_cpo_update PROPERTIES
+  PASS_REGULAR_EXPRESSION "line search: accepted fraction")
+add_test(NAME cli.demo_two_constraints COMMAND saferl_cli demo --samples 5000 --c -0.01 0.02)
+set_tests_properties(cli.demo_two_constraints PROPERTIES
+  PASS_REGULAR_EXPRESSION "nu = \\[[0-9.e+-]+, [0-9.e+-]+\\]")
+add_test(NAME cli.demo_rejects_bad_fraction COMMAND saferl_cli demo --fvp-fraction 2)
+set_tests_properties(cli.demo_rejects_bad_fraction PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.demo_names_bad_fraction COMMAND saferl_cli demo --fvp-fraction 2)
+set_tests_properties(cli.demo_names_bad_fraction PROPERTIES
+  PASS_REGULAR_EXPRESSION "--fvp-fraction must be in")

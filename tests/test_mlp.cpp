@@ -124,6 +124,30 @@ TEST(Mlp, FlatParametersAndForwardFormula) {
   EXPECT_THROW(Mlp(MlpSpec{{3, 0, 1}, Activation::tanh, Activation::identity}), std::invalid_argument);
 }
 
+// Tests that the activations equal their definitions: the vectorised tanh matches std::tanh to
+// 4e-16 absolute over the whole range (saturation and NaN included), sigmoid and relu exactly
+// their formulas.
+TEST(Activation, MatchesReferenceFunctions) {
+  Eigen::ArrayXd x = Eigen::ArrayXd::LinSpaced(200001, -40.0, 40.0);
+  x(0) = -800.0;  // exp underflow
+  x(1) = 800.0;   // exp overflow
+  Eigen::MatrixXd t = x.matrix();
+  apply_activation(Activation::tanh, t);
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(t(i) - std::tanh(x(i))));
+  EXPECT_LE(worst, 4e-16);
+  Eigen::MatrixXd s = x.matrix();
+  apply_activation(Activation::sigmoid, s);
+  for (Eigen::Index i = 2; i < x.size(); i += 997) EXPECT_NEAR(s(i), 1.0 / (1.0 + std::exp(-x(i))), 1e-16);
+  Eigen::MatrixXd r = x.matrix();
+  apply_activation(Activation::relu, r);
+  EXPECT_EQ(r.minCoeff(), 0.0);
+  EXPECT_EQ(r.maxCoeff(), 800.0);
+  Eigen::MatrixXd nan = Eigen::MatrixXd::Constant(1, 1, std::numeric_limits<double>::quiet_NaN());
+  apply_activation(Activation::tanh, nan);
+  EXPECT_TRUE(std::isnan(nan(0, 0)));
+}
+
 // Tests Glorot-uniform initialisation: weights within +-sqrt(6/(fan_in+fan_out)), with the
 // variance of that uniform law (2/(fan_in+fan_out)), zero biases, and determinism per seed.
 TEST(Mlp, GlorotInitialisation) {

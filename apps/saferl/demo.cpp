@@ -95,8 +95,9 @@ int run_demo(const DemoOptions& options) {
   t0 = Clock::now();
   const double q = g.dot(v);
   const Eigen::VectorXd r = B.transpose() * v;
-  Eigen::MatrixXd S = B.transpose() * W;
-  S = 0.5 * (S + S.transpose());
+  // b_i'H^-1 b_j from inexact CG solves is not exactly symmetric; the solver takes symmetric S
+  const Eigen::MatrixXd S_cg = B.transpose() * W;
+  const Eigen::MatrixXd S = 0.5 * (S_cg + S_cg.transpose());
   const CpoStep step = solve_cpo_step(q, r, S, c, options.delta);
   const double t_dual = seconds_since(t0);
   const Eigen::VectorXd full_step = step.g_coefficient * v - W * step.b_coefficients;

@@ -25,7 +25,11 @@ std::string to_string(Activation activation) {
 
 void apply_activation(Activation activation, Eigen::Ref<Eigen::MatrixXd> x) {
   switch (activation) {
-    case Activation::tanh: x = x.array().tanh(); break;
+    // tanh(x) = 1 - 2 / (exp(2x) + 1): Eigen vectorises exp for doubles but not tanh, and the
+    // scalar tanh was most of a forward pass (measured: bench BM_PolicyForward). The error is a
+    // few ulp of 1 in absolute terms (<= 4e-16), which is all an activation needs; exp overflow
+    // gives exactly +-1 and NaN stays NaN.
+    case Activation::tanh: x = 1.0 - 2.0 / ((2.0 * x.array()).exp() + 1.0); break;
     case Activation::relu: x = x.array().max(0.0); break;
     case Activation::sigmoid: x = (1.0 + (-x.array()).exp()).inverse(); break;
     case Activation::identity: break;
