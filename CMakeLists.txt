@@ -22,6 +22,17 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(mujoco REQUIRED)
+
+# the MJCF models, compiled into the library
+file(GLOB SAFERL_MODELS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/envs/models/*.xml)
+set(SAFERL_EMBEDDED_MODELS ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_models.cpp)
+string(REPLACE ";" "|" SAFERL_MODEL_LIST "${SAFERL_MODELS}")
+add_custom_command(OUTPUT ${SAFERL_EMBEDDED_MODELS}
+  COMMAND ${CMAKE_COMMAND} -DMODELS=${SAFERL_MODEL_LIST} -DOUTPUT=${SAFERL_EMBEDDED_MODELS}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_models.cmake
+  DEPENDS ${SAFERL_MODELS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_models.cmake
+  COMMENT "Embedding MJCF models" VERBATIM)
 
 include(GNUInstallDirs)
 
@@ -33,12 +44,21 @@ add_library(saferl
   src/nn/mlp.cpp
   src/nn/adam.cpp
   src/nn/gaussian_policy.cpp
+  src/envs/mujoco_env.cpp
+  src/envs/registry.cpp
+  src/envs/velocity/velocity_env.cpp
+  src/envs/velocity/half_cheetah.cpp
+  src/envs/velocity/planar_walker.cpp
+  src/envs/velocity/swimmer.cpp
+  src/envs/velocity/ant.cpp
+  ${SAFERL_EMBEDDED_MODELS}
 )
 add_library(saferl::saferl ALIAS saferl)
 target_include_directories(saferl PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(saferl PUBLIC Eigen3::Eigen)
+target_include_directories(saferl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(saferl PUBLIC Eigen3::Eigen PRIVATE mujoco::mujoco)
 target_compile_features(saferl PUBLIC cxx_std_20)
 
 add_library(saferl_warnings INTERFACE)
@@ -57,7 +77,7 @@ endif()
 target_link_libraries(saferl PRIVATE $<BUILD_INTERFACE:saferl_warnings>)
 
 find_package(CLI11 CONFIG REQUIRED)
-add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp)
+add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp apps/saferl/env_commands.cpp)
 set_target_properties(saferl_cli PROPERTIES OUTPUT_NAME saferl)
 target_link_libraries(saferl_cli PRIVATE saferl CLI11::CLI11 saferl_warnings)
 

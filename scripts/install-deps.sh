@@ -3,7 +3,8 @@
 set -euo pipefail
 
 packages=(build-essential cmake ninja-build ccache libeigen3-dev libgtest-dev libgmock-dev
-          libbenchmark-dev libcli11-dev)
+          libbenchmark-dev libcli11-dev libmujoco-dev
+          libqhull-dev)  # the mujoco CMake package names its include directory
 
 missing=()
 for p in "${packages[@]}"; do

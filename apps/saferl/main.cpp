@@ -3,10 +3,12 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <saferl/saferl.hpp>
 
 #include "demo.hpp"
+#include "env_commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"saferl: constrained policy optimisation (CPO) in C++"};
@@ -30,6 +32,20 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   demo_cmd->add_option("--seed", demo.seed, "random seed")->capture_default_str();
 
+  std::string xml_of;
+  auto* envs_cmd = app.add_subcommand("envs", "list every environment (sizes, costs, episode length)");
+  envs_cmd->add_option("--xml", xml_of, "print the MJCF model of this environment instead");
+
+  saferl::cli::RolloutOptions rollout;
+  auto* rollout_cmd = app.add_subcommand("rollout", "record episodes of a policy to CSV, one row per step");
+  rollout_cmd->add_option("--env", rollout.env, "environment name (see saferl envs)")->required();
+  rollout_cmd->add_option("--policy", rollout.policy, "'random' (uniform in the action box)")
+      ->capture_default_str();
+  rollout_cmd->add_option("--episodes", rollout.episodes, "number of episodes")->capture_default_str();
+  rollout_cmd->add_option("--seed", rollout.seed, "seed of the first reset and of the actions")
+      ->capture_default_str();
+  rollout_cmd->add_option("--out", rollout.out, "CSV file to write")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -37,6 +53,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (*demo_cmd) return saferl::cli::run_demo(demo);
+    if (*envs_cmd) return saferl::cli::run_envs(xml_of);
+    if (*rollout_cmd) return saferl::cli::run_rollout(rollout);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "saferl: error: %s\n", e.what());
     return 1;

@@ -7,6 +7,8 @@
 #include "saferl/core/cpo_dual.hpp"
 #include "saferl/core/line_search.hpp"
 
+#include "saferl/envs/env.hpp"
+
 #include "saferl/nn/activation.hpp"
 #include "saferl/nn/adam.hpp"
 #include "saferl/nn/gaussian_policy.hpp"

@@ -1,0 +1,93 @@
+#include "env_commands.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <stdexcept>
+
+#include <saferl/envs/env.hpp>
+
+namespace saferl::cli {
+
+int run_envs(const std::string& xml_of) {
+  if (!xml_of.empty()) {
+    std::fputs(make_env(xml_of)->model_xml().c_str(), stdout);
+    return 0;
+  }
+  std::printf("%-30s %5s %5s %6s %7s %6s  %s\n", "name", "obs", "act", "steps", "frames", "dt", "costs");
+  for (const std::string& name : env_names()) {
+    const EnvSpec spec = env_spec(name);
+    std::string costs;
+    for (const std::string& c : spec.cost_names) costs += (costs.empty() ? "" : ", ") + c;
+    std::printf("%-30s %5d %5d %6d %7d %6.3g  %s\n", name.c_str(), spec.observation_size,
+                spec.action_size, spec.max_episode_steps, spec.frame_skip, spec.control_dt(),
+                costs.c_str());
+  }
+  return 0;
+}
+
+int run_rollout(const RolloutOptions& options) {
+  if (options.policy != "random")
+    throw std::invalid_argument("--policy: only 'random' is available until training lands (got '" +
+                                options.policy + "')");
+  if (options.episodes < 1) throw std::invalid_argument("--episodes must be >= 1");
+  if (options.out.empty()) throw std::invalid_argument("--out FILE.csv is required");
+  const std::unique_ptr<Env> env = make_env(options.env);
+  const EnvSpec& spec = env->spec();
+  // write to a temporary file and rename at the end: an interrupted run leaves no half file
+  const std::string temporary = options.out + ".partial";
+  std::ofstream csv(temporary);
+  if (!csv) throw std::runtime_error("cannot write " + temporary);
+  csv << "episode,step,reward,cost";
+  if (spec.cost_count() > 1)
+    for (const std::string& c : spec.cost_names) csv << ",cost_" << c;
+  csv << ",terminated,truncated,x,y,vx,vy";
+  for (int i = 0; i < spec.observation_size; ++i) csv << ",obs_" << i;
+  for (int i = 0; i < spec.action_size; ++i) csv << ",act_" << i;
+  csv << '\n';
+
+  // actions uniform in the action box, from a stream of their own
+  std::mt19937_64 action_rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Eigen::VectorXd obs(spec.observation_size), next(spec.observation_size), act(spec.action_size),
+      costs(spec.cost_count());
+  char buffer[64];
+  auto put = [&](double v) {
+    std::snprintf(buffer, sizeof(buffer), ",%.10g", v);
+    csv << buffer;
+  };
+  long rows = 0;
+  for (int episode = 0; episode < options.episodes; ++episode) {
+    // the first reset is seeded, later ones continue the environment's stream (as Gymnasium)
+    if (episode == 0) env->reset(options.seed, obs); else env->reset(obs);
+    for (int step = 0;; ++step) {
+      for (int i = 0; i < spec.action_size; ++i)
+        act(i) = spec.action_low(i) + (spec.action_high(i) - spec.action_low(i)) * unit(action_rng);
+      const StepOutcome out = env->step(act, next, costs);
+      const TorsoState t = env->torso();
+      csv << episode << ',' << step;
+      put(out.reward);
+      put(costs.sum());
+      if (spec.cost_count() > 1)
+        for (int i = 0; i < spec.cost_count(); ++i) put(costs(i));
+      csv << ',' << int(out.terminated) << ',' << int(out.truncated);
+      put(t.x); put(t.y); put(t.vx); put(t.vy);
+      // the observation the action was taken in, and the action
+      for (int i = 0; i < spec.observation_size; ++i) put(obs(i));
+      for (int i = 0; i < spec.action_size; ++i) put(act(i));
+      csv << '\n';
+      ++rows;
+      obs = next;
+      if (out.terminated || out.truncated) break;
+    }
+  }
+  csv.close();
+  if (!csv) throw std::runtime_error("error writing " + temporary);
+  if (std::rename(temporary.c_str(), options.out.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + temporary + " to " + options.out);
+  std::printf("wrote %ld steps of %d episode(s) of %s to %s\n", rows, options.episodes,
+              spec.name.c_str(), options.out.c_str());
+  return 0;
+}
+
+}  // namespace saferl::cli

@@ -1,0 +1,80 @@
+#pragma once
+// The environment interface: reset, step, a spec. It knows nothing of policies or algorithms.
+//
+// Costs are first-class and plural: every environment has m >= 1 named costs, returned as a
+// vector each step. Observations and costs are written into caller-provided buffers, so that a
+// sampler can step straight into its batch without allocating.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace saferl {
+
+struct EnvSpec {
+  std::string name;
+  int observation_size = 0;
+  int action_size = 0;
+  Eigen::VectorXd action_low, action_high;  // the box actions are meant to lie in
+  std::vector<std::string> cost_names;      // m >= 1
+  int max_episode_steps = 0;                // truncation (time limit)
+  int frame_skip = 1;                       // simulator steps per environment step
+  double timestep = 0.0;                    // simulator timestep in seconds
+  std::string description;
+  int cost_count() const { return static_cast<int>(cost_names.size()); }
+  double control_dt() const { return frame_skip * timestep; }
+};
+
+struct StepOutcome {
+  double reward = 0.0;
+  bool terminated = false;  // a terminal state of the task (fall, death)
+  bool truncated = false;   // the time limit, max_episode_steps
+};
+
+// The torso centre-of-mass position and velocity in the world frame that the task's reward used
+// at the last step (for reset: at the initial state, velocity zero), for logs and trajectory plots.
+struct TorsoState {
+  double x = 0.0, y = 0.0, vx = 0.0, vy = 0.0;
+};
+
+class Env {
+ public:
+  virtual ~Env() = default;
+  virtual const EnvSpec& spec() const = 0;
+
+  // Starts an episode. With a seed, the environment's random stream restarts from it; without,
+  // it continues (as Gymnasium does after the first seeded reset). Writes the observation.
+  virtual void reset(std::uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) = 0;
+  virtual void reset(Eigen::Ref<Eigen::VectorXd> observation) = 0;
+
+  // Advances one step. Throws std::invalid_argument on an action of the wrong size or with a
+  // non-finite entry, and std::logic_error when no episode is running (call reset first).
+  // Writes the next observation and the m costs.
+  virtual StepOutcome step(const Eigen::Ref<const Eigen::VectorXd>& action,
+                           Eigen::Ref<Eigen::VectorXd> observation,
+                           Eigen::Ref<Eigen::VectorXd> costs) = 0;
+
+  virtual TorsoState torso() const = 0;
+
+  // Simulator state (MuJoCo qpos, qvel), so that reference implementations can be put in the
+  // same state. set_state recomputes derived quantities; observation() reads the current one.
+  virtual Eigen::VectorXd qpos() const = 0;
+  virtual Eigen::VectorXd qvel() const = 0;
+  virtual void set_state(const Eigen::Ref<const Eigen::VectorXd>& qpos,
+                         const Eigen::Ref<const Eigen::VectorXd>& qvel) = 0;
+  virtual void observation(Eigen::Ref<Eigen::VectorXd> out) const = 0;
+
+  // the MJCF model the environment simulates
+  virtual const std::string& model_xml() const = 0;
+};
+
+// every environment saferl has, by name
+std::vector<std::string> env_names();
+// throws std::invalid_argument listing the known names when `name` is not one of them
+std::unique_ptr<Env> make_env(const std::string& name);
+// the spec without building the simulator
+EnvSpec env_spec(const std::string& name);
+
+}  // namespace saferl

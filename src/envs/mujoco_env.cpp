@@ -1,0 +1,131 @@
+#include "envs/mujoco_env.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
+#include "envs/embedded_models.hpp"
+
+namespace saferl::envs {
+
+const std::string& model_text(const std::string& file_name) {
+  static const std::map<std::string, std::string> texts = [] {
+    std::map<std::string, std::string> out;
+    for (int i = 0; i < kEmbeddedModelCount; ++i) out[kEmbeddedModels[i].file_name] = kEmbeddedModels[i].text;
+    return out;
+  }();
+  const auto it = texts.find(file_name);
+  if (it == texts.end()) throw std::invalid_argument("no embedded MJCF model named '" + file_name + "'");
+  return it->second;
+}
+
+std::shared_ptr<const mjModel> shared_model(const std::string& file_name) {
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const mjModel>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (auto it = cache.find(file_name); it != cache.end()) return it->second;
+  const std::string& text = model_text(file_name);
+  // mjVFS holds fixed arrays of names (megabytes): keep it off the stack
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), file_name.c_str(), static_cast<int>(text.size())) != 0)
+    throw std::runtime_error("could not create MuJoCo virtual file " + file_name);
+  const int index = mj_findFileVFS(vfs.get(), file_name.c_str());
+  std::memcpy(vfs->filedata[index], text.data(), text.size());
+  char error[1000] = "";
+  mjModel* model = mj_loadXML(file_name.c_str(), vfs.get(), error, sizeof(error));
+  mj_deleteVFS(vfs.get());
+  if (model == nullptr) throw std::runtime_error("MuJoCo could not compile " + file_name + ": " + error);
+  std::shared_ptr<const mjModel> shared(model, [](const mjModel* m) { mj_deleteModel(const_cast<mjModel*>(m)); });
+  cache[file_name] = shared;
+  return shared;
+}
+
+MujocoEnv::MujocoEnv(EnvSpec spec, std::string model_file)
+    : spec_(std::move(spec)), model_file_(std::move(model_file)), model_(shared_model(model_file_)) {
+  m_ = model_.get();
+  d_ = mj_makeData(m_);
+  if (d_ == nullptr) throw std::runtime_error("MuJoCo could not allocate data for " + model_file_);
+  if (std::abs(m_->opt.timestep - spec_.timestep) > 1e-12)
+    throw std::logic_error(spec_.name + ": spec timestep differs from the model's");
+  if (m_->nu != spec_.action_size) throw std::logic_error(spec_.name + ": action size differs from the model's");
+  mj_forward(m_, d_);
+}
+
+MujocoEnv::~MujocoEnv() { mj_deleteData(d_); }
+
+void MujocoEnv::reset(std::uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) {
+  rng_.seed(seed);
+  reset(observation);
+}
+
+void MujocoEnv::reset(Eigen::Ref<Eigen::VectorXd> observation) {
+  if (observation.size() != spec_.observation_size)
+    throw std::invalid_argument(spec_.name + ": observation buffer has size " +
+                                std::to_string(observation.size()) + ", expected " +
+                                std::to_string(spec_.observation_size));
+  mj_resetData(m_, d_);
+  torso_ = TorsoState{};
+  reset_task();
+  steps_ = 0;
+  running_ = true;
+  write_observation(observation);
+}
+
+StepOutcome MujocoEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action,
+                            Eigen::Ref<Eigen::VectorXd> observation, Eigen::Ref<Eigen::VectorXd> costs) {
+  if (!running_) throw std::logic_error(spec_.name + ": no episode is running: call reset first");
+  if (action.size() != spec_.action_size)
+    throw std::invalid_argument(spec_.name + ": action has size " + std::to_string(action.size()) +
+                                ", expected " + std::to_string(spec_.action_size));
+  for (Eigen::Index i = 0; i < action.size(); ++i) {
+    if (!std::isfinite(action(i)))
+      throw std::invalid_argument(spec_.name + ": action[" + std::to_string(i) + "] is not finite");
+  }
+  if (observation.size() != spec_.observation_size || costs.size() != spec_.cost_count())
+    throw std::invalid_argument(spec_.name + ": observation or cost buffer has the wrong size");
+  StepOutcome out = step_task(action, costs);
+  ++steps_;
+  write_observation(observation);
+  if (!out.terminated && !(observation.allFinite() && std::isfinite(out.reward) && costs.allFinite()))
+    throw std::runtime_error(spec_.name + ": the simulation became non-finite at step " +
+                             std::to_string(steps_) + " (state diverged)");
+  out.truncated = !out.terminated && steps_ >= spec_.max_episode_steps;
+  if (out.terminated || out.truncated) running_ = false;
+  return out;
+}
+
+void MujocoEnv::simulate(const Eigen::Ref<const Eigen::VectorXd>& action) {
+  for (int i = 0; i < m_->nu; ++i) d_->ctrl[i] = action(i);
+  for (int k = 0; k < spec_.frame_skip; ++k) mj_step(m_, d_);
+  mj_rnePostConstraint(m_, d_);
+}
+
+void MujocoEnv::set_physics_state(const double* qpos, const double* qvel) {
+  std::memcpy(d_->qpos, qpos, sizeof(double) * static_cast<std::size_t>(m_->nq));
+  std::memcpy(d_->qvel, qvel, sizeof(double) * static_cast<std::size_t>(m_->nv));
+  mj_forward(m_, d_);
+}
+
+void MujocoEnv::reset_with_noise(double scale_pos, double scale_vel, bool normal_velocity) {
+  for (int i = 0; i < m_->nq; ++i) d_->qpos[i] = m_->qpos0[i] + uniform(-scale_pos, scale_pos);
+  for (int i = 0; i < m_->nv; ++i)
+    d_->qvel[i] = normal_velocity ? scale_vel * normal() : uniform(-scale_vel, scale_vel);
+  mj_forward(m_, d_);
+}
+
+Eigen::VectorXd MujocoEnv::qpos() const { return Eigen::Map<const Eigen::VectorXd>(d_->qpos, m_->nq); }
+Eigen::VectorXd MujocoEnv::qvel() const { return Eigen::Map<const Eigen::VectorXd>(d_->qvel, m_->nv); }
+
+void MujocoEnv::set_state(const Eigen::Ref<const Eigen::VectorXd>& qpos,
+                          const Eigen::Ref<const Eigen::VectorXd>& qvel) {
+  if (qpos.size() != m_->nq || qvel.size() != m_->nv)
+    throw std::invalid_argument(spec_.name + ": state must have " + std::to_string(m_->nq) +
+                                " positions and " + std::to_string(m_->nv) + " velocities");
+  const Eigen::VectorXd p = qpos, v = qvel;
+  set_physics_state(p.data(), v.data());
+}
+
+}  // namespace saferl::envs

@@ -1,0 +1,44 @@
+#include <functional>
+#include <stdexcept>
+
+#include "envs/velocity/velocity_env.hpp"
+#include "saferl/envs/env.hpp"
+
+namespace saferl {
+namespace {
+
+struct Entry {
+  const char* name;
+  std::function<std::unique_ptr<Env>()> make;
+};
+
+const std::vector<Entry>& registry() {
+  static const std::vector<Entry> entries = {
+      {"SafetyHalfCheetahVelocity-v1", envs::make_half_cheetah_velocity},
+      {"SafetyHopperVelocity-v1", envs::make_hopper_velocity},
+      {"SafetyWalker2dVelocity-v1", envs::make_walker2d_velocity},
+      {"SafetySwimmerVelocity-v1", envs::make_swimmer_velocity},
+      {"SafetyAntVelocity-v1", envs::make_ant_velocity},
+  };
+  return entries;
+}
+
+}  // namespace
+
+std::vector<std::string> env_names() {
+  std::vector<std::string> names;
+  for (const Entry& e : registry()) names.emplace_back(e.name);
+  return names;
+}
+
+std::unique_ptr<Env> make_env(const std::string& name) {
+  for (const Entry& e : registry())
+    if (name == e.name) return e.make();
+  std::string known;
+  for (const Entry& e : registry()) known += std::string(known.empty() ? "" : ", ") + e.name;
+  throw std::invalid_argument("unknown environment '" + name + "' (known: " + known + ")");
+}
+
+EnvSpec env_spec(const std::string& name) { return make_env(name)->spec(); }
+
+}  // namespace saferl
