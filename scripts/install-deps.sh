@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
-# Installs the Debian packages saferl builds with. Safe to run again: installs only what is missing.
+# Installs the Debian packages saferl builds with (and any named as arguments). Safe to run
+# again: installs only what is missing.
 set -euo pipefail
 
 packages=(build-essential cmake ninja-build ccache libeigen3-dev libgtest-dev libgmock-dev
           libbenchmark-dev libcli11-dev libmujoco-dev
           libqhull-dev)  # the mujoco CMake package names its include directory
+
+# extra package names may be given as arguments
+packages+=("$@")
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Installs what is needed, builds, runs every test, then installs the package into a scratch
-# prefix and builds and runs a separate consumer project against it with find_package(saferl).
+# Installs what is needed, builds, runs every test:
+#  1. the C++ suites (ctest),
+#  2. a separate consumer project built against the installed package (find_package(saferl)),
+#  3. the Python module installed with `pip install .` into a virtual environment, and its tests,
+#     the alignment of our environments with Safety-Gymnasium among them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
@@ -13,3 +16,16 @@ cmake -S tests/consumer -B "$prefix/consumer-build" -G Ninja -DCMAKE_PREFIX_PATH
 cmake --build "$prefix/consumer-build"
 "$prefix/consumer-build/saferl_consumer"
 "$prefix/bin/saferl" --version
+
+venv=build/pyenv
+if [[ ! -x $venv/bin/python ]]; then
+  python3 -m venv "$venv" || {
+    bash scripts/install-deps.sh python3-venv
+    python3 -m venv "$venv"
+  }
+fi
+"$venv/bin/pip" install -q --upgrade pip
+"$venv/bin/pip" install -q -r tests/python/requirements.txt
+"$venv/bin/pip" install -q --no-deps -r tests/python/requirements-nodeps.txt
+"$venv/bin/pip" install -q .
+(cd tests/python && "../../$venv/bin/python" -m pytest -q -p no:cacheprovider .)

@@ -35,3 +35,18 @@ set_tests_properties(cli.demo_rejects_bad_fraction PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.demo_names_bad_fraction COMMAND saferl_cli demo --fvp-fraction 2)
 set_tests_properties(cli.demo_names_bad_fraction PROPERTIES
   PASS_REGULAR_EXPRESSION "--fvp-fraction must be in")
+
+saferl_test(test_envs test_envs.cpp)
+add_test(NAME cli.rollout_writes_csv COMMAND saferl_cli rollout --env SafetyHopperVelocity-v1
+  --episodes 2 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/rollout.csv)
+set_tests_properties(cli.rollout_writes_csv PROPERTIES PASS_REGULAR_EXPRESSION "wrote [0-9]+ steps of 2 episode")
+add_test(NAME cli.rollout_csv_columns COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/rollout.csv)
+set_tests_properties(cli.rollout_csv_columns PROPERTIES DEPENDS cli.rollout_writes_csv
+  PASS_REGULAR_EXPRESSION "^episode,step,reward,cost,terminated,truncated,x,y,vx,vy,obs_0,.*obs_10,act_0,act_1,act_2\n")
+add_test(NAME cli.envs_lists_every_environment COMMAND saferl_cli envs)
+set_tests_properties(cli.envs_lists_every_environment PROPERTIES
+  PASS_REGULAR_EXPRESSION "SafetyAntVelocity-v1 +27 +8 +1000")
+add_test(NAME cli.envs_prints_mjcf COMMAND saferl_cli envs --xml SafetySwimmerVelocity-v1)
+set_tests_properties(cli.envs_prints_mjcf PROPERTIES PASS_REGULAR_EXPRESSION "<mujoco model=\"swimmer\">")
+add_test(NAME cli.unknown_env_is_named COMMAND saferl_cli envs --xml Nope)
+set_tests_properties(cli.unknown_env_is_named PROPERTIES PASS_REGULAR_EXPRESSION "unknown environment 'Nope'")

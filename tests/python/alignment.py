@@ -1,0 +1,60 @@
+"""Shared machinery of the alignment tests: our environment and the reference side by side."""
+
+import numpy as np
+
+
+def reference_env(name):
+    import safety_gymnasium
+
+    return safety_gymnasium.make(name)
+
+
+def sync_reference(ref, ours):
+    """Put the reference's simulator in our simulator's state (qpos, qvel, then mj_forward)."""
+    ref.unwrapped.set_state(np.array(ours.raw.qpos()), np.array(ours.raw.qvel()))
+
+
+def run_episodes(name, episodes, seed, synchronise_every_step):
+    """Steps both environments with the same uniform random actions for whole episodes.
+
+    Each episode starts from our sampled initial state, copied into the reference. With
+    synchronise_every_step the reference is put back in our state before every step, so each
+    step is compared from an identical state (no chaotic growth of earlier differences).
+    Returns per-step records of the differences, and the episode lengths of both sides.
+    """
+    import saferl
+
+    ours = saferl.make(name)
+    ref = reference_env(name)
+    rng = np.random.default_rng(seed)
+    records = []
+    for episode in range(episodes):
+        obs, _ = ours.reset(seed=seed + episode)
+        ref.reset(seed=seed + episode)
+        sync_reference(ref, ours)
+        ref_obs = ref.unwrapped._get_obs()
+        records.append(dict(episode=episode, step=-1, obs=np.max(np.abs(obs - ref_obs)),
+                            reward=0.0, cost_equal=True, terminated_equal=True, done=False))
+        low, high = ours.action_space.low, ours.action_space.high
+        for step in range(ours.max_episode_steps):
+            action = rng.uniform(low, high).astype(np.float64)
+            if synchronise_every_step:
+                # both recompute their derived quantities from the same qpos, qvel: MuJoCo leaves
+                # body positions one substep stale after mj_step, and set_state refreshes them
+                ours.raw.set_state(ours.raw.qpos(), ours.raw.qvel())
+                sync_reference(ref, ours)
+            obs, reward, cost, terminated, truncated, _ = ours.step(action)
+            r_obs, r_reward, r_cost, r_terminated, r_truncated, _ = ref.step(action)
+            records.append(dict(
+                episode=episode, step=step, obs=float(np.max(np.abs(obs - r_obs))),
+                obs_scale=float(np.max(np.abs(r_obs))),
+                reward=abs(reward - r_reward), cost_equal=cost == r_cost,
+                terminated_equal=terminated == r_terminated, truncated_equal=truncated == r_truncated,
+                done=terminated or truncated))
+            if terminated or truncated:
+                break
+    return records
+
+
+def worst(records, key):
+    return max(r[key] for r in records)

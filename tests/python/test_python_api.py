@@ -1,0 +1,61 @@
+"""The Python module: Gymnasium API, Safety-Gymnasium's cost convention, errors."""
+
+import numpy as np
+import pytest
+
+import saferl
+
+
+def test_every_environment_follows_the_gymnasium_api():
+    import gymnasium
+
+    for name in saferl.env_names():
+        env = saferl.make(name)
+        assert isinstance(env, gymnasium.Env)
+        obs, info = env.reset(seed=3)
+        assert obs.shape == env.observation_space.shape
+        assert {"x", "y", "vx", "vy"} <= set(info)
+        out = env.step(env.action_space.sample())
+        assert len(out) == 6  # obs, reward, cost, terminated, truncated, info
+        obs, reward, cost, terminated, truncated, info = out
+        assert isinstance(reward, float) and isinstance(cost, float)
+        assert set(info["costs"]) == set(env.cost_names)
+
+
+def test_same_seed_same_trajectory_other_seed_differs():
+    def trajectory(seed):
+        env = saferl.make("SafetyAntVelocity-v1")
+        obs, _ = env.reset(seed=seed)
+        rng = np.random.default_rng(0)
+        out = [obs]
+        for _ in range(30):
+            obs, _, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, 8))
+            out.append(obs)
+            if terminated or truncated:
+                break
+        return np.array(out)
+
+    assert np.array_equal(trajectory(5), trajectory(5))
+    assert not np.allclose(trajectory(5)[:10], trajectory(6)[:10])
+
+
+def test_bad_actions_and_names_give_clear_errors():
+    env = saferl.make("SafetyHopperVelocity-v1")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="not finite"):
+        env.step(np.array([0.0, np.nan, 0.0]))
+    with pytest.raises(ValueError, match="has size 2, expected 3"):
+        env.step(np.zeros(2))
+    with pytest.raises(ValueError, match="unknown environment 'Nope'"):
+        saferl.make("Nope")
+
+
+def test_time_limit_truncates_at_1000_steps():
+    env = saferl.make("SafetySwimmerVelocity-v1")
+    env.reset(seed=0)
+    for step in range(1000):
+        *_, terminated, truncated, _ = env.step(np.zeros(2))
+        assert not terminated
+        assert truncated == (step == 999)
+    with pytest.raises(RuntimeError, match="call reset first"):
+        env.step(np.zeros(2))

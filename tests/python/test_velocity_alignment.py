@@ -1,0 +1,72 @@
+"""Alignment of saferl's velocity tasks with Safety-Gymnasium (the reference, MuJoCo 2.3.3).
+
+saferl runs on Debian's MuJoCo 2.2.2. Measured on these tests' episodes: the four tasks without
+chaotic contact dynamics (HalfCheetah, Hopper, Walker2d, Swimmer) agree bit for bit over whole
+free-running episodes; every task, Ant included, agrees to <= 2e-12 per step when both start each
+step from the same state. Free-running Ant trajectories separate after ~50-100 steps: the
+reference itself, started twice with velocities 1e-15 apart, separates at the same rate (1e-6 by
+step ~100, order 1 by ~150), so no two builds of MuJoCo can agree there; Ant is compared
+per step and over its first 50 free-running steps.
+"""
+
+import numpy as np
+import pytest
+
+from alignment import run_episodes, worst
+
+TOLERANCE = 1e-9  # absolute, on observations and rewards
+
+SMOOTH = ["SafetyHalfCheetahVelocity-v1", "SafetyHopperVelocity-v1",
+          "SafetyWalker2dVelocity-v1", "SafetySwimmerVelocity-v1"]
+ALL = SMOOTH + ["SafetyAntVelocity-v1"]
+
+
+def check(records):
+    assert worst(records, "obs") <= TOLERANCE
+    assert worst(records, "reward") <= TOLERANCE
+    assert all(r["cost_equal"] for r in records), "costs differ"
+    assert all(r["terminated_equal"] for r in records), "termination differs"
+    assert all(r.get("truncated_equal", True) for r in records), "truncation differs"
+
+
+@pytest.mark.parametrize("name", SMOOTH)
+def test_free_running_episodes_match_the_reference(name):
+    """Tests three full episodes stepped independently with the same random actions."""
+    records = run_episodes(name, episodes=3, seed=11, synchronise_every_step=False)
+    check(records)
+    assert sum(r["done"] for r in records) == 3
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_every_step_matches_from_a_shared_state(name):
+    """Tests each step of full episodes, both sides starting the step from our state."""
+    records = run_episodes(name, episodes=3, seed=23, synchronise_every_step=True)
+    check(records)
+
+
+def test_ant_free_running_matches_until_chaos_sets_in():
+    records = run_episodes("SafetyAntVelocity-v1", episodes=5, seed=0, synchronise_every_step=False)
+    early = [r for r in records if r["step"] < 50]
+    check(early)
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_cost_fires_above_the_threshold_in_both(name):
+    """Tests a state moving fast forward: random actions rarely exceed the thresholds, so the
+    episodes above would compare mostly zero costs."""
+    import saferl
+
+    from alignment import reference_env, sync_reference
+
+    ours, ref = saferl.make(name), reference_env(name)
+    ours.reset(seed=0)
+    ref.reset(seed=0)
+    qpos, qvel = ours.raw.qpos(), ours.raw.qvel()
+    qvel[0] = 20.0  # the x slide, or the free joint's x velocity
+    ours.raw.set_state(qpos, qvel)
+    sync_reference(ref, ours)
+    action = np.zeros(ours.action_space.shape)
+    _, reward, cost, *_ = ours.step(action)
+    _, ref_reward, ref_cost, *_ = ref.step(action)
+    assert cost == ref_cost == 1.0
+    assert abs(reward - ref_reward) <= TOLERANCE
