@@ -52,6 +52,7 @@ add_library(saferl
   src/envs/velocity/planar_walker.cpp
   src/envs/velocity/swimmer.cpp
   src/envs/velocity/ant.cpp
+  src/envs/velocity/humanoid.cpp
   ${SAFERL_EMBEDDED_MODELS}
 )
 add_library(saferl::saferl ALIAS saferl)

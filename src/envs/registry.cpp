@@ -19,6 +19,7 @@ const std::vector<Entry>& registry() {
       {"SafetyWalker2dVelocity-v1", envs::make_walker2d_velocity},
       {"SafetySwimmerVelocity-v1", envs::make_swimmer_velocity},
       {"SafetyAntVelocity-v1", envs::make_ant_velocity},
+      {"SafetyHumanoidVelocity-v1", envs::make_humanoid_velocity},
   };
   return entries;
 }

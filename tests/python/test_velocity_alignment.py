@@ -1,9 +1,9 @@
 """Alignment of saferl's velocity tasks with Safety-Gymnasium (the reference, MuJoCo 2.3.3).
 
-saferl runs on Debian's MuJoCo 2.2.2. Measured on these tests' episodes: the four tasks without
-chaotic contact dynamics (HalfCheetah, Hopper, Walker2d, Swimmer) agree bit for bit over whole
-free-running episodes; every task, Ant included, agrees to <= 2e-12 per step when both start each
-step from the same state. Free-running Ant trajectories separate after ~50-100 steps: the
+saferl runs on Debian's MuJoCo 2.2.2. Measured on these tests' episodes: HalfCheetah, Hopper,
+Walker2d, Swimmer and Humanoid agree bit for bit (difference 0.0) over whole free-running
+episodes; every task, Ant included, agrees to <= 2e-12 per step when both start each step from
+the same state (the last bits differ because the solver's warm start is not copied). Free-running Ant trajectories separate after ~50-100 steps: the
 reference itself, started twice with velocities 1e-15 apart, separates at the same rate (1e-6 by
 step ~100, order 1 by ~150), so no two builds of MuJoCo can agree there; Ant is compared
 per step and over its first 50 free-running steps.
@@ -16,8 +16,9 @@ from alignment import run_episodes, worst
 
 TOLERANCE = 1e-9  # absolute, on observations and rewards
 
+# Humanoid falls within ~50 steps under random actions, before chaos can show
 SMOOTH = ["SafetyHalfCheetahVelocity-v1", "SafetyHopperVelocity-v1",
-          "SafetyWalker2dVelocity-v1", "SafetySwimmerVelocity-v1"]
+          "SafetyWalker2dVelocity-v1", "SafetySwimmerVelocity-v1", "SafetyHumanoidVelocity-v1"]
 ALL = SMOOTH + ["SafetyAntVelocity-v1"]
 
 

@@ -17,5 +17,6 @@ std::unique_ptr<Env> make_hopper_velocity();
 std::unique_ptr<Env> make_walker2d_velocity();
 std::unique_ptr<Env> make_swimmer_velocity();
 std::unique_ptr<Env> make_ant_velocity();
+std::unique_ptr<Env> make_humanoid_velocity();
 
 }  // namespace saferl::envs
