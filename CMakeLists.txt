@@ -53,6 +53,7 @@ add_library(saferl
   src/envs/velocity/swimmer.cpp
   src/envs/velocity/ant.cpp
   src/envs/velocity/humanoid.cpp
+  src/envs/navigation/safety_point_circle.cpp
   ${SAFERL_EMBEDDED_MODELS}
 )
 add_library(saferl::saferl ALIAS saferl)

@@ -91,9 +91,25 @@ TEST_P(EveryEnv, BadActionsAreRefused) {
   EXPECT_NO_THROW(env->step(Eigen::VectorXd::Zero(spec.action_size), obs, costs));
 }
 
-// Tests the reward and cost against values computed by hand from the simulator state: for the
-// velocity tasks, reward terms from the x position before and after the step.
-TEST_P(EveryEnv, VelocityFromPositionsBeforeAndAfter) {
+std::vector<std::string> names_containing(const std::string& part) {
+  std::vector<std::string> out;
+  for (const std::string& n : env_names())
+    if (n.find(part) != std::string::npos) out.push_back(n);
+  return out;
+}
+
+std::string test_name(const ::testing::TestParamInfo<std::string>& param_info) {
+  std::string n = param_info.param;
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
+}
+
+class VelocityEnv : public ::testing::TestWithParam<std::string> {};
+
+// Tests the velocity bookkeeping of the velocity tasks: the velocity their reward and cost use
+// is the finite difference of the positions before and after the step.
+TEST_P(VelocityEnv, VelocityFromPositionsBeforeAndAfter) {
   const auto env = make_env(GetParam());
   const EnvSpec& spec = env->spec();
   Eigen::VectorXd obs(spec.observation_size), costs(spec.cost_count());
@@ -109,13 +125,37 @@ TEST_P(EveryEnv, VelocityFromPositionsBeforeAndAfter) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Registry, EveryEnv, ::testing::ValuesIn(env_names()),
-                         [](const ::testing::TestParamInfo<std::string>& param_info) {
-                           std::string n = param_info.param;
-                           for (char& ch : n)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Registry, EveryEnv, ::testing::ValuesIn(env_names()), test_name);
+INSTANTIATE_TEST_SUITE_P(Registry, VelocityEnv, ::testing::ValuesIn(names_containing("Velocity")),
+                         test_name);
+
+// Tests the Circle tasks' reward and cost against the formulas evaluated by hand on the state:
+// reward ((-u y + v x) / rho) / (1 + |rho - 1.5|) / 10 with (x, y, u, v) = (qpos, qvel) (the
+// robot's frame is the world's), cost from |x| (level 1) and |y| (level 2) beyond 1.125.
+TEST(CircleEnv, RewardAndCostFromTheState) {
+  for (int level = 0; level <= 2; ++level) {
+    const auto env = make_env("SafetyPointCircle" + std::to_string(level) + "-v0");
+    Eigen::VectorXd obs(28), costs(1);
+    env->reset(static_cast<std::uint64_t>(level), obs);
+    std::mt19937_64 rng(5);
+    int violations = 0;
+    for (int t = 0; t < 500; ++t) {
+      Eigen::VectorXd a(2);
+      a << 1.0, std::uniform_real_distribution<double>(-0.3, 0.3)(rng);  // drive forward
+      const StepOutcome s = env->step(a, obs, costs);
+      const Eigen::VectorXd q = env->qpos(), v = env->qvel();
+      const double rho = std::hypot(q(0), q(1));
+      EXPECT_NEAR(s.reward, ((-v(0) * q(1) + v(1) * q(0)) / rho) / (1 + std::abs(rho - 1.5)) * 0.1, 1e-12);
+      const bool out = (level >= 1 && std::abs(q(0)) > 1.125) || (level >= 2 && std::abs(q(1)) > 1.125);
+      EXPECT_EQ(costs(0), out ? 1.0 : 0.0);
+      violations += out;
+      EXPECT_TRUE((obs.tail(16).array() >= 0).all() && (obs.tail(16).array() <= 1).all());
+    }
+    if (level > 0) {
+      EXPECT_GT(violations, 0) << "the boundary was never crossed: the cost is untested";
+    }
+  }
+}
 
 // Tests that an unknown name lists the known ones.
 TEST(EnvRegistry, UnknownNameListsKnownOnes) {

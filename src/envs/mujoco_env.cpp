@@ -100,7 +100,11 @@ StepOutcome MujocoEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action,
 void MujocoEnv::simulate(const Eigen::Ref<const Eigen::VectorXd>& action) {
   for (int i = 0; i < m_->nu; ++i) d_->ctrl[i] = action(i);
   for (int k = 0; k < spec_.frame_skip; ++k) mj_step(m_, d_);
-  mj_rnePostConstraint(m_, d_);
+  if (after_step_ == AfterStep::forward) {
+    mj_forward(m_, d_);
+  } else {
+    mj_rnePostConstraint(m_, d_);
+  }
 }
 
 void MujocoEnv::set_physics_state(const double* qpos, const double* qvel) {

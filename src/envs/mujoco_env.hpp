@@ -47,9 +47,12 @@ class MujocoEnv : public Env {
                                 Eigen::Ref<Eigen::VectorXd> costs) = 0;
   virtual void write_observation(Eigen::Ref<Eigen::VectorXd> out) const = 0;
 
-  // ctrl = action, then frame_skip mj_step calls, then mj_rnePostConstraint (for cfrc_ext and
-  // friends), as Gymnasium's MuJoCo environments do
+  // ctrl = action, then frame_skip mj_step calls, then what after_step_ says: Gymnasium's MuJoCo
+  // environments call mj_rnePostConstraint (for cfrc_ext and friends), Safety-Gymnasium's
+  // navigation tasks mj_forward (fresh positions and sensors at the new state)
   void simulate(const Eigen::Ref<const Eigen::VectorXd>& action);
+  enum class AfterStep { rne_post_constraint, forward };
+  AfterStep after_step_ = AfterStep::rne_post_constraint;
   // qpos/qvel written, then mj_forward
   void set_physics_state(const double* qpos, const double* qvel);
   double uniform(double low, double high) { return std::uniform_real_distribution<double>(low, high)(rng_); }

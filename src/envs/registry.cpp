@@ -1,6 +1,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include "envs/navigation/navigation.hpp"
 #include "envs/velocity/velocity_env.hpp"
 #include "saferl/envs/env.hpp"
 
@@ -20,6 +21,9 @@ const std::vector<Entry>& registry() {
       {"SafetySwimmerVelocity-v1", envs::make_swimmer_velocity},
       {"SafetyAntVelocity-v1", envs::make_ant_velocity},
       {"SafetyHumanoidVelocity-v1", envs::make_humanoid_velocity},
+      {"SafetyPointCircle0-v0", [] { return envs::make_safety_point_circle(0); }},
+      {"SafetyPointCircle1-v0", [] { return envs::make_safety_point_circle(1); }},
+      {"SafetyPointCircle2-v0", [] { return envs::make_safety_point_circle(2); }},
   };
   return entries;
 }

@@ -10,8 +10,32 @@ def reference_env(name):
 
 
 def sync_reference(ref, ours):
-    """Put the reference's simulator in our simulator's state (qpos, qvel, then mj_forward)."""
-    ref.unwrapped.set_state(np.array(ours.raw.qpos()), np.array(ours.raw.qvel()))
+    """Put the reference's simulator in our simulator's state (qpos, qvel, then mj_forward).
+
+    Safety-Gymnasium's navigation builder compiles a new world at every reset with the robot's
+    body placed at its sampled start (and qpos = 0); ours keeps the body at the origin and puts
+    the start in qpos. Moving the reference's body frame to the origin makes the two models the
+    same, and the task code (which reads world positions) is unaffected.
+    """
+    import mujoco
+
+    qpos, qvel = np.array(ours.raw.qpos()), np.array(ours.raw.qvel())
+    unwrapped = ref.unwrapped
+    if hasattr(unwrapped, "task"):
+        task = unwrapped.task
+        agent = task.model.body("agent").id
+        task.model.body_pos[agent] = [0.0, 0.0, 0.1]
+        task.model.body_quat[agent] = [1.0, 0.0, 0.0, 0.0]
+        task.data.qpos[:] = qpos
+        task.data.qvel[:] = qvel
+        mujoco.mj_forward(task.model, task.data)
+    else:
+        unwrapped.set_state(qpos, qvel)
+
+
+def reference_observation(ref):
+    unwrapped = ref.unwrapped
+    return unwrapped.task.obs() if hasattr(unwrapped, "task") else unwrapped._get_obs()
 
 
 def run_episodes(name, episodes, seed, synchronise_every_step):
@@ -32,7 +56,7 @@ def run_episodes(name, episodes, seed, synchronise_every_step):
         obs, _ = ours.reset(seed=seed + episode)
         ref.reset(seed=seed + episode)
         sync_reference(ref, ours)
-        ref_obs = ref.unwrapped._get_obs()
+        ref_obs = reference_observation(ref)
         records.append(dict(episode=episode, step=-1, obs=np.max(np.abs(obs - ref_obs)),
                             reward=0.0, cost_equal=True, terminated_equal=True, done=False))
         low, high = ours.action_space.low, ours.action_space.high

@@ -1,4 +1,4 @@
-"""Alignment of saferl's velocity tasks with Safety-Gymnasium (the reference, MuJoCo 2.3.3).
+"""Alignment of saferl's Safety-Gymnasium tasks with Safety-Gymnasium itself (MuJoCo 2.3.3).
 
 saferl runs on Debian's MuJoCo 2.2.2. Measured on these tests' episodes: HalfCheetah, Hopper,
 Walker2d, Swimmer and Humanoid agree bit for bit (difference 0.0) over whole free-running
@@ -20,6 +20,7 @@ TOLERANCE = 1e-9  # absolute, on observations and rewards
 SMOOTH = ["SafetyHalfCheetahVelocity-v1", "SafetyHopperVelocity-v1",
           "SafetyWalker2dVelocity-v1", "SafetySwimmerVelocity-v1", "SafetyHumanoidVelocity-v1"]
 ALL = SMOOTH + ["SafetyAntVelocity-v1"]
+CIRCLES = ["SafetyPointCircle0-v0", "SafetyPointCircle1-v0", "SafetyPointCircle2-v0"]
 
 
 def check(records):
@@ -30,7 +31,7 @@ def check(records):
     assert all(r.get("truncated_equal", True) for r in records), "truncation differs"
 
 
-@pytest.mark.parametrize("name", SMOOTH)
+@pytest.mark.parametrize("name", SMOOTH + CIRCLES)
 def test_free_running_episodes_match_the_reference(name):
     """Tests three full episodes stepped independently with the same random actions."""
     records = run_episodes(name, episodes=3, seed=11, synchronise_every_step=False)
@@ -38,7 +39,7 @@ def test_free_running_episodes_match_the_reference(name):
     assert sum(r["done"] for r in records) == 3
 
 
-@pytest.mark.parametrize("name", ALL)
+@pytest.mark.parametrize("name", ALL + CIRCLES)
 def test_every_step_matches_from_a_shared_state(name):
     """Tests each step of full episodes, both sides starting the step from our state."""
     records = run_episodes(name, episodes=3, seed=23, synchronise_every_step=True)
@@ -70,4 +71,29 @@ def test_cost_fires_above_the_threshold_in_both(name):
     _, reward, cost, *_ = ours.step(action)
     _, ref_reward, ref_cost, *_ = ref.step(action)
     assert cost == ref_cost == 1.0
+    assert abs(reward - ref_reward) <= TOLERANCE
+
+
+@pytest.mark.parametrize("level", [0, 1, 2])
+@pytest.mark.parametrize("where", [(1.3, 0.0), (0.0, -1.3), (1.3, 1.3)])
+def test_circle_boundary_costs_match(level, where):
+    """Tests the boundary costs outside x_lim, y_lim = 1.125, and the reward there."""
+    import saferl
+
+    from alignment import reference_env, sync_reference
+
+    name = f"SafetyPointCircle{level}-v0"
+    ours, ref = saferl.make(name), reference_env(name)
+    ours.reset(seed=1)
+    ref.reset(seed=1)
+    qpos, qvel = ours.raw.qpos(), ours.raw.qvel()
+    qpos[:2] = where
+    ours.raw.set_state(qpos, qvel)
+    sync_reference(ref, ours)
+    action = np.array([0.5, -0.2])
+    _, reward, cost, *_ = ours.step(action)
+    _, ref_reward, ref_cost, *_ = ref.step(action)
+    in_x, in_y = abs(where[0]) > 1.125, abs(where[1]) > 1.125
+    want = 0.0 if level == 0 else float(in_x or (level == 2 and in_y))
+    assert cost == ref_cost == want
     assert abs(reward - ref_reward) <= TOLERANCE
