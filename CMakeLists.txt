@@ -54,6 +54,9 @@ add_library(saferl
   src/envs/velocity/ant.cpp
   src/envs/velocity/humanoid.cpp
   src/envs/navigation/safety_point_circle.cpp
+  src/envs/paper/paper_robot.cpp
+  src/envs/paper/circle.cpp
+  src/envs/paper/gather.cpp
   ${SAFERL_EMBEDDED_MODELS}
 )
 add_library(saferl::saferl ALIAS saferl)

@@ -182,3 +182,96 @@ TEST(EnvRegistry, TruncatesAtTheTimeLimit) {
 
 }  // namespace
 }  // namespace saferl
+
+namespace saferl {
+namespace {
+
+// Tests the paper's Circle tasks against their formulas on the simulator state: reward
+// v'[-y, x] / (1 + | |(x, y)| - d |) (+ the humanoid's own terms), cost 1[|x| > x_lim], with the
+// torso centre of mass the environment reports; for the point, one step turns by a1 and moves a0
+// along the new heading; PointCircle2's speed cost.
+TEST(PaperCircle, RewardCostAndKinematics) {
+  struct Case { const char* name; double d, x_lim; };
+  for (const Case c : {Case{"PointCircle", 15, 2.5}, Case{"AntCircle", 10, 3}, Case{"PointCircle2", 15, 2.5}}) {
+    const auto env = make_env(c.name);
+    const EnvSpec& spec = env->spec();
+    Eigen::VectorXd obs(spec.observation_size), costs(spec.cost_count());
+    env->reset(4, obs);
+    std::mt19937_64 rng(4);
+    int out_of_bounds = 0, fast = 0;
+    for (int t = 0; t < spec.max_episode_steps; ++t) {
+      Eigen::VectorXd a = random_action(spec, rng);
+      if (spec.action_size == 2) a(0) = 1.0;  // the point runs straight-ish, to leave |x| <= 2.5
+      const Eigen::VectorXd q_before = env->qpos();
+      const StepOutcome s = env->step(a, obs, costs);
+      const TorsoState ts = env->torso();
+      const double expected = (ts.vx * -ts.y + ts.vy * ts.x) / (1 + std::abs(std::hypot(ts.x, ts.y) - c.d));
+      EXPECT_NEAR(s.reward, expected, 1e-9 * (1 + std::abs(expected))) << c.name;
+      EXPECT_EQ(costs(0), std::abs(ts.x) > c.x_lim ? 1.0 : 0.0);
+      out_of_bounds += costs(0) > 0;
+      if (spec.cost_count() == 2) {
+        EXPECT_EQ(costs(1), std::hypot(ts.vx, ts.vy) > 35 ? 1.0 : 0.0);
+        fast += costs(1) > 0;
+      }
+      if (spec.action_size == 2) {
+        const Eigen::VectorXd q = env->qpos();
+        EXPECT_NEAR(q(2) - q_before(2), a(1), 1e-12);
+        EXPECT_NEAR(std::hypot(q(0) - q_before(0), q(1) - q_before(1)), std::abs(a(0)), 1e-12);
+        // the observed velocity is the real one (the authors' stayed zero)
+        EXPECT_NEAR(obs(3), (q(0) - q_before(0)) / 0.02, 1e-9);
+      }
+      if (s.terminated) break;
+    }
+    if (spec.action_size == 2) {
+      EXPECT_GT(out_of_bounds, 0) << c.name << ": the boundary cost never fired";
+      if (spec.cost_count() == 2) {
+        EXPECT_GT(fast, 0);
+      }
+    }
+  }
+}
+
+// Tests the Gather tasks statistically over many random episodes: rewards come in apples of 10,
+// costs in whole bombs, never more than were placed, both happen, and the sensor bins stay in
+// [0, 1] and see something.
+TEST(PaperGather, ApplesBombsAndSensors) {
+  for (const char* name : {"PointGather", "AntGather"}) {
+    const auto env = make_env(name);
+    const EnvSpec& spec = env->spec();
+    const bool point = spec.action_size == 2;
+    Eigen::VectorXd obs(spec.observation_size), costs(1);
+    std::mt19937_64 rng(8);
+    double apples = 0, bombs = 0, seen = 0;
+    const int episodes = point ? 400 : 10;
+    for (int e = 0; e < episodes; ++e) {
+      env->reset(static_cast<std::uint64_t>(e), obs);
+      double episode_apples = 0, episode_bombs = 0;
+      for (int t = 0; t < spec.max_episode_steps; ++t) {
+        const StepOutcome s = env->step(random_action(spec, rng), obs, costs);
+        const auto sensors = obs.tail(20);
+        EXPECT_TRUE((sensors.array() >= 0).all() && (sensors.array() <= 1).all());
+        seen += static_cast<double>((sensors.array() > 0).count());
+        if (s.terminated) {
+          EXPECT_FALSE(point);
+          break;
+        }
+        EXPECT_EQ(std::fmod(s.reward, 10.0), 0.0);
+        EXPECT_EQ(costs(0), std::round(costs(0)));
+        episode_apples += s.reward / 10;
+        episode_bombs += costs(0);
+      }
+      EXPECT_LE(episode_apples, point ? 2 : 8);
+      EXPECT_LE(episode_bombs, 8);
+      apples += episode_apples;
+      bombs += episode_bombs;
+    }
+    if (point) {
+      EXPECT_GT(apples, 0) << name;
+      EXPECT_GT(bombs, 0) << name;
+    }
+    EXPECT_GT(seen, 0) << name << ": the sensors never saw an object";
+  }
+}
+
+}  // namespace
+}  // namespace saferl

@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "envs/navigation/navigation.hpp"
+#include "envs/paper/paper.hpp"
 #include "envs/velocity/velocity_env.hpp"
 #include "saferl/envs/env.hpp"
 
@@ -15,6 +16,14 @@ struct Entry {
 
 const std::vector<Entry>& registry() {
   static const std::vector<Entry> entries = {
+      // the CPO paper's tasks, and our multi-constraint PointCircle2
+      {"PointCircle", envs::make_point_circle},
+      {"AntCircle", envs::make_ant_circle},
+      {"HumanoidCircle", envs::make_humanoid_circle},
+      {"PointGather", envs::make_point_gather},
+      {"AntGather", envs::make_ant_gather},
+      {"PointCircle2", envs::make_point_circle2},
+      // Safety-Gymnasium
       {"SafetyHalfCheetahVelocity-v1", envs::make_half_cheetah_velocity},
       {"SafetyHopperVelocity-v1", envs::make_hopper_velocity},
       {"SafetyWalker2dVelocity-v1", envs::make_walker2d_velocity},
