@@ -62,6 +62,7 @@ class PaperGather final : public MujocoEnv {
         robot_obs_(paper_robot_info(task.robot).observation_size) {
     objects_.reserve(static_cast<std::size_t>(task.apples + task.bombs));
     order_.reserve(objects_.capacity());
+    distances_.reserve(objects_.capacity());
   }
 
  private:
@@ -122,13 +123,17 @@ class PaperGather final : public MujocoEnv {
     const double x = torso_.x, y = torso_.y, heading = robot_.heading(d_);
     // farthest first, so that nearer objects overwrite farther ones in a bin
     order_.clear();
-    for (std::size_t i = 0; i < objects_.size(); ++i) order_.push_back(i);
-    auto distance = [&](std::size_t i) { return std::hypot(objects_[i].x - x, objects_[i].y - y); };
-    std::sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return distance(a) > distance(b); });
+    distances_.clear();
+    for (std::size_t i = 0; i < objects_.size(); ++i) {
+      order_.push_back(i);
+      distances_.push_back(std::hypot(objects_[i].x - x, objects_[i].y - y));
+    }
+    std::sort(order_.begin(), order_.end(),
+              [&](std::size_t a, std::size_t b) { return distances_[a] > distances_[b]; });
     const double bin_width = kSensorSpan / kBins;
     for (std::size_t i : order_) {
       const Object& o = objects_[i];
-      const double dist = distance(i);
+      const double dist = distances_[i];
       if (dist > kSensorRange) continue;
       double angle = std::atan2(o.y - y, o.x - x) - heading;
       angle = std::remainder(angle, 2.0 * std::numbers::pi);  // into [-pi, pi]
@@ -143,6 +148,7 @@ class PaperGather final : public MujocoEnv {
   std::vector<Object> objects_;
   mutable Eigen::VectorXd robot_obs_;
   mutable std::vector<std::size_t> order_;
+  mutable std::vector<double> distances_;
 };
 
 }  // namespace

@@ -39,11 +39,20 @@ double PaperRobot::init_qpos(int i) const {
 }
 
 void PaperRobot::finish(mjData* d) const {
-  mj_forward(m_, d);
-  // centre-of-mass velocities, and the external contact forces the humanoid observes (mj_forward
-  // computes neither unless a sensor asks for them)
+  if (kind_ == PaperRobotKind::humanoid) {
+    // the humanoid observes external contact forces: the full forward pass, then the forces
+    // (mj_forward computes them only when a sensor asks)
+    mj_forward(m_, d);
+    mj_rnePostConstraint(m_, d);
+  } else {
+    // the point and the ant observe positions only: kinematics and centres of mass of the new
+    // state suffice, and skip the collision and constraint work of a full mj_forward (measured:
+    // AntCircle from 79% to 93% of bare mj_step speed)
+    mj_kinematics(m_, d);
+    mj_comPos(m_, d);
+    mj_comVel(m_, d);
+  }
   mj_subtreeVel(m_, d);
-  if (kind_ == PaperRobotKind::humanoid) mj_rnePostConstraint(m_, d);
 }
 
 void PaperRobot::act(mjData* d, const Eigen::Ref<const Eigen::VectorXd>& action, int frame_skip) const {
