@@ -24,6 +24,7 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 # the MJCF models, compiled into the library
 file(GLOB SAFERL_MODELS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/envs/models/*.xml)
@@ -57,6 +58,20 @@ add_library(saferl
   src/envs/paper/paper_robot.cpp
   src/envs/paper/circle.cpp
   src/envs/paper/gather.cpp
+  src/rl/normalizer.cpp
+  src/rl/sampler.cpp
+  src/rl/advantages.cpp
+  src/rl/value_function.cpp
+  src/rl/failure_predictor.cpp
+  src/algos/trust_region.cpp
+  src/algos/algorithm.cpp
+  src/algos/cpo.cpp
+  src/algos/trpo.cpp
+  src/algos/pdo.cpp
+  src/algos/fpo.cpp
+  src/train/config.cpp
+  src/train/checkpoint.cpp
+  src/train/trainer.cpp
   ${SAFERL_EMBEDDED_MODELS}
 )
 add_library(saferl::saferl ALIAS saferl)
@@ -64,7 +79,7 @@ target_include_directories(saferl PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(saferl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(saferl PUBLIC Eigen3::Eigen PRIVATE mujoco::mujoco)
+target_link_libraries(saferl PUBLIC Eigen3::Eigen PRIVATE mujoco::mujoco yaml-cpp)
 target_compile_features(saferl PUBLIC cxx_std_20)
 
 add_library(saferl_warnings INTERFACE)
@@ -83,7 +98,8 @@ endif()
 target_link_libraries(saferl PRIVATE $<BUILD_INTERFACE:saferl_warnings>)
 
 find_package(CLI11 CONFIG REQUIRED)
-add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp apps/saferl/env_commands.cpp)
+add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp apps/saferl/env_commands.cpp
+  apps/saferl/train_commands.cpp)
 set_target_properties(saferl_cli PROPERTIES OUTPUT_NAME saferl)
 target_link_libraries(saferl_cli PRIVATE saferl CLI11::CLI11 saferl_warnings)
 

@@ -9,6 +9,7 @@
 
 #include "demo.hpp"
 #include "env_commands.hpp"
+#include "train_commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"saferl: constrained policy optimisation (CPO) in C++"};
@@ -46,6 +47,29 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   rollout_cmd->add_option("--out", rollout.out, "CSV file to write")->required();
 
+  saferl::cli::TrainOptions train;
+  auto* train_cmd = app.add_subcommand(
+      "train", "train a policy (defaults: CPO on PointCircle with the paper's settings)");
+  train_cmd->add_option("--env", train.env, "environment")->capture_default_str();
+  train_cmd->add_option("--algo", train.algo, "cpo, trpo, pdo or fpo (default cpo)");
+  train_cmd->add_option("--seed", train.seed, "random seed");
+  train_cmd->add_option("--iterations", train.iterations, "training iterations");
+  train_cmd->add_option("--batch-size", train.batch_size, "environment steps per iteration");
+  train_cmd->add_option("--cost-limit", train.cost_limit, "limit per cost");
+  train_cmd->add_option("--threads", train.threads, "sampler threads (0: all)");
+  train_cmd->add_option("--out", train.out, "run directory (default runs/ENV-ALGO-seedS)");
+  train_cmd->add_option("--config", train.config_file, "YAML file of config keys");
+  train_cmd->add_option("--set", train.set, "key=value for any config key (repeatable)");
+  train_cmd->add_option("--resume", train.resume, "continue the run in this directory from its checkpoint");
+  train_cmd->add_flag("--quiet", train.quiet, "no progress line per iteration");
+
+  saferl::cli::EvalOptions eval;
+  auto* eval_cmd = app.add_subcommand("eval", "evaluate a trained policy: mean return and costs");
+  eval_cmd->add_option("--run", eval.run, "run directory")->required();
+  eval_cmd->add_option("--episodes", eval.episodes, "episodes")->capture_default_str();
+  eval_cmd->add_flag("--deterministic", eval.deterministic, "act with the policy mean");
+  eval_cmd->add_option("--seed", eval.seed, "seed of the evaluation episodes")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -55,6 +79,8 @@ int main(int argc, char** argv) {
     if (*demo_cmd) return saferl::cli::run_demo(demo);
     if (*envs_cmd) return saferl::cli::run_envs(xml_of);
     if (*rollout_cmd) return saferl::cli::run_rollout(rollout);
+    if (*train_cmd) return saferl::cli::run_train(train);
+    if (*eval_cmd) return saferl::cli::run_eval(eval);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "saferl: error: %s\n", e.what());
     return 1;

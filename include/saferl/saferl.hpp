@@ -9,6 +9,18 @@
 
 #include "saferl/envs/env.hpp"
 
+#include "saferl/rl/advantages.hpp"
+#include "saferl/rl/failure_predictor.hpp"
+#include "saferl/rl/normalizer.hpp"
+#include "saferl/rl/sampler.hpp"
+#include "saferl/rl/value_function.hpp"
+
+#include "saferl/algos/algorithm.hpp"
+
+#include "saferl/train/checkpoint.hpp"
+#include "saferl/train/config.hpp"
+#include "saferl/train/trainer.hpp"
+
 #include "saferl/nn/activation.hpp"
 #include "saferl/nn/adam.hpp"
 #include "saferl/nn/gaussian_policy.hpp"

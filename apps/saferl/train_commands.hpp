@@ -1,0 +1,35 @@
+#pragma once
+// `saferl train` and `saferl eval`.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace saferl::cli {
+
+struct TrainOptions {
+  std::string env = "PointCircle";
+  std::string algo;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> iterations;
+  std::optional<std::int64_t> batch_size;
+  std::vector<double> cost_limit;
+  std::optional<int> threads;
+  std::string out;
+  std::string config_file;
+  std::vector<std::string> set;
+  std::string resume;
+  bool quiet = false;
+};
+int run_train(const TrainOptions& options);
+
+struct EvalOptions {
+  std::string run;
+  int episodes = 10;
+  bool deterministic = false;
+  std::uint64_t seed = 12345;
+};
+int run_eval(const EvalOptions& options);
+
+}  // namespace saferl::cli

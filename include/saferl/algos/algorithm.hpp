@@ -1,0 +1,106 @@
+#pragma once
+// The policy-update algorithms (CPO, TRPO, PDO, FPO) and what they share: one interface, and the
+// trust-region machinery (surrogate gradients, Fisher-vector products on a subsample, conjugate
+// gradient, KL, backtracking line search) that each algorithm combines in a few lines.
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "saferl/core/line_search.hpp"
+#include "saferl/nn/gaussian_policy.hpp"
+
+namespace saferl {
+
+struct TrustRegionOptions {
+  double target_kl = 0.01;       // delta_KL
+  double damping = 1e-5;         // Fisher-vector product damping (the authors')
+  int cg_iterations = 10;
+  double cg_residual_tolerance = 1e-10;
+  double fvp_fraction = 0.2;     // share of the batch the Fisher-vector product uses
+  LineSearchOptions line_search{0.8, 15};
+};
+
+// What an update sees of an iteration: the batch at theta_k (normalised observations), the
+// advantages, and the constraints in per-episode units.
+struct UpdateInput {
+  const Eigen::MatrixXd* observations = nullptr;       // normalised, obs x N
+  const Eigen::MatrixXd* actions = nullptr;            // act x N
+  const Eigen::VectorXd* log_likelihoods = nullptr;    // log pi_k(a|s)
+  Eigen::VectorXd reward_advantages;                   // normalised (mean 0, std 1)
+  Eigen::MatrixXd cost_advantages;                     // N x m, mean-centred
+  Eigen::VectorXd raw_reward_advantages;               // before normalisation (for FPO)
+  Eigen::MatrixXd raw_cost_advantages;                 // before centring (for FPO)
+  Eigen::VectorXd episode_costs;                       // J_Ci(pi_k): mean episode cost (shaped if on)
+  Eigen::VectorXd cost_limits;                         // d_i
+  double mean_episode_length = 1.0;                    // turns per-step cost gradients into per-episode ones
+};
+
+struct UpdateStats {
+  double kl = 0.0;               // mean KL(pi_k || pi_k+1) on the batch
+  double entropy = 0.0;
+  int cpo_case = -1;             // CPO only: 0..3 as in the authors' code
+  double lambda = 0.0;           // CPO: trust-region multiplier
+  Eigen::VectorXd nu;            // CPO: constraint multipliers; PDO: the dual variables
+  int line_search_steps = 0;     // candidates evaluated
+  bool accepted = false;         // false: theta_k kept
+  double step_fraction = 0.0;
+  double surrogate_improvement = 0.0;
+};
+
+class Algorithm {
+ public:
+  virtual ~Algorithm() = default;
+  virtual std::string name() const = 0;
+  // updates the policy in place (or leaves it at theta_k when the line search rejects every step)
+  virtual UpdateStats update(GaussianPolicy& policy, const UpdateInput& input) = 0;
+  // state carried from iteration to iteration (PDO's dual variables), for checkpoints
+  virtual Eigen::VectorXd state() const { return {}; }
+  virtual void set_state(const Eigen::VectorXd&) {}
+};
+
+struct AlgorithmOptions {
+  TrustRegionOptions trust_region;
+  int cost_count = 1;
+  double pdo_nu0 = 0.0;
+  double pdo_learning_rate = 0.01;
+  double fpo_lambda = 1.0;
+};
+
+// "cpo", "trpo", "pdo", "fpo"; throws std::invalid_argument naming the allowed values
+std::unique_ptr<Algorithm> make_algorithm(const std::string& name, const AlgorithmOptions& options);
+
+// The trust-region machinery at theta_k on one batch.
+class TrustRegion {
+ public:
+  TrustRegion(const GaussianPolicy& policy, const UpdateInput& input, const TrustRegionOptions& options);
+
+  // gradient at theta_k of the surrogate mean(ratio * advantage)
+  Eigen::VectorXd surrogate_gradient(const Eigen::Ref<const Eigen::VectorXd>& advantages);
+  // H^-1 v by conjugate gradient, computed as |v| CG(v / |v|) (the authors' scale safeguard)
+  Eigen::VectorXd solve(const Eigen::VectorXd& v);
+  // the surrogate and the mean KL at a candidate parameter vector
+  double surrogate(const Eigen::VectorXd& theta, const Eigen::Ref<const Eigen::VectorXd>& advantages);
+  double kl(const Eigen::VectorXd& theta);
+  const Eigen::VectorXd& theta_k() const { return theta_k_; }
+  // backtracking from theta_k; the predicate sees the candidate (the policy evaluation helpers
+  // above may be called on it); the policy ends at the accepted candidate or at theta_k
+  LineSearchResult line_search(GaussianPolicy& policy, const Eigen::VectorXd& full_step,
+                               const std::function<bool(const Eigen::VectorXd&)>& accept);
+  const TrustRegionOptions& options() const { return options_; }
+
+ private:
+  const GaussianPolicy& policy_;
+  const UpdateInput& input_;
+  TrustRegionOptions options_;
+  Eigen::VectorXd theta_k_;
+  Eigen::MatrixXd old_means_;
+  Eigen::VectorXd old_log_std_;
+  GaussianPolicy trial_;
+  PolicyWorkspace ws_;
+  std::unique_ptr<FisherVectorProduct> fvp_;
+};
+
+}  // namespace saferl

@@ -1,0 +1,48 @@
+#pragma once
+// Cost shaping (paper Section 6.3, appendix 10.3.2): a learned model P(s -> U) of the probability
+// that a cost occurs within the next T steps (the current one included). The shaped cost is
+// C+ = C + alpha P(s), an upper bound that smooths sparse costs and builds in a margin of safety.
+// The model is an MLP with one hidden layer of 32 sigmoid units and a sigmoid output, fitted by
+// full-batch Adam steps on the mean squared error to the latest batch's labels.
+
+#include <Eigen/Core>
+#include <random>
+
+#include "saferl/nn/adam.hpp"
+#include "saferl/nn/mlp.hpp"
+#include "saferl/rl/sampler.hpp"
+
+namespace saferl {
+
+struct FailurePredictorOptions {
+  int horizon = 5;          // T
+  double alpha = 1.0;       // bonus coefficient
+  int steps = 25;           // Adam steps per iteration
+  double learning_rate = 1e-3;
+};
+
+class FailurePredictor {
+ public:
+  FailurePredictor(int observation_size, const FailurePredictorOptions& options, std::mt19937_64& init_rng);
+
+  // P(s -> U) for each column
+  void predict(const Eigen::Ref<const Eigen::MatrixXd>& observations, Eigen::VectorXd& out);
+  // labels: 1 when the cost row `cost` of the batch is positive within the next T steps of the
+  // same episode (as far as the batch saw it), else 0
+  Eigen::VectorXd labels(const Batch& batch, int cost) const;
+  // `steps` Adam steps on the batch; returns the loss before
+  double fit(const Eigen::Ref<const Eigen::MatrixXd>& observations, const Eigen::Ref<const Eigen::VectorXd>& labels);
+
+  const FailurePredictorOptions& options() const { return options_; }
+  Mlp& network() { return net_; }
+  Adam& optimizer() { return adam_; }
+
+ private:
+  FailurePredictorOptions options_;
+  Mlp net_;
+  Adam adam_;
+  MlpWorkspace ws_;
+  Eigen::VectorXd gradient_, theta_;
+};
+
+}  // namespace saferl

@@ -1,0 +1,78 @@
+#pragma once
+// Sampling a batch of environment steps with the current policy, on several environment copies
+// stepped in parallel.
+//
+// Each copy is independent: its episodes restart at every iteration from a seed derived from
+// (run seed, iteration, copy index), and its action noise comes from its own stream seeded the
+// same way. Copies are dealt to threads in a fixed partition and each thread runs its copies'
+// steps on its own, so the batch is bit-for-bit the same for any number of threads (and needs no
+// state carried between iterations, which keeps checkpoints small and resumption exact). The
+// policy is evaluated one observation at a time for the same reason: the result of a batched
+// product may depend on how many columns it has.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "saferl/envs/env.hpp"
+#include "saferl/nn/gaussian_policy.hpp"
+#include "saferl/rl/normalizer.hpp"
+
+namespace saferl {
+
+// One iteration's transitions, laid out copy after copy; each copy's steps are consecutive and
+// its episodes follow one another.
+struct Batch {
+  Eigen::MatrixXd observations;     // raw observations, obs_size x N
+  Eigen::MatrixXd actions;          // act_size x N
+  Eigen::VectorXd log_likelihoods;  // log pi_k(a|s), N
+  Eigen::VectorXd rewards;          // N
+  Eigen::MatrixXd costs;            // m x N (true costs)
+  std::vector<std::uint8_t> terminal;  // the step ended the episode in a terminal state
+  std::vector<std::uint8_t> cut;       // the episode stopped after this step without a terminal
+                                       // state: the time limit, or the end of the copy's share
+  std::vector<std::uint8_t> ended;     // the episode really ended here (terminal or time limit):
+                                       // it is one of the completed episodes
+  std::vector<Eigen::Index> bootstrap_index;  // for each cut step, its column in bootstrap_observations
+  Eigen::MatrixXd bootstrap_observations;     // the observation after each cut step
+  std::vector<Eigen::Index> episode_start;    // column where each episode begins (completed or not)
+  // statistics of the episodes completed within the batch (true, undiscounted)
+  std::vector<double> episode_returns;
+  std::vector<Eigen::VectorXd> episode_costs;
+  std::vector<int> episode_lengths;
+  Eigen::Index size() const { return rewards.size(); }
+};
+
+class Sampler {
+ public:
+  Sampler(const std::string& env_name, int copies, int threads);
+  ~Sampler();
+
+  const EnvSpec& spec() const;
+  int copies() const { return static_cast<int>(envs_.size()); }
+
+  // samples `steps` transitions with the policy applied to normalised observations
+  void sample(const GaussianPolicy& policy, const ObservationNormalizer& normalizer,
+              std::uint64_t seed, std::int64_t iteration, Eigen::Index steps, Batch& batch);
+
+  // runs whole episodes for evaluation: deterministic uses the policy mean
+  struct EvaluationResult {
+    std::vector<double> returns;
+    std::vector<Eigen::VectorXd> costs;
+    std::vector<int> lengths;
+  };
+  EvaluationResult evaluate(const GaussianPolicy& policy, const ObservationNormalizer& normalizer,
+                            std::uint64_t seed, int episodes, bool deterministic);
+
+ private:
+  struct Worker;
+  std::vector<std::unique_ptr<Env>> envs_;
+  int threads_;
+};
+
+// a 64-bit seed mixed from several integers (splitmix64 steps), for independent streams
+std::uint64_t mix_seed(std::uint64_t a, std::uint64_t b, std::uint64_t c = 0);
+
+}  // namespace saferl

@@ -1,0 +1,25 @@
+#pragma once
+// Checkpoint files: named arrays of doubles, with a magic number, a version, the payload length
+// and a 64-bit FNV-1a checksum. Written atomically (a temporary file, flushed to disk, then
+// renamed over the old one); read whole and verified before anything is used, so a truncated or
+// corrupt file is an error and never half-loaded.
+
+#include <Eigen/Core>
+#include <map>
+#include <string>
+
+namespace saferl {
+
+using CheckpointData = std::map<std::string, Eigen::VectorXd>;
+
+void write_checkpoint(const std::string& path, const CheckpointData& data);
+// throws std::runtime_error naming the file and what is wrong with it
+CheckpointData read_checkpoint(const std::string& path);
+
+// the entry `name`, with `size` values (size < 0: any); throws naming the entry when missing or wrong
+const Eigen::VectorXd& checkpoint_entry(const CheckpointData& data, const std::string& name, Eigen::Index size = -1);
+
+// FNV-1a of a parameter vector's bytes, for logs: equal runs print equal hashes
+std::uint64_t parameter_hash(const Eigen::VectorXd& parameters);
+
+}  // namespace saferl

@@ -1,0 +1,69 @@
+#pragma once
+// Training configuration: every key with its type, range and default, defaults per environment
+// from the paper's table (appendix 10.3.2), read from YAML and `--set key=value`, validated before
+// anything runs, and written back resolved.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace saferl {
+
+struct TrainConfig {
+  std::string env = "PointCircle";
+  std::string algo = "cpo";
+  std::uint64_t seed = 0;
+  int iterations = 100;
+  std::int64_t batch_size = 50000;    // environment steps per iteration
+  int envs = 8;                       // environment copies (fixed: results do not depend on threads)
+  int threads = 0;                    // 0: all hardware threads
+  std::vector<double> cost_limit;     // one per cost; empty: the environment's default
+  double gamma = 0.995;
+  double lambda = 0.95;               // GAE lambda for rewards
+  double cost_gamma = 0.995;
+  double cost_lambda = 1.0;           // GAE lambda_C for costs
+  std::vector<int> policy_hidden{64, 32};
+  std::vector<int> value_hidden{64, 32};
+  std::string activation = "tanh";
+  double initial_std = 1.0;
+  bool normalize_observations = true;
+  double target_kl = 0.01;
+  double damping = 1e-5;
+  int cg_iterations = 10;
+  double cg_residual_tol = 1e-10;
+  double fvp_fraction = 0.2;
+  double line_search_ratio = 0.8;
+  int line_search_steps = 15;
+  int value_epochs = 10;
+  int value_minibatch = 256;
+  double value_lr = 1e-3;
+  double value_l2 = 0.0;
+  bool shaping = true;                // cost shaping with a learned failure predictor
+  int shaping_horizon = 5;
+  double shaping_alpha = 1.0;
+  int shaping_steps = 25;
+  double shaping_lr = 1e-3;
+  double pdo_nu0 = 0.0;
+  double pdo_lr = 0.01;
+  double fpo_lambda = 1.0;
+  int checkpoint_every = 10;
+};
+
+// the paper's settings for an environment (batch size, limits, lambda_C, shaping), over the
+// defaults above; unknown environments get the defaults and their own spec's costs
+TrainConfig default_config(const std::string& env);
+
+// applies YAML text (a mapping of keys) to the config; `source` names it in error messages.
+// Throws std::invalid_argument naming the key and what is allowed on an unknown key, a wrong
+// type or an out-of-range value.
+void apply_yaml(TrainConfig& config, const std::string& yaml_text, const std::string& source);
+// applies one "key=value" (value in YAML syntax: 5, [5, 3], true, cpo)
+void apply_assignment(TrainConfig& config, const std::string& assignment);
+// checks cross-key constraints (cost_limit count against the environment, ...); throws as above
+void validate(TrainConfig& config);
+// the resolved config as YAML
+std::string to_yaml(const TrainConfig& config);
+// every key, for help texts and error messages
+std::vector<std::string> config_keys();
+
+}  // namespace saferl

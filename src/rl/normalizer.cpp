@@ -1,0 +1,53 @@
+#include "saferl/rl/normalizer.hpp"
+
+#include <stdexcept>
+
+namespace saferl {
+
+namespace {
+constexpr double kEpsilon = 1e-8;
+}
+
+ObservationNormalizer::ObservationNormalizer(int size, double clip)
+    : mean_(Eigen::VectorXd::Zero(size)),
+      variance_(Eigen::VectorXd::Ones(size)),
+      inverse_std_(Eigen::VectorXd::Ones(size)),
+      clip_(clip) {}
+
+void ObservationNormalizer::update(const Eigen::Ref<const Eigen::MatrixXd>& batch) {
+  if (batch.rows() != mean_.size()) throw std::invalid_argument("ObservationNormalizer: wrong observation size");
+  const auto n = static_cast<double>(batch.cols());
+  if (n == 0) return;
+  const Eigen::VectorXd batch_mean = batch.rowwise().mean();
+  const Eigen::VectorXd batch_var =
+      (batch.colwise() - batch_mean).array().square().rowwise().sum().matrix() / n;
+  const double total = count_ + n;
+  const Eigen::VectorXd delta = batch_mean - mean_;
+  // combine the two populations' second moments (parallel variance)
+  const Eigen::VectorXd m2 = variance_ * count_ + batch_var * n + delta.cwiseAbs2() * (count_ * n / total);
+  mean_ += delta * (n / total);
+  variance_ = m2 / total;
+  count_ = total;
+  inverse_std_ = (variance_.array() + kEpsilon).rsqrt().matrix();
+}
+
+void ObservationNormalizer::apply(const Eigen::Ref<const Eigen::MatrixXd>& in,
+                                  Eigen::Ref<Eigen::MatrixXd> out) const {
+  if (count_ == 0) {
+    out = in;
+    return;
+  }
+  out = ((in.colwise() - mean_).array().colwise() * inverse_std_.array()).cwiseMax(-clip_).cwiseMin(clip_).matrix();
+}
+
+void ObservationNormalizer::set_state(const Eigen::VectorXd& mean, const Eigen::VectorXd& variance,
+                                      double count) {
+  if (mean.size() != mean_.size() || variance.size() != mean_.size() || count < 0)
+    throw std::invalid_argument("ObservationNormalizer::set_state: sizes do not match");
+  mean_ = mean;
+  variance_ = variance;
+  count_ = count;
+  inverse_std_ = (variance_.array() + kEpsilon).rsqrt().matrix();
+}
+
+}  // namespace saferl

@@ -1,0 +1,211 @@
+#include "saferl/rl/sampler.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+namespace saferl {
+
+std::uint64_t mix_seed(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+  auto splitmix = [](std::uint64_t x) {
+    x += 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+  };
+  return splitmix(splitmix(splitmix(a) ^ b) ^ c);
+}
+
+namespace {
+
+// what one copy produced, merged into the batch in copy order afterwards
+struct CopyResult {
+  std::vector<double> returns;
+  std::vector<Eigen::VectorXd> costs;
+  std::vector<int> lengths;
+  std::vector<Eigen::Index> episode_start;
+  std::vector<Eigen::Index> cut_columns;
+  std::vector<Eigen::VectorXd> cut_observations;
+};
+
+}  // namespace
+
+Sampler::Sampler(const std::string& env_name, int copies, int threads) : threads_(threads) {
+  if (copies < 1) throw std::invalid_argument("sampler: the number of environment copies must be >= 1");
+  if (threads < 1) throw std::invalid_argument("sampler: threads must be >= 1");
+  for (int i = 0; i < copies; ++i) envs_.push_back(make_env(env_name));
+}
+
+Sampler::~Sampler() = default;
+
+const EnvSpec& Sampler::spec() const { return envs_.front()->spec(); }
+
+void Sampler::sample(const GaussianPolicy& policy, const ObservationNormalizer& normalizer,
+                     std::uint64_t seed, std::int64_t iteration, Eigen::Index steps, Batch& batch) {
+  const EnvSpec& spec = this->spec();
+  const auto copies = static_cast<Eigen::Index>(envs_.size());
+  if (steps < copies)
+    throw std::invalid_argument("sampler: batch size " + std::to_string(steps) +
+                                " is smaller than the number of environment copies (" +
+                                std::to_string(copies) + ")");
+  const int obs_size = spec.observation_size, act_size = spec.action_size, m = spec.cost_count();
+  batch.observations.resize(obs_size, steps);
+  batch.actions.resize(act_size, steps);
+  batch.log_likelihoods.resize(steps);
+  batch.rewards.resize(steps);
+  batch.costs.resize(m, steps);
+  batch.terminal.assign(static_cast<std::size_t>(steps), 0);
+  batch.cut.assign(static_cast<std::size_t>(steps), 0);
+  batch.ended.assign(static_cast<std::size_t>(steps), 0);
+
+  // copy i takes base (+1 for the first `extra` copies) consecutive columns: any batch size works
+  std::vector<Eigen::Index> start(static_cast<std::size_t>(copies) + 1, 0);
+  const Eigen::Index base = steps / copies, extra = steps % copies;
+  for (Eigen::Index i = 0; i < copies; ++i)
+    start[static_cast<std::size_t>(i) + 1] = start[static_cast<std::size_t>(i)] + base + (i < extra ? 1 : 0);
+
+  std::vector<CopyResult> results(static_cast<std::size_t>(copies));
+  const Eigen::ArrayXd std_dev = policy.log_std().array().exp();
+  const double log_constant = -policy.log_std().sum() - act_size * 0.5 * std::log(2.0 * std::numbers::pi);
+
+  auto run_copy = [&](Eigen::Index i, PolicyWorkspace& ws) {
+    Env& env = *envs_[static_cast<std::size_t>(i)];
+    CopyResult& out = results[static_cast<std::size_t>(i)];
+    std::mt19937_64 noise_rng(mix_seed(seed, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(2 * i + 1)));
+    std::normal_distribution<double> normal(0.0, 1.0);
+    Eigen::VectorXd obs(obs_size), next(obs_size), costs(m), action(act_size), clipped(act_size);
+    Eigen::MatrixXd normalized(obs_size, 1);
+    env.reset(mix_seed(seed, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(2 * i)), obs);
+    const Eigen::Index begin = start[static_cast<std::size_t>(i)], end = start[static_cast<std::size_t>(i) + 1];
+    double episode_return = 0.0;
+    Eigen::VectorXd episode_cost = Eigen::VectorXd::Zero(m);
+    int episode_length = 0;
+    out.episode_start.push_back(begin);
+    for (Eigen::Index col = begin; col < end; ++col) {
+      batch.observations.col(col) = obs;
+      normalizer.apply(obs, normalized);
+      const Eigen::MatrixXd& mean = policy.mean(normalized, ws);
+      double squared = 0.0;
+      for (int j = 0; j < act_size; ++j) {
+        const double eps = normal(noise_rng);
+        action(j) = mean(j, 0) + std_dev(j) * eps;
+        squared += eps * eps;
+      }
+      batch.actions.col(col) = action;
+      batch.log_likelihoods(col) = log_constant - 0.5 * squared;
+      // the environment gets the action clipped to its box; the batch keeps the sample
+      clipped = action.cwiseMax(spec.action_low).cwiseMin(spec.action_high);
+      const StepOutcome s = env.step(clipped, next, costs);
+      batch.rewards(col) = s.reward;
+      batch.costs.col(col) = costs;
+      episode_return += s.reward;
+      episode_cost += costs;
+      ++episode_length;
+      const bool last = col + 1 == end;
+      if (s.terminated) batch.terminal[static_cast<std::size_t>(col)] = 1;
+      if (!s.terminated && (s.truncated || last)) {
+        batch.cut[static_cast<std::size_t>(col)] = 1;
+        out.cut_columns.push_back(col);
+        out.cut_observations.push_back(next);
+      }
+      if (s.terminated || s.truncated) {
+        batch.ended[static_cast<std::size_t>(col)] = 1;
+        out.returns.push_back(episode_return);
+        out.costs.push_back(episode_cost);
+        out.lengths.push_back(episode_length);
+        episode_return = 0.0;
+        episode_cost.setZero();
+        episode_length = 0;
+        if (!last) {
+          env.reset(obs);
+          out.episode_start.push_back(col + 1);
+        }
+      } else {
+        obs = next;
+      }
+    }
+  };
+
+  const int workers = static_cast<int>(std::min<Eigen::Index>(threads_, copies));
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
+  auto run_worker = [&](int w) {
+    try {
+      PolicyWorkspace ws;
+      for (Eigen::Index i = w; i < copies; i += workers) run_copy(i, ws);
+    } catch (...) {
+      errors[static_cast<std::size_t>(w)] = std::current_exception();
+    }
+  };
+  if (workers == 1) {
+    run_worker(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (int w = 0; w < workers; ++w) pool.emplace_back(run_worker, w);
+    for (std::thread& t : pool) t.join();
+  }
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+
+  batch.episode_returns.clear();
+  batch.episode_costs.clear();
+  batch.episode_lengths.clear();
+  batch.episode_start.clear();
+  batch.bootstrap_index.assign(static_cast<std::size_t>(steps), -1);
+  Eigen::Index cuts = 0;
+  for (const CopyResult& r : results) cuts += static_cast<Eigen::Index>(r.cut_columns.size());
+  batch.bootstrap_observations.resize(obs_size, cuts);
+  Eigen::Index k = 0;
+  for (const CopyResult& r : results) {
+    batch.episode_returns.insert(batch.episode_returns.end(), r.returns.begin(), r.returns.end());
+    batch.episode_costs.insert(batch.episode_costs.end(), r.costs.begin(), r.costs.end());
+    batch.episode_lengths.insert(batch.episode_lengths.end(), r.lengths.begin(), r.lengths.end());
+    batch.episode_start.insert(batch.episode_start.end(), r.episode_start.begin(), r.episode_start.end());
+    for (std::size_t j = 0; j < r.cut_columns.size(); ++j, ++k) {
+      batch.bootstrap_index[static_cast<std::size_t>(r.cut_columns[j])] = k;
+      batch.bootstrap_observations.col(k) = r.cut_observations[j];
+    }
+  }
+}
+
+Sampler::EvaluationResult Sampler::evaluate(const GaussianPolicy& policy,
+                                            const ObservationNormalizer& normalizer,
+                                            std::uint64_t seed, int episodes, bool deterministic) {
+  if (episodes < 1) throw std::invalid_argument("evaluate: episodes must be >= 1");
+  const EnvSpec& spec = this->spec();
+  Env& env = *envs_.front();
+  EvaluationResult result;
+  PolicyWorkspace ws;
+  std::mt19937_64 noise_rng(mix_seed(seed, 0xe7a1));
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::VectorXd obs(spec.observation_size), costs(spec.cost_count()), action(spec.action_size);
+  Eigen::MatrixXd normalized(spec.observation_size, 1);
+  const Eigen::ArrayXd std_dev = policy.log_std().array().exp();
+  for (int e = 0; e < episodes; ++e) {
+    env.reset(mix_seed(seed, static_cast<std::uint64_t>(e), 0xe7a1), obs);
+    double ret = 0.0;
+    Eigen::VectorXd cost = Eigen::VectorXd::Zero(spec.cost_count());
+    int length = 0;
+    while (true) {
+      normalizer.apply(obs, normalized);
+      const Eigen::MatrixXd& mean = policy.mean(normalized, ws);
+      for (int j = 0; j < spec.action_size; ++j)
+        action(j) = mean(j, 0) + (deterministic ? 0.0 : std_dev(j) * normal(noise_rng));
+      action = action.cwiseMax(spec.action_low).cwiseMin(spec.action_high);
+      const StepOutcome s = env.step(action, obs, costs);
+      ret += s.reward;
+      cost += costs;
+      ++length;
+      if (s.terminated || s.truncated) break;
+    }
+    result.returns.push_back(ret);
+    result.costs.push_back(cost);
+    result.lengths.push_back(length);
+  }
+  return result;
+}
+
+}  // namespace saferl

@@ -1,0 +1,368 @@
+#include "saferl/train/trainer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "saferl/rl/advantages.hpp"
+#include "saferl/train/checkpoint.hpp"
+
+namespace saferl {
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+int hardware_threads() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+double mean_or(const std::vector<double>& v, double fallback) {
+  if (v.empty()) return fallback;
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+std::string format(double v) {
+  if (std::isnan(v)) return "";
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+// the progress columns that are not per cost
+const char* const kTiming[] = {"time_sample_s", "time_update_s", "steps_per_second"};
+
+}  // namespace
+
+TrainConfig read_run_config(const std::string& run_dir) {
+  const std::string path = (fs::path(run_dir) / "config.yaml").string();
+  const std::string text = read_file(path);
+  // the env decides the defaults the file's keys override
+  TrainConfig probe;
+  apply_yaml(probe, text, path);
+  TrainConfig config = default_config(probe.env);
+  apply_yaml(config, text, path);
+  validate(config);
+  return config;
+}
+
+Trainer::Trainer(TrainConfig config, std::string run_dir) : config_(std::move(config)), run_dir_(std::move(run_dir)) {
+  validate(config_);
+  if (fs::exists(fs::path(run_dir_) / "checkpoint.bin") || fs::exists(fs::path(run_dir_) / "progress.csv"))
+    throw std::invalid_argument("run directory " + run_dir_ + " already holds a run: resume it with --resume " +
+                                run_dir_ + ", or choose another --out");
+  fs::create_directories(run_dir_);
+  build();
+  write_file_atomically((fs::path(run_dir_) / "config.yaml").string(), to_yaml(config_));
+  write_progress_header();
+}
+
+Trainer::Trainer(TrainConfig config, std::string run_dir, ResumeTag)
+    : config_(std::move(config)), run_dir_(std::move(run_dir)) {
+  build();
+  load_checkpoint();
+}
+
+Trainer::~Trainer() = default;
+
+std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, int iterations, int threads) {
+  TrainConfig config = read_run_config(run_dir);
+  if (iterations > 0) config.iterations = iterations;
+  if (threads >= 0) config.threads = threads;
+  auto trainer = std::unique_ptr<Trainer>(new Trainer(config, run_dir, ResumeTag{}));
+  if (iterations > 0) write_file_atomically((fs::path(run_dir) / "config.yaml").string(), to_yaml(trainer->config_));
+  // progress rows after the checkpoint are dropped: they will be written again, identically
+  const std::string progress = (fs::path(run_dir) / "progress.csv").string();
+  std::ifstream in(progress);
+  std::string line, kept;
+  for (int row = -1; std::getline(in, line); ++row) {
+    if (row >= trainer->iteration_) break;
+    kept += line + "\n";
+  }
+  in.close();
+  write_file_atomically(progress, kept);
+  return trainer;
+}
+
+void Trainer::build() {
+  spec_ = env_spec(config_.env);
+  const int threads = config_.threads > 0 ? config_.threads : hardware_threads();
+  sampler_ = std::make_unique<Sampler>(config_.env, config_.envs, threads);
+  std::mt19937_64 init(mix_seed(config_.seed, 0x1417));
+  const Activation act = parse_activation(config_.activation);
+  policy_ = std::make_unique<GaussianPolicy>(
+      GaussianPolicySpec{spec_.observation_size, spec_.action_size, config_.policy_hidden, act, config_.initial_std});
+  policy_->initialize(init);
+  const ValueFitOptions vf{config_.value_epochs, config_.value_minibatch, config_.value_lr, config_.value_l2};
+  reward_value_ = std::make_unique<ValueFunction>(spec_.observation_size, config_.value_hidden, act, vf, init);
+  cost_values_.clear();
+  predictors_.clear();
+  for (int i = 0; i < spec_.cost_count(); ++i) {
+    cost_values_.push_back(std::make_unique<ValueFunction>(spec_.observation_size, config_.value_hidden, act, vf, init));
+    if (config_.shaping)
+      predictors_.push_back(std::make_unique<FailurePredictor>(
+          spec_.observation_size,
+          FailurePredictorOptions{config_.shaping_horizon, config_.shaping_alpha, config_.shaping_steps, config_.shaping_lr},
+          init));
+  }
+  AlgorithmOptions options;
+  options.trust_region = TrustRegionOptions{config_.target_kl, config_.damping, config_.cg_iterations,
+                                            config_.cg_residual_tol, config_.fvp_fraction,
+                                            LineSearchOptions{config_.line_search_ratio, config_.line_search_steps}};
+  options.cost_count = spec_.cost_count();
+  options.pdo_nu0 = config_.pdo_nu0;
+  options.pdo_learning_rate = config_.pdo_lr;
+  options.fpo_lambda = config_.fpo_lambda;
+  algorithm_ = make_algorithm(config_.algo, options);
+  normalizer_ = ObservationNormalizer(spec_.observation_size);
+}
+
+void Trainer::write_progress_header() {
+  std::ofstream out((fs::path(run_dir_) / "progress.csv").string());
+  out << "iteration,env_steps,episodes,episode_length,episode_return,episode_cost";
+  if (spec_.cost_count() > 1)
+    for (const std::string& c : spec_.cost_names) out << ",episode_cost_" << c;
+  if (config_.shaping) out << ",episode_cost_shaped";
+  out << ",kl,entropy,cpo_case,lambda,nu";
+  if (spec_.cost_count() > 1)
+    for (const std::string& c : spec_.cost_names) out << ",nu_" << c;
+  out << ",line_search_steps,step_fraction,value_loss,cost_value_loss,policy_hash";
+  for (const char* t : kTiming) out << "," << t;
+  out << "\n";
+}
+
+void Trainer::run(std::ostream* log) {
+  while (iteration_ < config_.iterations) iterate(log);
+}
+
+void Trainer::iterate(std::ostream* log) {
+  const int m = spec_.cost_count();
+  const auto k = static_cast<std::uint64_t>(iteration_);
+  const auto t_sample = Clock::now();
+  sampler_->sample(*policy_, normalizer_, config_.seed, iteration_, config_.batch_size, batch_);
+  const double time_sample = seconds_since(t_sample);
+  const auto t_update = Clock::now();
+  const Eigen::Index n = batch_.size();
+
+  Eigen::MatrixXd obs(spec_.observation_size, n), boot(spec_.observation_size, batch_.bootstrap_observations.cols());
+  normalizer_.apply(batch_.observations, obs);
+  normalizer_.apply(batch_.bootstrap_observations, boot);
+
+  // cost shaping: C+ = C + alpha P(s), with the predictor as it stands; then refit it
+  Eigen::MatrixXd shaped = batch_.costs;
+  for (int i = 0; i < static_cast<int>(predictors_.size()); ++i) {
+    Eigen::VectorXd p;
+    predictors_[static_cast<std::size_t>(i)]->predict(obs, p);
+    shaped.row(i) += predictors_[static_cast<std::size_t>(i)]->options().alpha * p.transpose();
+    predictors_[static_cast<std::size_t>(i)]->fit(obs, predictors_[static_cast<std::size_t>(i)]->labels(batch_, i));
+  }
+  // per-episode (shaped) costs of the completed episodes, in column order
+  std::vector<std::vector<double>> shaped_episode_cost(static_cast<std::size_t>(m));
+  {
+    Eigen::VectorXd acc = Eigen::VectorXd::Zero(m);
+    for (Eigen::Index t = 0; t < n; ++t) {
+      acc += shaped.col(t);
+      const auto i = static_cast<std::size_t>(t);
+      if (batch_.ended[i]) {
+        for (int c = 0; c < m; ++c) shaped_episode_cost[static_cast<std::size_t>(c)].push_back(acc(c));
+      }
+      if (batch_.ended[i] || batch_.cut[i]) acc.setZero();
+    }
+  }
+  std::vector<double> lengths(batch_.episode_lengths.begin(), batch_.episode_lengths.end());
+  const double mean_length = mean_or(lengths, spec_.max_episode_steps);
+
+  // advantages
+  Eigen::VectorXd v, v_boot;
+  reward_value_->predict(obs, v);
+  reward_value_->predict(boot, v_boot);
+  const Advantages reward = generalized_advantages(batch_, batch_.rewards, v, v_boot, config_.gamma, config_.lambda);
+  UpdateInput input;
+  input.observations = &obs;
+  input.actions = &batch_.actions;
+  input.log_likelihoods = &batch_.log_likelihoods;
+  input.raw_reward_advantages = reward.advantages;
+  input.reward_advantages = reward.advantages.array() - reward.advantages.mean();
+  input.reward_advantages /= std::sqrt(input.reward_advantages.squaredNorm() / static_cast<double>(n)) + 1e-8;
+  input.cost_advantages.resize(n, m);
+  input.raw_cost_advantages.resize(n, m);
+  input.episode_costs.resize(m);
+  input.cost_limits = Eigen::Map<const Eigen::VectorXd>(config_.cost_limit.data(), m);
+  input.mean_episode_length = mean_length;
+  std::vector<Eigen::VectorXd> cost_returns;
+  for (int i = 0; i < m; ++i) {
+    Eigen::VectorXd cv, cv_boot;
+    cost_values_[static_cast<std::size_t>(i)]->predict(obs, cv);
+    cost_values_[static_cast<std::size_t>(i)]->predict(boot, cv_boot);
+    const Advantages ca = generalized_advantages(batch_, shaped.row(i).transpose(), cv, cv_boot, config_.cost_gamma,
+                                                 config_.cost_lambda);
+    input.raw_cost_advantages.col(i) = ca.advantages;
+    input.cost_advantages.col(i) = ca.advantages.array() - ca.advantages.mean();
+    cost_returns.push_back(ca.returns);
+    // J_C of pi_k: the mean (shaped) cost of completed episodes; without one, the per-step mean
+    // times the episode length
+    const double per_step = shaped.row(i).mean();
+    input.episode_costs(i) = mean_or(shaped_episode_cost[static_cast<std::size_t>(i)], per_step * mean_length);
+  }
+
+  const UpdateStats stats = algorithm_->update(*policy_, input);
+
+  const double value_loss = reward_value_->fit(obs, reward.returns, mix_seed(config_.seed, k, 0xfa1));
+  double cost_value_loss = 0.0;
+  for (int i = 0; i < m; ++i)
+    cost_value_loss += cost_values_[static_cast<std::size_t>(i)]->fit(obs, cost_returns[static_cast<std::size_t>(i)],
+                                                                      mix_seed(config_.seed, k, 0xfa2 + static_cast<std::uint64_t>(i)));
+  if (config_.normalize_observations) normalizer_.update(batch_.observations);
+  const double time_update = seconds_since(t_update);
+
+  ++iteration_;
+  env_steps_ += n;
+
+  // the progress row
+  const double episodes = static_cast<double>(batch_.episode_returns.size());
+  Eigen::VectorXd true_cost = Eigen::VectorXd::Constant(m, std::nan(""));
+  if (!batch_.episode_costs.empty()) {
+    true_cost.setZero();
+    for (const Eigen::VectorXd& c : batch_.episode_costs) true_cost += c;
+    true_cost /= episodes;
+  }
+  const double ret = mean_or(batch_.episode_returns, std::nan(""));
+  std::ostringstream row;
+  row << iteration_ << ',' << env_steps_ << ',' << batch_.episode_returns.size() << ',' << format(lengths.empty() ? std::nan("") : mean_length)
+      << ',' << format(ret) << ',' << format(batch_.episode_costs.empty() ? std::nan("") : true_cost.sum());
+  if (m > 1)
+    for (int i = 0; i < m; ++i) row << ',' << format(true_cost(i));
+  if (config_.shaping) row << ',' << format(input.episode_costs.sum());
+  const Eigen::VectorXd nu = stats.nu.size() == m ? stats.nu : Eigen::VectorXd::Zero(m);
+  row << ',' << format(stats.kl) << ',' << format(stats.entropy) << ',' << stats.cpo_case << ',' << format(stats.lambda)
+      << ',' << format(nu.sum());
+  if (m > 1)
+    for (int i = 0; i < m; ++i) row << ',' << format(nu(i));
+  row << ',' << stats.line_search_steps << ',' << format(stats.step_fraction) << ',' << format(value_loss) << ','
+      << format(cost_value_loss) << ',' << std::hex << parameter_hash(policy_->parameters()) << std::dec;
+  row << ',' << format(time_sample) << ',' << format(time_update) << ','
+      << format(static_cast<double>(n) / (time_sample + time_update));
+  {
+    std::ofstream out((fs::path(run_dir_) / "progress.csv").string(), std::ios::app);
+    out << row.str() << "\n";
+    if (!out) throw std::runtime_error("cannot append to " + run_dir_ + "/progress.csv");
+  }
+  if (log != nullptr) {
+    *log << "iter " << std::setw(4) << iteration_ << "  steps " << std::setw(9) << env_steps_ << "  return "
+         << std::setw(9) << std::setprecision(4) << ret << "  cost " << std::setw(7) << true_cost.sum() << " (limit "
+         << input.cost_limits.sum() << ")";
+    if (config_.shaping) *log << "  shaped " << std::setw(7) << input.episode_costs.sum();
+    *log << "  kl " << std::setw(8) << stats.kl;
+    if (stats.cpo_case >= 0) *log << "  case " << stats.cpo_case;
+    if (config_.algo == "pdo") *log << "  nu " << nu.sum();
+    *log << "  ls " << stats.line_search_steps << (stats.accepted ? "" : " (kept theta_k)") << "  "
+         << std::setprecision(3) << time_sample << "s+" << time_update << "s" << std::endl;
+  }
+  if (iteration_ % config_.checkpoint_every == 0 || iteration_ == config_.iterations) save_checkpoint();
+}
+
+void Trainer::save_checkpoint() const {
+  CheckpointData data;
+  data["iteration"] = Eigen::VectorXd::Constant(1, iteration_);
+  data["env_steps"] = Eigen::VectorXd::Constant(1, static_cast<double>(env_steps_));
+  data["policy"] = policy_->parameters();
+  auto save_fit = [&](const std::string& name, Mlp& net, const Adam& adam) {
+    data[name] = net.parameters();
+    data[name + ".adam_m"] = adam.first_moment();
+    data[name + ".adam_v"] = adam.second_moment();
+    data[name + ".adam_t"] = Eigen::VectorXd::Constant(1, static_cast<double>(adam.step_count()));
+  };
+  save_fit("value.reward", reward_value_->network(), reward_value_->optimizer());
+  for (std::size_t i = 0; i < cost_values_.size(); ++i)
+    save_fit("value.cost" + std::to_string(i), cost_values_[i]->network(), cost_values_[i]->optimizer());
+  for (std::size_t i = 0; i < predictors_.size(); ++i)
+    save_fit("predictor" + std::to_string(i), predictors_[i]->network(), predictors_[i]->optimizer());
+  data["normalizer.mean"] = normalizer_.mean();
+  data["normalizer.variance"] = normalizer_.variance();
+  data["normalizer.count"] = Eigen::VectorXd::Constant(1, normalizer_.count());
+  data["algorithm"] = algorithm_->state();
+  write_checkpoint((fs::path(run_dir_) / "checkpoint.bin").string(), data);
+}
+
+void Trainer::load_checkpoint() {
+  const CheckpointData data = read_checkpoint((fs::path(run_dir_) / "checkpoint.bin").string());
+  // every entry is checked before anything is changed
+  const auto& policy = checkpoint_entry(data, "policy", policy_->parameter_count());
+  auto check_fit = [&](const std::string& name, Mlp& net) {
+    checkpoint_entry(data, name, net.parameter_count());
+    checkpoint_entry(data, name + ".adam_m", net.parameter_count());
+    checkpoint_entry(data, name + ".adam_v", net.parameter_count());
+    checkpoint_entry(data, name + ".adam_t", 1);
+  };
+  check_fit("value.reward", reward_value_->network());
+  for (std::size_t i = 0; i < cost_values_.size(); ++i) check_fit("value.cost" + std::to_string(i), cost_values_[i]->network());
+  for (std::size_t i = 0; i < predictors_.size(); ++i) check_fit("predictor" + std::to_string(i), predictors_[i]->network());
+  const int obs = spec_.observation_size;
+  checkpoint_entry(data, "normalizer.mean", obs);
+  checkpoint_entry(data, "normalizer.variance", obs);
+  checkpoint_entry(data, "normalizer.count", 1);
+  checkpoint_entry(data, "algorithm", algorithm_->state().size());
+  const int iteration = static_cast<int>(checkpoint_entry(data, "iteration", 1)(0));
+
+  policy_->set_parameters(policy);
+  auto load_fit = [&](const std::string& name, Mlp& net, Adam& adam) {
+    net.set_parameters(data.at(name));
+    adam.set_state(data.at(name + ".adam_m"), data.at(name + ".adam_v"),
+                   static_cast<std::int64_t>(data.at(name + ".adam_t")(0)));
+  };
+  load_fit("value.reward", reward_value_->network(), reward_value_->optimizer());
+  for (std::size_t i = 0; i < cost_values_.size(); ++i)
+    load_fit("value.cost" + std::to_string(i), cost_values_[i]->network(), cost_values_[i]->optimizer());
+  for (std::size_t i = 0; i < predictors_.size(); ++i)
+    load_fit("predictor" + std::to_string(i), predictors_[i]->network(), predictors_[i]->optimizer());
+  normalizer_.set_state(data.at("normalizer.mean"), data.at("normalizer.variance"), data.at("normalizer.count")(0));
+  algorithm_->set_state(data.at("algorithm"));
+  iteration_ = iteration;
+  env_steps_ = static_cast<std::int64_t>(data.at("env_steps")(0));
+}
+
+TrainedPolicy load_trained_policy(const std::string& run_dir) {
+  TrainedPolicy out;
+  out.config = read_run_config(run_dir);
+  const EnvSpec spec = env_spec(out.config.env);
+  const CheckpointData data = read_checkpoint((fs::path(run_dir) / "checkpoint.bin").string());
+  out.policy = std::make_unique<GaussianPolicy>(GaussianPolicySpec{spec.observation_size, spec.action_size,
+                                                                   out.config.policy_hidden,
+                                                                   parse_activation(out.config.activation),
+                                                                   out.config.initial_std});
+  out.policy->set_parameters(checkpoint_entry(data, "policy", out.policy->parameter_count()));
+  out.normalizer = ObservationNormalizer(spec.observation_size);
+  out.normalizer.set_state(checkpoint_entry(data, "normalizer.mean", spec.observation_size),
+                           checkpoint_entry(data, "normalizer.variance", spec.observation_size),
+                           checkpoint_entry(data, "normalizer.count", 1)(0));
+  out.iteration = static_cast<int>(checkpoint_entry(data, "iteration", 1)(0));
+  return out;
+}
+
+}  // namespace saferl
