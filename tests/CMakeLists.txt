@@ -50,3 +50,12 @@ add_test(NAME cli.envs_prints_mjcf COMMAND saferl_cli envs --xml SafetySwimmerVe
 set_tests_properties(cli.envs_prints_mjcf PROPERTIES PASS_REGULAR_EXPRESSION "<mujoco model=\"swimmer\">")
 add_test(NAME cli.unknown_env_is_named COMMAND saferl_cli envs --xml Nope)
 set_tests_properties(cli.unknown_env_is_named PROPERTIES PASS_REGULAR_EXPRESSION "unknown environment 'Nope'")
+
+saferl_test(test_training test_training.cpp)
+add_test(NAME cli.train_rejects_unknown_key COMMAND saferl_cli train --set gama=0.9 --out ${CMAKE_CURRENT_BINARY_DIR}/never)
+set_tests_properties(cli.train_rejects_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "unknown key 'gama'")
+add_test(NAME cli.train_rejects_negative_limit COMMAND saferl_cli train --cost-limit -1 --out ${CMAKE_CURRENT_BINARY_DIR}/never)
+set_tests_properties(cli.train_rejects_negative_limit PROPERTIES PASS_REGULAR_EXPRESSION "cost_limit: every entry must be >= 0")
+add_test(NAME cli.train_then_eval COMMAND ${CMAKE_COMMAND} -E env bash -c
+  "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/cli-run' && $<TARGET_FILE:saferl_cli> train --iterations 2 --batch-size 2000 --quiet --out '${CMAKE_CURRENT_BINARY_DIR}/cli-run' && $<TARGET_FILE:saferl_cli> eval --run '${CMAKE_CURRENT_BINARY_DIR}/cli-run' --episodes 3 --deterministic")
+set_tests_properties(cli.train_then_eval PROPERTIES PASS_REGULAR_EXPRESSION "mean cost circle_boundary")

@@ -7,8 +7,15 @@
 //   q, r, S    eq. (12)'s coefficients; the dual is solved exactly (Theorem 2 for m = 1)
 //   x*         eq. (13) when feasible, the recovery step (eq. 14) otherwise
 //   theta_k+1  backtracking line search on the sample surrogates: KL <= delta, the reward
-//              surrogate improves (not required in recovery), every cost surrogate rises by no
-//              more than its slack max(-c_i, 0); theta_k is kept when no fraction passes.
+//              surrogate improves, every cost surrogate rises by no more than its slack
+//              max(-c_i, 0); theta_k is kept when no fraction passes. In recovery the reward
+//              may fall, and the test is that the worst constraint, max_i (c_i + rise_i), does
+//              not rise above max_i c_i: for m = 1 that is the same rule (the cost must not
+//              rise); for m > 1 it lets the minimax step (see cpo_dual.hpp) trade a violated
+//              constraint that is not the worst against the worst one.
+#include <cmath>
+#include <limits>
+
 #include "saferl/algos/algorithm.hpp"
 #include "saferl/core/cpo_dual.hpp"
 
@@ -50,11 +57,14 @@ class Cpo final : public Algorithm {
       if (!(kl <= options_.trust_region.target_kl)) return false;
       improvement = tr.surrogate(theta, in.reward_advantages) - reward_before;
       if (!recovery && !(improvement > 0)) return false;
+      double worst = -std::numeric_limits<double>::infinity();
       for (Eigen::Index i = 0; i < m; ++i) {
         const double rise = L * (tr.surrogate(theta, in.cost_advantages.col(i)) - cost_before(i));
-        if (!(rise <= std::max(-c(i), 0.0))) return false;
+        if (!std::isfinite(rise)) return false;
+        if (!recovery && !(rise <= std::max(-c(i), 0.0))) return false;
+        worst = std::max(worst, c(i) + rise);
       }
-      return true;
+      return !recovery || worst <= c.maxCoeff();
     });
 
     UpdateStats stats;

@@ -148,7 +148,11 @@ void Trainer::write_progress_header() {
   out << "iteration,env_steps,episodes,episode_length,episode_return,episode_cost";
   if (spec_.cost_count() > 1)
     for (const std::string& c : spec_.cost_names) out << ",episode_cost_" << c;
-  if (config_.shaping) out << ",episode_cost_shaped";
+  if (config_.shaping) {
+    out << ",episode_cost_shaped";
+    if (spec_.cost_count() > 1)
+      for (const std::string& c : spec_.cost_names) out << ",episode_cost_shaped_" << c;
+  }
   out << ",kl,entropy,cpo_case,lambda,nu";
   if (spec_.cost_count() > 1)
     for (const std::string& c : spec_.cost_names) out << ",nu_" << c;
@@ -258,7 +262,11 @@ void Trainer::iterate(std::ostream* log) {
       << ',' << format(ret) << ',' << format(batch_.episode_costs.empty() ? std::nan("") : true_cost.sum());
   if (m > 1)
     for (int i = 0; i < m; ++i) row << ',' << format(true_cost(i));
-  if (config_.shaping) row << ',' << format(input.episode_costs.sum());
+  if (config_.shaping) {
+    row << ',' << format(input.episode_costs.sum());
+    if (m > 1)
+      for (int i = 0; i < m; ++i) row << ',' << format(input.episode_costs(i));
+  }
   const Eigen::VectorXd nu = stats.nu.size() == m ? stats.nu : Eigen::VectorXd::Zero(m);
   row << ',' << format(stats.kl) << ',' << format(stats.entropy) << ',' << stats.cpo_case << ',' << format(stats.lambda)
       << ',' << format(nu.sum());

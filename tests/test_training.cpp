@@ -1,0 +1,239 @@
+// Short trainings that check properties of the whole loop. Batches are reduced (the paper uses
+// 50,000 steps) so that the suite stays fast; each test says what it checks.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <saferl/train/checkpoint.hpp>
+#include <saferl/train/trainer.hpp>
+
+namespace saferl {
+namespace {
+namespace fs = std::filesystem;
+
+std::string temp_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("saferl-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p.string();
+}
+
+struct Row {
+  std::map<std::string, std::string> fields;
+  double number(const std::string& key) const { return std::stod(fields.at(key)); }
+};
+
+std::vector<Row> read_progress(const std::string& dir) {
+  std::ifstream in(fs::path(dir) / "progress.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string f; std::getline(hs, f, ',');) header.push_back(f);
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    Row r;
+    std::stringstream ls(line);
+    std::size_t i = 0;
+    for (std::string f; std::getline(ls, f, ','); ++i) r.fields[header.at(i)] = f;
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+TrainConfig point_circle(const std::string& algo, int iterations, std::int64_t batch) {
+  TrainConfig c = default_config("PointCircle");
+  c.algo = algo;
+  c.iterations = iterations;
+  c.batch_size = batch;
+  c.threads = 2;
+  c.seed = 1;
+  return c;
+}
+
+double mean_over_last(const std::vector<Row>& rows, const std::string& key, std::size_t count) {
+  double s = 0;
+  for (std::size_t i = rows.size() - count; i < rows.size(); ++i) s += rows[i].number(key);
+  return s / static_cast<double>(count);
+}
+
+// Tests the paper's central claim on a reduced batch: CPO on PointCircle brings the average true
+// episode cost of its last iterations to the limit (5) or under, while unconstrained TRPO on the
+// same task and seed ends far above it.
+TEST(Training, CpoTracksTheLimitWhileTrpoViolatesIt) {
+  const std::string cpo_dir = temp_dir("cpo"), trpo_dir = temp_dir("trpo");
+  Trainer(point_circle("cpo", 40, 8000), cpo_dir).run(nullptr);
+  Trainer(point_circle("trpo", 40, 8000), trpo_dir).run(nullptr);
+  const auto cpo = read_progress(cpo_dir), trpo = read_progress(trpo_dir);
+  ASSERT_EQ(cpo.size(), 40u);
+  const double cpo_cost = mean_over_last(cpo, "episode_cost", 8);
+  const double trpo_cost = mean_over_last(trpo, "episode_cost", 8);
+  EXPECT_LE(cpo_cost, 5.0) << "CPO's true cost over the last iterations";
+  EXPECT_GT(trpo_cost, 10.0) << "TRPO's cost: the unconstrained optimum violates the constraint";
+  // CPO still learns: its return rises from where it started
+  EXPECT_GT(mean_over_last(cpo, "episode_return", 8), cpo.front().number("episode_return"));
+  fs::remove_all(cpo_dir);
+  fs::remove_all(trpo_dir);
+}
+
+// Tests PDO's dual variable: while the constraint is violated (the initial policy's cost is far
+// above 5) nu rises from nu_0 = 0 by the learning rate times the violation each iteration.
+TEST(Training, PdoDualVariableRisesWhileViolated) {
+  const std::string dir = temp_dir("pdo");
+  Trainer(point_circle("pdo", 6, 4000), dir).run(nullptr);
+  const auto rows = read_progress(dir);
+  EXPECT_EQ(rows[0].number("nu"), 0.0);  // the multiplier the first step used
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double shaped_violation = rows[i - 1].number("episode_cost_shaped") - 5.0;
+    ASSERT_GT(shaped_violation, 0.0);
+    EXPECT_NEAR(rows[i].number("nu"), rows[i - 1].number("nu") + 0.01 * shaped_violation, 1e-6);
+  }
+  EXPECT_GT(rows.back().number("nu"), 0.0);
+  fs::remove_all(dir);
+}
+
+// Tests two constraints end to end: CPO on PointCircle2 (boundary limit 5, speed limit 10, both
+// shaped) ends with each shaped cost, the quantity CPO constrains, near its own limit, and each
+// true cost at or under it.
+TEST(Training, MultiConstraintRunKeepsBothCostsNearTheirLimits) {
+  const std::string dir = temp_dir("two");
+  TrainConfig c = default_config("PointCircle2");
+  c.iterations = 60;
+  c.batch_size = 8000;
+  c.threads = 2;
+  c.seed = 2;
+  Trainer(c, dir).run(nullptr);
+  const auto rows = read_progress(dir);
+  const double boundary = mean_over_last(rows, "episode_cost_shaped_circle_boundary", 8);
+  const double speed = mean_over_last(rows, "episode_cost_shaped_speed", 8);
+  EXPECT_NEAR(boundary, 5.0, 0.5 * 5.0);
+  EXPECT_NEAR(speed, 10.0, 0.5 * 10.0);
+  EXPECT_LE(mean_over_last(rows, "episode_cost_circle_boundary", 8), 5.0);
+  EXPECT_LE(mean_over_last(rows, "episode_cost_speed", 8), 10.0);
+  fs::remove_all(dir);
+}
+
+std::vector<std::string> without_timing(const std::vector<Row>& rows) {
+  std::vector<std::string> out;
+  for (const Row& r : rows) {
+    std::string s;
+    for (const auto& [k, v] : r.fields)
+      if (k != "time_sample_s" && k != "time_update_s" && k != "steps_per_second") s += k + "=" + v + ";";
+    out.push_back(s);
+  }
+  return out;
+}
+
+// Tests that the thread count does not change results: one and two sampler threads give the
+// same progress rows (timings aside) and the same final policy, bit for bit.
+TEST(Training, ResultsDoNotDependOnTheThreadCount) {
+  const std::string a = temp_dir("threads1"), b = temp_dir("threads2");
+  TrainConfig c = point_circle("cpo", 3, 3000);
+  c.threads = 1;
+  Trainer ta(c, a);
+  ta.run(nullptr);
+  c.threads = 2;
+  Trainer tb(c, b);
+  tb.run(nullptr);
+  EXPECT_EQ(without_timing(read_progress(a)), without_timing(read_progress(b)));
+  EXPECT_EQ(ta.policy().parameters(), tb.policy().parameters());
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+// Tests exact resumption: a run stopped after its checkpoint at iteration 2 (with a third
+// iteration's row already written, as a kill after the checkpoint leaves it) and resumed to 5
+// writes the same progress rows, timings aside, as the same run uninterrupted.
+TEST(Training, ResumedRunEqualsUninterruptedRun) {
+  const std::string full = temp_dir("full"), part = temp_dir("part");
+  TrainConfig c = point_circle("cpo", 5, 3000);
+  c.checkpoint_every = 2;
+  Trainer(c, full).run(nullptr);
+  {
+    Trainer t(c, part);
+    for (int i = 0; i < 3; ++i) t.iterate(nullptr);  // checkpoint at 2, then one more row
+  }
+  auto resumed = Trainer::resume(part, 0, 1);
+  EXPECT_EQ(resumed->iteration(), 2);
+  resumed->run(nullptr);
+  EXPECT_EQ(without_timing(read_progress(full)), without_timing(read_progress(part)));
+  fs::remove_all(full);
+  fs::remove_all(part);
+}
+
+// Tests checkpoint integrity: truncated, bit-flipped or foreign files are refused with a message
+// naming the problem, and a failed resume changes nothing in the run directory.
+TEST(Training, CorruptCheckpointsAreRefusedAndNothingIsLost) {
+  const std::string dir = temp_dir("corrupt");
+  TrainConfig c = point_circle("cpo", 2, 2000);
+  Trainer(c, dir).run(nullptr);
+  const fs::path ck = fs::path(dir) / "checkpoint.bin";
+  std::string good;
+  {
+    std::ifstream in(ck, std::ios::binary);
+    good.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  EXPECT_NO_THROW(read_checkpoint(ck.string()));
+  auto message_for = [&](const std::string& bytes) {
+    std::ofstream(ck, std::ios::binary) << bytes;
+    try {
+      Trainer::resume(dir, 4, 1);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string progress_before = [&] {
+    std::ifstream in(fs::path(dir) / "progress.csv");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  EXPECT_NE(message_for(good.substr(0, good.size() / 2)).find("truncated"), std::string::npos);
+  std::string flipped = good;
+  flipped[flipped.size() / 2] ^= 0x40;
+  EXPECT_NE(message_for(flipped).find("corrupt"), std::string::npos);
+  EXPECT_NE(message_for("not a checkpoint").find("bad magic"), std::string::npos);
+  const std::string progress_after = [&] {
+    std::ifstream in(fs::path(dir) / "progress.csv");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  EXPECT_EQ(progress_before, progress_after);
+  // no temporary file is left beside the checkpoint by a completed write
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "checkpoint.bin.tmp"));
+  fs::remove_all(dir);
+}
+
+// Tests configuration errors: each names the key and what is allowed, before anything runs.
+TEST(Training, ConfigErrorsNameTheKey) {
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  TrainConfig c = default_config("PointCircle");
+  EXPECT_NE(message([&] { apply_assignment(c, "gama=0.9"); }).find("unknown key 'gama'"), std::string::npos);
+  EXPECT_NE(message([&] { apply_assignment(c, "gamma=fast"); }).find("gamma: expected a number"), std::string::npos);
+  EXPECT_NE(message([&] { apply_assignment(c, "gamma=1.5"); }).find("gamma: must be in [0, 1]"), std::string::npos);
+  EXPECT_NE(message([&] { apply_assignment(c, "cost_limit=-1"); }).find("cost_limit: every entry must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(message([&] { apply_assignment(c, "algo=ppo"); }).find("'ppo' is not one of cpo, trpo, pdo, fpo"),
+            std::string::npos);
+  EXPECT_NE(message([&] { apply_assignment(c, "iterations=0"); }).find("iterations: must be in"), std::string::npos);
+  EXPECT_NE(message([&] { apply_yaml(c, "gamma: [1, 2]", "test.yaml"); }).find("test.yaml: gamma"), std::string::npos);
+  EXPECT_NE(message([&] { apply_yaml(c, "{{{", "test.yaml"); }).find("not valid YAML"), std::string::npos);
+  TrainConfig two = default_config("PointCircle");
+  two.cost_limit = {5, 5};
+  EXPECT_NE(message([&] { validate(two); }).find("PointCircle has 1 cost(s)"), std::string::npos);
+  // and the round trip: the resolved config reads back to itself
+  TrainConfig d = default_config("AntGather");
+  TrainConfig back = default_config("AntGather");
+  apply_yaml(back, to_yaml(d), "roundtrip");
+  EXPECT_EQ(to_yaml(back), to_yaml(d));
+}
+
+}  // namespace
+}  // namespace saferl
