@@ -59,3 +59,7 @@ set_tests_properties(cli.train_rejects_negative_limit PROPERTIES PASS_REGULAR_EX
 add_test(NAME cli.train_then_eval COMMAND ${CMAKE_COMMAND} -E env bash -c
   "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/cli-run' && $<TARGET_FILE:saferl_cli> train --iterations 2 --batch-size 2000 --quiet --out '${CMAKE_CURRENT_BINARY_DIR}/cli-run' && $<TARGET_FILE:saferl_cli> eval --run '${CMAKE_CURRENT_BINARY_DIR}/cli-run' --episodes 3 --deterministic")
 set_tests_properties(cli.train_then_eval PROPERTIES PASS_REGULAR_EXPRESSION "mean cost circle_boundary")
+add_test(NAME cli.rollout_of_a_trained_policy COMMAND saferl_cli rollout --policy ${CMAKE_CURRENT_BINARY_DIR}/cli-run
+  --episodes 2 --out ${CMAKE_CURRENT_BINARY_DIR}/trained.csv)
+set_tests_properties(cli.rollout_of_a_trained_policy PROPERTIES DEPENDS cli.train_then_eval
+  PASS_REGULAR_EXPRESSION "wrote 130 steps of 2 episode\\(s\\) of PointCircle")

@@ -5,7 +5,10 @@
 #include <random>
 #include <stdexcept>
 
+#include <optional>
+
 #include <saferl/envs/env.hpp>
+#include <saferl/train/trainer.hpp>
 
 namespace saferl::cli {
 
@@ -27,12 +30,21 @@ int run_envs(const std::string& xml_of) {
 }
 
 int run_rollout(const RolloutOptions& options) {
-  if (options.policy != "random")
-    throw std::invalid_argument("--policy: only 'random' is available until training lands (got '" +
-                                options.policy + "')");
   if (options.episodes < 1) throw std::invalid_argument("--episodes must be >= 1");
   if (options.out.empty()) throw std::invalid_argument("--out FILE.csv is required");
-  const std::unique_ptr<Env> env = make_env(options.env);
+  // --policy random, or a run directory whose trained policy acts with its mean action
+  std::optional<TrainedPolicy> trained;
+  std::string env_name = options.env;
+  if (options.policy != "random") {
+    trained = load_trained_policy(options.policy);
+    if (env_name.empty()) env_name = trained->config.env;
+    if (env_name != trained->config.env)
+      throw std::invalid_argument("--env " + env_name + " differs from the run's environment " + trained->config.env);
+  }
+  if (env_name.empty()) throw std::invalid_argument("--env is required with --policy random");
+  const std::unique_ptr<Env> env = make_env(env_name);
+  PolicyWorkspace ws;
+  Eigen::MatrixXd normalized;
   const EnvSpec& spec = env->spec();
   // write to a temporary file and rename at the end: an interrupted run leaves no half file
   const std::string temporary = options.out + ".partial";
@@ -61,8 +73,14 @@ int run_rollout(const RolloutOptions& options) {
     // the first reset is seeded, later ones continue the environment's stream (as Gymnasium)
     if (episode == 0) env->reset(options.seed, obs); else env->reset(obs);
     for (int step = 0;; ++step) {
-      for (int i = 0; i < spec.action_size; ++i)
-        act(i) = spec.action_low(i) + (spec.action_high(i) - spec.action_low(i)) * unit(action_rng);
+      if (trained) {
+        normalized.resize(spec.observation_size, 1);
+        trained->normalizer.apply(obs, normalized);
+        act = trained->policy->mean(normalized, ws).col(0).cwiseMax(spec.action_low).cwiseMin(spec.action_high);
+      } else {
+        for (int i = 0; i < spec.action_size; ++i)
+          act(i) = spec.action_low(i) + (spec.action_high(i) - spec.action_low(i)) * unit(action_rng);
+      }
       const StepOutcome out = env->step(act, next, costs);
       const TorsoState t = env->torso();
       csv << episode << ',' << step;

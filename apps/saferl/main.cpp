@@ -39,8 +39,9 @@ int main(int argc, char** argv) {
 
   saferl::cli::RolloutOptions rollout;
   auto* rollout_cmd = app.add_subcommand("rollout", "record episodes of a policy to CSV, one row per step");
-  rollout_cmd->add_option("--env", rollout.env, "environment name (see saferl envs)")->required();
-  rollout_cmd->add_option("--policy", rollout.policy, "'random' (uniform in the action box)")
+  rollout_cmd->add_option("--env", rollout.env, "environment name (see saferl envs); a run's own by default");
+  rollout_cmd->add_option("--policy", rollout.policy,
+                          "'random' (uniform in the action box) or a run directory (its policy's mean action)")
       ->capture_default_str();
   rollout_cmd->add_option("--episodes", rollout.episodes, "number of episodes")->capture_default_str();
   rollout_cmd->add_option("--seed", rollout.seed, "seed of the first reset and of the actions")
