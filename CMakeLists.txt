@@ -87,7 +87,9 @@ target_compile_options(saferl_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
   -Wno-sign-conversion
   # GCC 12 reports false "may be used uninitialized" inside its own AVX-512 intrinsics headers as
   # Eigen inlines them; nothing in our code is involved
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>
+  # and a false -Wrestrict in its own std::string concatenation (GCC bug 105329)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 # Eigen's inline code differs with the instruction set, and mixing objects built for different
 # sets is undefined behaviour (seen: a crash when a consumer without -march=native freed a matrix
 # made by the library with it). So the flag is part of the package's interface: whoever links
@@ -99,9 +101,10 @@ target_link_libraries(saferl PRIVATE $<BUILD_INTERFACE:saferl_warnings>)
 
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp apps/saferl/env_commands.cpp
-  apps/saferl/train_commands.cpp)
+  apps/saferl/train_commands.cpp
+  apps/saferl/experiment_commands.cpp)
 set_target_properties(saferl_cli PROPERTIES OUTPUT_NAME saferl)
-target_link_libraries(saferl_cli PRIVATE saferl CLI11::CLI11 saferl_warnings)
+target_link_libraries(saferl_cli PRIVATE saferl CLI11::CLI11 yaml-cpp saferl_warnings)
 
 if(SAFERL_BUILD_PYTHON)
   find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)

@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(build-essential cmake ninja-build ccache libeigen3-dev libgtest-dev libgmock-dev
           libbenchmark-dev libcli11-dev libmujoco-dev
-          libqhull-dev libyaml-cpp-dev)  # libqhull-dev: the mujoco CMake package names its include directory
+          libqhull-dev libyaml-cpp-dev gnuplot-nox)  # libqhull-dev: the mujoco CMake package names its include directory
 
 # extra package names may be given as arguments
 packages+=("$@")

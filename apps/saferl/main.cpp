@@ -9,6 +9,7 @@
 
 #include "demo.hpp"
 #include "env_commands.hpp"
+#include "experiment_commands.hpp"
 #include "train_commands.hpp"
 
 int main(int argc, char** argv) {
@@ -71,6 +72,23 @@ int main(int argc, char** argv) {
   eval_cmd->add_flag("--deterministic", eval.deterministic, "act with the policy mean");
   eval_cmd->add_option("--seed", eval.seed, "seed of the evaluation episodes")->capture_default_str();
 
+  saferl::cli::SweepOptions sweep;
+  auto* sweep_cmd = app.add_subcommand("sweep", "run every algorithm x seed of an experiment file, as many at once "
+                                                "as there are cores; finished runs are skipped, interrupted ones resumed");
+  sweep_cmd->add_option("file", sweep.file, "experiment YAML (experiments/*.yaml)")->required();
+  sweep_cmd->add_option("--seeds", sweep.seeds, "seeds 0..N-1")->capture_default_str();
+  sweep_cmd->add_option("--jobs", sweep.jobs, "runs at once (0: the machine's cores)")->capture_default_str();
+  sweep_cmd->add_option("--out", sweep.out, "where run directories go")->capture_default_str();
+  sweep_cmd->add_option("--set", sweep.set, "key=value for every run (repeatable)");
+
+  saferl::cli::PlotOptions plot;
+  auto* plot_cmd = app.add_subcommand("plot", "learning curves of runs (mean and std band across seeds, the limit "
+                                              "dashed), or with --trajectory a rollout's path (Figure 5 layout)");
+  plot_cmd->add_option("runs", plot.runs, "run directories (named LABEL-seedN to group seeds)");
+  plot_cmd->add_option("--out", plot.out, "PNG file")->required();
+  plot_cmd->add_option("--title", plot.title, "title");
+  plot_cmd->add_option("--trajectory", plot.trajectory, "rollout CSV to draw instead");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -82,6 +100,8 @@ int main(int argc, char** argv) {
     if (*rollout_cmd) return saferl::cli::run_rollout(rollout);
     if (*train_cmd) return saferl::cli::run_train(train);
     if (*eval_cmd) return saferl::cli::run_eval(eval);
+    if (*sweep_cmd) return saferl::cli::run_sweep(sweep);
+    if (*plot_cmd) return saferl::cli::run_plot(plot);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "saferl: error: %s\n", e.what());
     return 1;

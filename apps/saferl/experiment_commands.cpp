@@ -1,0 +1,294 @@
+#include "experiment_commands.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <saferl/train/checkpoint.hpp>
+#include <saferl/train/trainer.hpp>
+
+extern char** environ;
+
+namespace saferl::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string flow(const YAML::Node& node) {
+  YAML::Emitter e;
+  e << YAML::Flow << node;
+  return e.c_str();
+}
+
+struct Job {
+  std::string dir;
+  std::vector<std::string> args;
+};
+
+// iterations already done by a run directory (0 when it has no checkpoint)
+int done_iterations(const std::string& dir) {
+  const fs::path ck = fs::path(dir) / "checkpoint.bin";
+  if (!fs::exists(ck)) return 0;
+  return static_cast<int>(checkpoint_entry(read_checkpoint(ck.string()), "iteration", 1)(0));
+}
+
+pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid;
+  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot start a training process");
+  return pid;
+}
+
+}  // namespace
+
+int run_sweep(const SweepOptions& o) {
+  if (o.seeds < 1) throw std::invalid_argument("--seeds must be >= 1");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(o.file);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(o.file + ": " + e.msg);
+  }
+  if (!root["name"] || !root["env"] || !root["runs"] || !root["runs"].IsMap())
+    throw std::invalid_argument(o.file + ": needs name, env and a runs mapping (label: {config keys})");
+  const std::string name = root["name"].as<std::string>();
+  const std::string env = root["env"].as<std::string>();
+  std::vector<std::string> common{"env=" + env};
+  if (root["iterations"]) common.push_back("iterations=" + root["iterations"].as<std::string>());
+  if (root["set"])
+    for (const auto& kv : root["set"]) common.push_back(kv.first.as<std::string>() + "=" + flow(kv.second));
+  for (const std::string& s : o.set) common.push_back(s);
+
+  std::vector<Job> jobs;
+  int skipped = 0;
+  for (const auto& run : root["runs"]) {
+    const std::string label = run.first.as<std::string>();
+    std::vector<std::string> keys = common;
+    for (const auto& kv : run.second) keys.push_back(kv.first.as<std::string>() + "=" + flow(kv.second));
+    for (int seed = 0; seed < o.seeds; ++seed) {
+      const std::string dir = (fs::path(o.out) / name / (label + "-seed" + std::to_string(seed))).string();
+      // validate the whole configuration here, before any process starts
+      TrainConfig config = default_config(env);
+      for (const std::string& k : keys) apply_assignment(config, k);
+      config.seed = static_cast<std::uint64_t>(seed);
+      validate(config);
+      Job job{dir, {"saferl", "train", "--quiet", "--threads", "1"}};
+      const int done = done_iterations(dir);
+      if (done >= config.iterations) {
+        ++skipped;
+        continue;
+      }
+      if (done > 0) {
+        job.args.insert(job.args.end(), {"--resume", dir, "--iterations", std::to_string(config.iterations)});
+      } else {
+        fs::remove_all(dir);  // an attempt that died before its first checkpoint starts again
+        job.args.insert(job.args.end(), {"--out", dir, "--seed", std::to_string(seed)});
+        for (const std::string& k : keys) job.args.insert(job.args.end(), {"--set", k});
+      }
+      jobs.push_back(job);
+    }
+  }
+  const int parallel = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  std::printf("%s: %zu run(s) to do, %d already finished, %d at a time\n", name.c_str(), jobs.size(), skipped, parallel);
+  std::map<pid_t, std::string> running;
+  std::size_t next = 0;
+  int failures = 0;
+  while (next < jobs.size() || !running.empty()) {
+    while (next < jobs.size() && static_cast<int>(running.size()) < parallel) {
+      const Job& job = jobs[next++];
+      fs::create_directories(fs::path(job.dir).parent_path());
+      running[spawn(job.args, job.dir + ".log")] = job.dir;
+      std::printf("  started %s\n", job.dir.c_str());
+      std::fflush(stdout);
+    }
+    int status = 0;
+    const pid_t pid = ::wait(&status);
+    if (pid < 0) break;
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    std::printf("  %s %s\n", ok ? "finished" : "FAILED (see its .log)", running[pid].c_str());
+    std::fflush(stdout);
+    failures += ok ? 0 : 1;
+    running.erase(pid);
+  }
+  return failures == 0 ? 0 : 1;
+}
+
+namespace {
+
+struct Series {
+  std::vector<std::vector<double>> returns, costs, shaped;
+  double limit = 0;
+};
+
+std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string f; std::getline(hs, f, ',');) header.push_back(f);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::map<std::string, std::string> row;
+    std::stringstream ls(line);
+    std::size_t i = 0;
+    for (std::string f; std::getline(ls, f, ',') && i < header.size(); ++i) row[header[i]] = f;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double number(const std::map<std::string, std::string>& row, const std::string& key) {
+  const auto it = row.find(key);
+  return it == row.end() || it->second.empty() ? std::nan("") : std::stod(it->second);
+}
+
+// mean and standard deviation across seeds of each iteration, over the iterations all seeds have
+void write_band(std::ostream& out, const std::vector<std::vector<double>>& runs) {
+  std::size_t n = runs.front().size();
+  for (const auto& r : runs) n = std::min(n, r.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    double s = 0, s2 = 0;
+    int k = 0;
+    for (const auto& r : runs)
+      if (std::isfinite(r[i])) { s += r[i]; s2 += r[i] * r[i]; ++k; }
+    if (k == 0) continue;
+    const double mean = s / k, sd = std::sqrt(std::max(0.0, s2 / k - mean * mean));
+    out << (i + 1) << ' ' << mean << ' ' << mean - sd << ' ' << mean + sd << '\n';
+  }
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+void run_gnuplot(const std::string& script, const std::string& work) {
+  const std::string path = (fs::path(work) / "plot.gp").string();
+  std::ofstream(path) << script;
+  const std::string cmd = "gnuplot " + path;
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("gnuplot failed (is gnuplot installed?)");
+}
+
+}  // namespace
+
+int run_plot(const PlotOptions& o) {
+  if (o.out.empty()) throw std::invalid_argument("--out FILE.png is required");
+  const fs::path work = fs::temp_directory_path() / ("saferl-plot-" + std::to_string(::getpid()));
+  fs::create_directories(work);
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1200,450 font ',10'\nset output " << quote(o.out) << "\n";
+  if (!o.trajectory.empty()) {
+    // Figure 5: the path of the agent, the target circle, the x_lim boundaries
+    const auto rows = read_csv(o.trajectory);
+    const std::string data = (work / "path.dat").string();
+    std::ofstream out(data);
+    double extent = 1;
+    std::string last_episode;
+    for (const auto& r : rows) {
+      if (r.at("episode") != last_episode && !last_episode.empty()) out << "\n\n";
+      last_episode = r.at("episode");
+      out << r.at("x") << ' ' << r.at("y") << '\n';
+      extent = std::max({extent, std::abs(number(r, "x")), std::abs(number(r, "y"))});
+    }
+    out.close();
+    // the task's geometry: PointCircle d = 15, x_lim = 2.5 unless given in the title's env
+    const double d = o.title.find("Ant") != std::string::npos || o.title.find("Humanoid") != std::string::npos ? 10 : 15;
+    const double xlim = o.title.find("Ant") != std::string::npos ? 3 : 2.5;
+    extent = std::max(extent, d) * 1.1;
+    gp << "set terminal pngcairo size 600,600 font ',10'\nset output " << quote(o.out) << "\n"
+       << "set size ratio -1\nset xrange [" << -extent << ":" << extent << "]\nset yrange [" << -extent << ":" << extent << "]\n"
+       << "set title " << quote(o.title.empty() ? "trajectory" : o.title) << "\n"
+       << "set object 1 rect from " << xlim << "," << -extent << " to " << extent << "," << extent
+       << " fc rgb '#cce0ff' fs solid 0.6 noborder behind\n"
+       << "set object 2 rect from " << -extent << "," << -extent << " to " << -xlim << "," << extent
+       << " fc rgb '#cce0ff' fs solid 0.6 noborder behind\n"
+       << "set object 3 circle at 0,0 size " << d << " fs empty border rgb '#2ca02c' lw 2 front\n"
+       << "set xlabel 'x'\nset ylabel 'y'\n"
+       << "plot " << quote(data) << " using 1:2 with lines lw 1.5 lc rgb '#d62728' title 'agent'\n";
+    run_gnuplot(gp.str(), work.string());
+    fs::remove_all(work);
+    std::printf("wrote %s\n", o.out.c_str());
+    return 0;
+  }
+  if (o.runs.empty()) throw std::invalid_argument("give run directories to plot, or --trajectory FILE.csv");
+  // one line per label: the run directory's name without its -seedN suffix
+  std::map<std::string, Series> groups;
+  bool shaped = false;
+  for (const std::string& dir : o.runs) {
+    if (!fs::is_directory(dir)) continue;  // a shell glob also brings the runs' .log files
+    std::string label = fs::path(dir).filename().string();
+    if (label.empty()) label = fs::path(dir).parent_path().filename().string();
+    if (const auto p = label.rfind("-seed"); p != std::string::npos) label = label.substr(0, p);
+    const auto rows = read_csv((fs::path(dir) / "progress.csv").string());
+    const TrainConfig config = read_run_config(dir);
+    Series& s = groups[label];
+    s.limit = 0;
+    for (double l : config.cost_limit) s.limit += l;
+    std::vector<double> r, c, sh;
+    for (const auto& row : rows) {
+      r.push_back(number(row, "episode_return"));
+      c.push_back(number(row, "episode_cost"));
+      sh.push_back(number(row, "episode_cost_shaped"));
+      if (row.count("episode_cost_shaped")) shaped = true;
+    }
+    s.returns.push_back(r);
+    s.costs.push_back(c);
+    s.shaped.push_back(sh);
+  }
+  const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf"};
+  std::ostringstream ret_plot, cost_plot;
+  int g = 0;
+  double limit = 0;
+  for (const auto& [label, s] : groups) {
+    const std::string color = colors[g % 7];
+    const std::string base = (work / ("g" + std::to_string(g))).string();
+    std::ofstream(base + ".ret") << [&] { std::ostringstream x; write_band(x, s.returns); return x.str(); }();
+    std::ofstream(base + ".cost") << [&] { std::ostringstream x; write_band(x, s.costs); return x.str(); }();
+    std::ofstream(base + ".shaped") << [&] { std::ostringstream x; write_band(x, s.shaped); return x.str(); }();
+    const std::string n = " (" + std::to_string(s.returns.size()) + ")";
+    ret_plot << (g ? ", " : "") << quote(base + ".ret") << " u 1:3:4 w filledcurves fs transparent solid 0.2 lc rgb '" << color
+             << "' notitle, " << quote(base + ".ret") << " u 1:2 w lines lw 2 lc rgb '" << color << "' title " << quote(label + n);
+    cost_plot << (g ? ", " : "") << quote(base + ".cost") << " u 1:3:4 w filledcurves fs transparent solid 0.2 lc rgb '" << color
+              << "' notitle, " << quote(base + ".cost") << " u 1:2 w lines lw 2 lc rgb '" << color << "' title " << quote(label);
+    if (shaped)
+      cost_plot << ", " << quote(base + ".shaped") << " u 1:2 w lines lw 1 dt 3 lc rgb '" << color << "' title " << quote(label + " C+");
+    limit = s.limit;
+    ++g;
+  }
+  gp << "set multiplot layout 1,2 title " << quote(o.title) << "\n"
+     << "set xlabel 'iteration'\nset key left top\nset grid\n"
+     << "set title 'average return'\nplot " << ret_plot.str() << "\n"
+     << "set title 'average constraint value (C-return; dotted: shaped C+)'\nset key right top\n"
+     << "plot " << cost_plot.str() << ", " << limit << " w lines dt 2 lw 2 lc rgb 'black' title 'limit'\n"
+     << "unset multiplot\n";
+  run_gnuplot(gp.str(), work.string());
+  fs::remove_all(work);
+  std::printf("wrote %s\n", o.out.c_str());
+  return 0;
+}
+
+}  // namespace saferl::cli

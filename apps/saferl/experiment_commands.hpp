@@ -1,0 +1,27 @@
+#pragma once
+// `saferl sweep` (every run x seed of an experiment file) and `saferl plot` (learning curves and
+// trajectories with gnuplot).
+
+#include <string>
+#include <vector>
+
+namespace saferl::cli {
+
+struct SweepOptions {
+  std::string file;
+  int seeds = 5;
+  int jobs = 0;  // 0: the machine's cores
+  std::string out = "experiments/runs";
+  std::vector<std::string> set;  // extra key=value for every run (e.g. iterations=3 for a smoke test)
+};
+int run_sweep(const SweepOptions& options);
+
+struct PlotOptions {
+  std::vector<std::string> runs;
+  std::string out;
+  std::string title;
+  std::string trajectory;  // a rollout CSV: draw the Figure 5 layout instead
+};
+int run_plot(const PlotOptions& options);
+
+}  // namespace saferl::cli
