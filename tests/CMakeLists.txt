@@ -63,3 +63,22 @@ add_test(NAME cli.rollout_of_a_trained_policy COMMAND saferl_cli rollout --polic
   --episodes 2 --out ${CMAKE_CURRENT_BINARY_DIR}/trained.csv)
 set_tests_properties(cli.rollout_of_a_trained_policy PROPERTIES DEPENDS cli.train_then_eval
   PASS_REGULAR_EXPRESSION "wrote 130 steps of 2 episode\\(s\\) of PointCircle")
+
+# every experiment file parses and runs one (small) iteration of each of its runs
+file(GLOB SAFERL_EXPERIMENTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/experiments/*.yaml)
+foreach(experiment IN LISTS SAFERL_EXPERIMENTS)
+  get_filename_component(stem ${experiment} NAME_WE)
+  add_test(NAME experiments.${stem}_runs_one_iteration COMMAND ${CMAKE_COMMAND} -E env bash -c
+    "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/smoke/${stem}' && $<TARGET_FILE:saferl_cli> sweep '${experiment}' --seeds 1 --jobs 1 --out '${CMAKE_CURRENT_BINARY_DIR}/smoke' --set iterations=1 --set batch_size=1000")
+  set_tests_properties(experiments.${stem}_runs_one_iteration PROPERTIES
+    PASS_REGULAR_EXPRESSION "finished" FAIL_REGULAR_EXPRESSION "FAILED")
+endforeach()
+add_test(NAME experiments.plot_learning_curves COMMAND saferl_cli plot
+  ${CMAKE_CURRENT_BINARY_DIR}/smoke/figure1-point-circle/cpo-seed0 ${CMAKE_CURRENT_BINARY_DIR}/smoke/figure1-point-circle/trpo-seed0
+  --title smoke --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/curves.png)
+set_tests_properties(experiments.plot_learning_curves PROPERTIES
+  DEPENDS experiments.figure1-point-circle_runs_one_iteration PASS_REGULAR_EXPRESSION "wrote .*curves.png")
+add_test(NAME experiments.plot_trajectory COMMAND saferl_cli plot --trajectory ${CMAKE_CURRENT_BINARY_DIR}/trained.csv
+  --title PointCircle --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/trajectory.png)
+set_tests_properties(experiments.plot_trajectory PROPERTIES
+  DEPENDS cli.rollout_of_a_trained_policy PASS_REGULAR_EXPRESSION "wrote .*trajectory.png")
