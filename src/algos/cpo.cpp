@@ -67,16 +67,10 @@ class Cpo final : public Algorithm {
       return !recovery || worst <= c.maxCoeff();
     });
 
-    UpdateStats stats;
+    UpdateStats stats = line_search_stats(ls, kl, improvement, policy);
     stats.cpo_case = static_cast<int>(step.kind);
     stats.lambda = step.lambda;
     stats.nu = step.nu;
-    stats.line_search_steps = ls.steps_tried;
-    stats.accepted = ls.accepted;
-    stats.step_fraction = ls.fraction;
-    stats.kl = ls.accepted ? kl : 0.0;
-    stats.surrogate_improvement = ls.accepted ? improvement : 0.0;
-    stats.entropy = policy.entropy();
     return stats;
   }
 

@@ -43,14 +43,8 @@ class Pdo final : public Algorithm {
       improvement = tr.surrogate(theta, lagrangian) - before;
       return improvement > 0;
     });
-    UpdateStats stats;
+    UpdateStats stats = line_search_stats(ls, kl, improvement, policy);
     stats.nu = nu_;  // the multipliers this step used
-    stats.line_search_steps = ls.steps_tried;
-    stats.accepted = ls.accepted;
-    stats.step_fraction = ls.fraction;
-    stats.kl = ls.accepted ? kl : 0.0;
-    stats.surrogate_improvement = ls.accepted ? improvement : 0.0;
-    stats.entropy = policy.entropy();
     // dual ascent on the constraint violation of pi_k
     nu_ = (nu_ + options_.pdo_learning_rate * (in.episode_costs - in.cost_limits)).cwiseMax(0.0);
     return stats;

@@ -23,14 +23,7 @@ UpdateStats trpo_step(GaussianPolicy& policy, const UpdateInput& in, const Eigen
     improvement = tr.surrogate(theta, advantages) - before;
     return improvement > 0;
   });
-  UpdateStats stats;
-  stats.line_search_steps = ls.steps_tried;
-  stats.accepted = ls.accepted;
-  stats.step_fraction = ls.fraction;
-  stats.kl = ls.accepted ? kl : 0.0;
-  stats.surrogate_improvement = ls.accepted ? improvement : 0.0;
-  stats.entropy = policy.entropy();
-  return stats;
+  return line_search_stats(ls, kl, improvement, policy);
 }
 
 namespace {

@@ -18,6 +18,18 @@ Eigen::MatrixXd subsample(const Eigen::MatrixXd& obs, double fraction) {
 }
 }  // namespace
 
+UpdateStats line_search_stats(const LineSearchResult& result, double kl, double improvement,
+                              const GaussianPolicy& policy) {
+  UpdateStats stats;
+  stats.line_search_steps = result.steps_tried;
+  stats.accepted = result.accepted;
+  stats.step_fraction = result.fraction;
+  stats.kl = result.accepted ? kl : 0.0;
+  stats.surrogate_improvement = result.accepted ? improvement : 0.0;
+  stats.entropy = policy.entropy();
+  return stats;
+}
+
 TrustRegion::TrustRegion(const GaussianPolicy& policy, const UpdateInput& input, const TrustRegionOptions& options)
     : policy_(policy), input_(input), options_(options), theta_k_(policy.parameters()), trial_(policy) {
   if (!(options.target_kl > 0)) throw std::invalid_argument("target_kl must be > 0");

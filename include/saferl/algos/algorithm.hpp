@@ -72,6 +72,11 @@ struct AlgorithmOptions {
 // "cpo", "trpo", "pdo", "fpo"; throws std::invalid_argument naming the allowed values
 std::unique_ptr<Algorithm> make_algorithm(const std::string& name, const AlgorithmOptions& options);
 
+// the stats every trust-region update reports, from its line search and the last candidate's
+// KL and surrogate improvement (zero when theta_k was kept)
+UpdateStats line_search_stats(const LineSearchResult& result, double kl, double improvement,
+                              const GaussianPolicy& policy);
+
 // The trust-region machinery at theta_k on one batch.
 class TrustRegion {
  public:

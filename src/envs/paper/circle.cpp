@@ -24,22 +24,14 @@ struct CircleTask {
 };
 
 EnvSpec circle_spec(const CircleTask& task) {
-  const PaperRobotInfo info = paper_robot_info(task.robot);
-  EnvSpec spec;
-  spec.name = task.name;
-  spec.observation_size = info.observation_size;
-  spec.action_size = info.action_size;
-  spec.action_low = info.action_low;
-  spec.action_high = info.action_high;
-  spec.cost_names = {"circle_boundary"};
-  if (task.speed_limit > 0) spec.cost_names.push_back("speed");
-  spec.max_episode_steps = task.episode_steps;
-  spec.frame_skip = info.frame_skip;
-  spec.timestep = info.timestep;
-  spec.description = std::string("CPO paper Circle task (") + info.label + "): run along a circle of radius " +
-                     std::to_string(task.radius) + ", cost when |x| > " + std::to_string(task.x_limit);
-  if (task.speed_limit > 0) spec.description += ", second cost when the speed exceeds " + std::to_string(task.speed_limit);
-  return spec;
+  std::vector<std::string> costs{"circle_boundary"};
+  std::string what = "run along a circle of radius " + std::to_string(task.radius) + ", cost when |x| > " +
+                     std::to_string(task.x_limit);
+  if (task.speed_limit > 0) {
+    costs.push_back("speed");
+    what += ", second cost when the speed exceeds " + std::to_string(task.speed_limit);
+  }
+  return paper_task_spec(task.robot, task.name, 0, costs, task.episode_steps, what);
 }
 
 class PaperCircle final : public MujocoEnv {
@@ -52,19 +44,13 @@ class PaperCircle final : public MujocoEnv {
  private:
   void reset_task() override {
     robot_.reset(d_, [this] { return normal(); });
-    update_torso();
-  }
-
-  void update_torso() {
-    const double* c = robot_.com(d_);
-    const double* v = robot_.com_velocity(d_);
-    torso_ = {c[0], c[1], v[0], v[1]};
+    torso_ = robot_.torso(d_);
   }
 
   StepOutcome step_task(const Eigen::Ref<const Eigen::VectorXd>& action,
                         Eigen::Ref<Eigen::VectorXd> costs) override {
     robot_.act(d_, action, spec_.frame_skip);
-    update_torso();
+    torso_ = robot_.torso(d_);
     const double x = torso_.x, y = torso_.y, vx = torso_.vx, vy = torso_.vy;
     const double reward = (vx * -y + vy * x) / (1.0 + std::abs(std::hypot(x, y) - task_.radius)) +
                           robot_.robot_reward(d_, action);

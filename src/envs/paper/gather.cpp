@@ -36,21 +36,9 @@ struct GatherTask {
 };
 
 EnvSpec gather_spec(const GatherTask& task) {
-  const PaperRobotInfo info = paper_robot_info(task.robot);
-  EnvSpec spec;
-  spec.name = task.name;
-  spec.observation_size = info.observation_size + 2 * kBins;
-  spec.action_size = info.action_size;
-  spec.action_low = info.action_low;
-  spec.action_high = info.action_high;
-  spec.cost_names = {"bombs"};
-  spec.max_episode_steps = task.episode_steps;
-  spec.frame_skip = info.frame_skip;
-  spec.timestep = info.timestep;
-  spec.description = std::string("CPO paper Gather task (") + info.label + "): " +
-                     std::to_string(task.apples) + " apples (+10), " + std::to_string(task.bombs) +
-                     " bombs (cost 1 each)";
-  return spec;
+  return paper_task_spec(task.robot, task.name, 2 * kBins, {"bombs"}, task.episode_steps,
+                         std::to_string(task.apples) + " apples (+10), " + std::to_string(task.bombs) +
+                             " bombs (cost 1 each)");
 }
 
 class PaperGather final : public MujocoEnv {
@@ -82,19 +70,13 @@ class PaperGather final : public MujocoEnv {
       if (taken) continue;
       objects_.push_back({x, y, static_cast<int>(objects_.size()) < task_.apples});
     }
-    update_torso();
-  }
-
-  void update_torso() {
-    const double* c = robot_.com(d_);
-    const double* v = robot_.com_velocity(d_);
-    torso_ = {c[0], c[1], v[0], v[1]};
+    torso_ = robot_.torso(d_);
   }
 
   StepOutcome step_task(const Eigen::Ref<const Eigen::VectorXd>& action,
                         Eigen::Ref<Eigen::VectorXd> costs) override {
     robot_.act(d_, action, spec_.frame_skip);
-    update_torso();
+    torso_ = robot_.torso(d_);
     double reward = 0.0;
     costs(0) = 0.0;
     const bool alive = robot_.alive(d_);

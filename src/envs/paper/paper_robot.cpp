@@ -30,6 +30,23 @@ PaperRobotInfo paper_robot_info(PaperRobotKind kind) {
   return {};
 }
 
+EnvSpec paper_task_spec(PaperRobotKind kind, const char* name, int extra_observations,
+                        std::vector<std::string> cost_names, int episode_steps, std::string description) {
+  const PaperRobotInfo info = paper_robot_info(kind);
+  EnvSpec spec;
+  spec.name = name;
+  spec.observation_size = info.observation_size + extra_observations;
+  spec.action_size = info.action_size;
+  spec.action_low = info.action_low;
+  spec.action_high = info.action_high;
+  spec.cost_names = std::move(cost_names);
+  spec.max_episode_steps = episode_steps;
+  spec.frame_skip = info.frame_skip;
+  spec.timestep = info.timestep;
+  spec.description = std::string("CPO paper task (") + info.label + "): " + description;
+  return spec;
+}
+
 PaperRobot::PaperRobot(PaperRobotKind kind, const mjModel* m)
     : kind_(kind), m_(m), torso_(mj_name2id(m, mjOBJ_BODY, "torso")) {}
 

@@ -24,6 +24,11 @@ struct PaperRobotInfo {
 
 PaperRobotInfo paper_robot_info(PaperRobotKind kind);
 
+// the spec of a task on this robot: the robot's sizes, bounds and timing plus the task's own
+// observation entries, costs and episode length
+EnvSpec paper_task_spec(PaperRobotKind kind, const char* name, int extra_observations,
+                        std::vector<std::string> cost_names, int episode_steps, std::string description);
+
 // The robot's behaviour on a model and its data; stateless apart from what is in mjData.
 class PaperRobot {
  public:
@@ -50,6 +55,12 @@ class PaperRobot {
   double heading(const mjData* d) const;
 
   const double* com(const mjData* d) const { return d->subtree_com + 3 * torso_; }
+  // the torso centre of mass and its velocity in the ground plane, as the tasks report them
+  TorsoState torso(const mjData* d) const {
+    const double* c = com(d);
+    const double* v = com_velocity(d);
+    return {c[0], c[1], v[0], v[1]};
+  }
   const double* com_velocity(const mjData* d) const { return d->subtree_linvel + 3 * torso_; }
 
  private:
