@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   saferl::cli::TrainOptions train;
   auto* train_cmd = app.add_subcommand(
       "train", "train a policy (defaults: CPO on PointCircle with the paper's settings)");
-  train_cmd->add_option("--env", train.env, "environment")->capture_default_str();
+  train_cmd->add_option("--env", train.env, "environment (default PointCircle)");
   train_cmd->add_option("--algo", train.algo, "cpo, trpo, pdo or fpo (default cpo)");
   train_cmd->add_option("--seed", train.seed, "random seed");
   train_cmd->add_option("--iterations", train.iterations, "training iterations");

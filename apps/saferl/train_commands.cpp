@@ -19,8 +19,9 @@ int run_train(const TrainOptions& o) {
     trainer->run(o.quiet ? nullptr : &std::cout);
     return 0;
   }
-  // precedence: environment defaults < config file < flags < --set
-  std::string env = o.env;
+  // precedence: environment defaults < config file < flags < --set; the environment is chosen
+  // first, the same way, because it decides the defaults
+  std::string env = "PointCircle";
   std::string file_text;
   if (!o.config_file.empty()) {
     std::ifstream in(o.config_file);
@@ -32,11 +33,12 @@ int run_train(const TrainOptions& o) {
     apply_yaml(probe, file_text, o.config_file);
     if (file_text.find("env:") != std::string::npos) env = probe.env;
   }
+  if (!o.env.empty()) env = o.env;
   for (const std::string& a : o.set)
     if (a.rfind("env=", 0) == 0) env = a.substr(4);
   TrainConfig config = default_config(env);
   if (!file_text.empty()) apply_yaml(config, file_text, o.config_file);
-  config.env = env;
+  apply_yaml(config, "env: \"" + env + "\"", "--env");  // checks the name
   if (!o.algo.empty()) apply_assignment(config, "algo=" + o.algo);
   if (o.seed) config.seed = *o.seed;
   if (o.iterations) apply_assignment(config, "iterations=" + std::to_string(*o.iterations));

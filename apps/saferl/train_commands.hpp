@@ -9,7 +9,7 @@
 namespace saferl::cli {
 
 struct TrainOptions {
-  std::string env = "PointCircle";
+  std::string env;  // empty: the config file's, else PointCircle
   std::string algo;
   std::optional<std::uint64_t> seed;
   std::optional<int> iterations;
