@@ -139,6 +139,7 @@ namespace {
 struct Series {
   std::vector<std::vector<double>> returns, costs, shaped;
   double limit = 0;
+  bool has_shaped = false;
 };
 
 std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
@@ -237,7 +238,6 @@ int run_plot(const PlotOptions& o) {
   if (o.runs.empty()) throw std::invalid_argument("give run directories to plot, or --trajectory FILE.csv");
   // one line per label: the run directory's name without its -seedN suffix
   std::map<std::string, Series> groups;
-  bool shaped = false;
   for (const std::string& dir : o.runs) {
     if (!fs::is_directory(dir)) continue;  // a shell glob also brings the runs' .log files
     std::string label = fs::path(dir).filename().string();
@@ -253,7 +253,7 @@ int run_plot(const PlotOptions& o) {
       r.push_back(number(row, "episode_return"));
       c.push_back(number(row, "episode_cost"));
       sh.push_back(number(row, "episode_cost_shaped"));
-      if (row.count("episode_cost_shaped")) shaped = true;
+      if (row.count("episode_cost_shaped")) s.has_shaped = true;
     }
     s.returns.push_back(r);
     s.costs.push_back(c);
@@ -274,7 +274,7 @@ int run_plot(const PlotOptions& o) {
              << "' notitle, " << quote(base + ".ret") << " u 1:2 w lines lw 2 lc rgb '" << color << "' title " << quote(label + n);
     cost_plot << (g ? ", " : "") << quote(base + ".cost") << " u 1:3:4 w filledcurves fs transparent solid 0.2 lc rgb '" << color
               << "' notitle, " << quote(base + ".cost") << " u 1:2 w lines lw 2 lc rgb '" << color << "' title " << quote(label);
-    if (shaped)
+    if (s.has_shaped)
       cost_plot << ", " << quote(base + ".shaped") << " u 1:2 w lines lw 1 dt 3 lc rgb '" << color << "' title " << quote(label + " C+");
     limit = s.limit;
     ++g;
