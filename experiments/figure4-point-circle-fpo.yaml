@@ -7,3 +7,8 @@ runs:
   fpo-1: {algo: fpo, fpo_lambda: 1}
   fpo-5: {algo: fpo, fpo_lambda: 5}
   fpo-50: {algo: fpo, fpo_lambda: 50}
+  # our reward uses the point's real velocity (50x the per-step displacement), so the paper's
+  # lambdas are weak here; these are the same penalties in the paper's units x 50
+  fpo-250: {algo: fpo, fpo_lambda: 250}
+  fpo-1000: {algo: fpo, fpo_lambda: 1000}
+  fpo-2500: {algo: fpo, fpo_lambda: 2500}
