@@ -10,6 +10,7 @@ option(SAFERL_BUILD_BENCHMARKS "Build the micro-benchmarks (needs Google Benchma
 option(SAFERL_NATIVE "Compile the library for this machine's CPU (-march=native)" ON)
 option(BUILD_SHARED_LIBS "Build saferl as a shared library" OFF)
 option(SAFERL_BUILD_PYTHON "Build the Python module (pip install . turns it on)" OFF)
+option(SAFERL_WITH_MPI "Data-parallel training over MPI (needs an MPI implementation; on when one is found)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -39,6 +40,7 @@ add_custom_command(OUTPUT ${SAFERL_EMBEDDED_MODELS}
 include(GNUInstallDirs)
 
 add_library(saferl
+  src/core/communicator.cpp
   src/core/conjugate_gradient.cpp
   src/core/cpo_dual.cpp
   src/core/line_search.cpp
@@ -99,12 +101,35 @@ if(SAFERL_NATIVE)
 endif()
 target_link_libraries(saferl PRIVATE $<BUILD_INTERFACE:saferl_warnings>)
 
+# MPI lives in its own small library, so that the core library and its consumers never need it
+set(SAFERL_HAVE_MPI OFF)
+if(SAFERL_WITH_MPI)
+  # the C API through the C++ component (no C language needed here or in consumers; the deprecated
+  # MPI C++ bindings are not used)
+  set(MPI_CXX_SKIP_MPICXX ON CACHE BOOL "" FORCE)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(SAFERL_HAVE_MPI ON)
+    add_library(saferl_mpi src/mpi/mpi_communicator.cpp)
+    add_library(saferl::mpi ALIAS saferl_mpi)
+    set_target_properties(saferl_mpi PROPERTIES EXPORT_NAME mpi)
+    target_link_libraries(saferl_mpi PUBLIC saferl MPI::MPI_CXX PRIVATE $<BUILD_INTERFACE:saferl_warnings>)
+    message(STATUS "saferl: MPI found: data-parallel training on")
+  else()
+    message(STATUS "saferl: no MPI found: single-process training only")
+  endif()
+endif()
+
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp apps/saferl/env_commands.cpp
   apps/saferl/train_commands.cpp
   apps/saferl/experiment_commands.cpp)
 set_target_properties(saferl_cli PROPERTIES OUTPUT_NAME saferl)
 target_link_libraries(saferl_cli PRIVATE saferl CLI11::CLI11 yaml-cpp saferl_warnings)
+if(SAFERL_HAVE_MPI)
+  target_link_libraries(saferl_cli PRIVATE saferl_mpi)
+  target_compile_definitions(saferl_cli PRIVATE SAFERL_HAVE_MPI=1)
+endif()
 
 if(SAFERL_BUILD_PYTHON)
   find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
@@ -125,7 +150,11 @@ endif()
 # installation: headers, library, CLI and a relocatable CMake package
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/saferl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS saferl EXPORT saferlTargets
+set(SAFERL_INSTALL_TARGETS saferl)
+if(SAFERL_HAVE_MPI)
+  list(APPEND SAFERL_INSTALL_TARGETS saferl_mpi)
+endif()
+install(TARGETS ${SAFERL_INSTALL_TARGETS} EXPORT saferlTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

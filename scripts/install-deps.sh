@@ -5,7 +5,9 @@ set -euo pipefail
 
 packages=(build-essential cmake ninja-build ccache libeigen3-dev libgtest-dev libgmock-dev
           libbenchmark-dev libcli11-dev libmujoco-dev
-          libqhull-dev libyaml-cpp-dev gnuplot-nox)  # libqhull-dev: the mujoco CMake package names its include directory
+          libqhull-dev libyaml-cpp-dev gnuplot-nox
+          libopenmpi-dev openmpi-bin openssh-client)  # libqhull-dev: the mujoco CMake package names its
+          # include directory; openssh-client: mpirun looks for a remote launcher even on one machine
 
 # extra package names may be given as arguments
 packages+=("$@")

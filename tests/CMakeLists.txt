@@ -82,3 +82,24 @@ add_test(NAME experiments.plot_trajectory COMMAND saferl_cli plot --trajectory $
   --title PointCircle --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/trajectory.png)
 set_tests_properties(experiments.plot_trajectory PROPERTIES
   DEPENDS cli.rollout_of_a_trained_policy PASS_REGULAR_EXPRESSION "wrote .*trajectory.png")
+
+# data-parallel training under MPI: 2 ranks, oversubscribed (CI machines may have fewer cores),
+# allowed as root (CI containers run as root)
+if(SAFERL_HAVE_MPI)
+  add_executable(test_mpi test_mpi.cpp)
+  target_link_libraries(test_mpi PRIVATE saferl_mpi GTest::gtest saferl_warnings)
+  target_compile_definitions(test_mpi PRIVATE SAFERL_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  set(SAFERL_MPIRUN ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe)
+  set(SAFERL_MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+  add_test(NAME mpi.two_ranks COMMAND ${SAFERL_MPIRUN} $<TARGET_FILE:test_mpi>)
+  set_tests_properties(mpi.two_ranks PROPERTIES ENVIRONMENT "${SAFERL_MPI_ENV}" TIMEOUT 300)
+  # the command line under mpirun: train on an uneven batch, then resume
+  add_test(NAME mpi.cli_train_and_resume COMMAND ${CMAKE_COMMAND} -E env ${SAFERL_MPI_ENV} bash -c
+    "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/mpi-cli' && ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:saferl_cli> train --iterations 2 --batch-size 1001 --set envs=3 --out '${CMAKE_CURRENT_BINARY_DIR}/mpi-cli' && ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:saferl_cli> train --resume '${CMAKE_CURRENT_BINARY_DIR}/mpi-cli' --iterations 3")
+  set_tests_properties(mpi.cli_train_and_resume PROPERTIES TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "resuming .* at iteration 2 of 3 on 2 ranks.*iter +3 .*ranks 2 hash")
+  # a bad key fails every rank with the error named, instead of hanging
+  add_test(NAME mpi.cli_error_stops_every_rank COMMAND ${SAFERL_MPIRUN} $<TARGET_FILE:saferl_cli> train --set gama=1 --out '${CMAKE_CURRENT_BINARY_DIR}/mpi-never')
+  set_tests_properties(mpi.cli_error_stops_every_rank PROPERTIES ENVIRONMENT "${SAFERL_MPI_ENV}" TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "unknown key 'gama'")
+endif()

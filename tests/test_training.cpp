@@ -120,7 +120,7 @@ std::vector<std::string> without_timing(const std::vector<Row>& rows) {
   for (const Row& r : rows) {
     std::string s;
     for (const auto& [k, v] : r.fields)
-      if (k != "time_sample_s" && k != "time_update_s" && k != "steps_per_second") s += k + "=" + v + ";";
+      if (k.rfind("time_", 0) != 0 && k != "steps_per_second") s += k + "=" + v + ";";
     out.push_back(s);
   }
   return out;

@@ -6,6 +6,9 @@
 #include <string>
 
 #include <saferl/saferl.hpp>
+#ifdef SAFERL_HAVE_MPI
+#include <saferl/mpi.hpp>
+#endif
 
 #include "demo.hpp"
 #include "env_commands.hpp"
@@ -13,6 +16,13 @@
 #include "train_commands.hpp"
 
 int main(int argc, char** argv) {
+#ifdef SAFERL_HAVE_MPI
+  // MPI only when started by mpirun: a plain run never touches it
+  saferl::MpiSession mpi(argc, argv);
+  const saferl::Communicator& world = mpi.world();
+#else
+  const saferl::Communicator& world = saferl::single_process();
+#endif
   CLI::App app{"saferl: constrained policy optimisation (CPO) in C++"};
   app.set_version_flag("--version", saferl::version_string);
   app.require_subcommand(1);
@@ -98,11 +108,17 @@ int main(int argc, char** argv) {
     if (*demo_cmd) return saferl::cli::run_demo(demo);
     if (*envs_cmd) return saferl::cli::run_envs(xml_of);
     if (*rollout_cmd) return saferl::cli::run_rollout(rollout);
-    if (*train_cmd) return saferl::cli::run_train(train);
+    if (*train_cmd) return saferl::cli::run_train(train, world);
     if (*eval_cmd) return saferl::cli::run_eval(eval);
     if (*sweep_cmd) return saferl::cli::run_sweep(sweep);
     if (*plot_cmd) return saferl::cli::run_plot(plot);
   } catch (const std::exception& e) {
+    if (world.distributed()) {
+      // the other ranks may be waiting for this one: stop them all
+      std::fprintf(stderr, "saferl: error (rank %d of %d): %s\n", world.rank(), world.size(), e.what());
+      std::fflush(stderr);
+      world.abort(1);
+    }
     std::fprintf(stderr, "saferl: error: %s\n", e.what());
     return 1;
   }

@@ -11,12 +11,15 @@
 
 namespace saferl::cli {
 
-int run_train(const TrainOptions& o) {
+int run_train(const TrainOptions& o, const Communicator& comm) {
+  std::ostream* log = o.quiet || !comm.is_root() ? nullptr : &std::cout;
+  auto ranks = [&] { return comm.distributed() ? " on " + std::to_string(comm.size()) + " ranks" : std::string(); };
   if (!o.resume.empty()) {
-    auto trainer = Trainer::resume(o.resume, o.iterations.value_or(0), o.threads.value_or(-1));
-    std::cout << "resuming " << o.resume << " at iteration " << trainer->iteration() << " of "
-              << trainer->config().iterations << "\n";
-    trainer->run(o.quiet ? nullptr : &std::cout);
+    auto trainer = Trainer::resume(o.resume, o.iterations.value_or(0), o.threads.value_or(-1), comm);
+    if (comm.is_root())
+      std::cout << "resuming " << o.resume << " at iteration " << trainer->iteration() << " of "
+                << trainer->config().iterations << ranks() << "\n";
+    trainer->run(log);
     return 0;
   }
   // precedence: environment defaults < config file < flags < --set; the environment is chosen
@@ -52,11 +55,12 @@ int run_train(const TrainOptions& o) {
   for (const std::string& a : o.set) apply_assignment(config, a);
   validate(config);
   const std::string out = o.out.empty() ? "runs/" + config.env + "-" + config.algo + "-seed" + std::to_string(config.seed) : o.out;
-  Trainer trainer(config, out);
-  std::cout << "training " << config.algo << " on " << config.env << " for " << config.iterations << " iterations of "
-            << config.batch_size << " steps, writing " << out << "\n";
-  trainer.run(o.quiet ? nullptr : &std::cout);
-  std::cout << "done: " << out << "/progress.csv, " << out << "/checkpoint.bin\n";
+  Trainer trainer(config, out, comm);
+  if (comm.is_root())
+    std::cout << "training " << config.algo << " on " << config.env << " for " << config.iterations
+              << " iterations of " << config.batch_size << " steps" << ranks() << ", writing " << out << "\n";
+  trainer.run(log);
+  if (comm.is_root()) std::cout << "done: " << out << "/progress.csv, " << out << "/checkpoint.bin\n";
   return 0;
 }
 

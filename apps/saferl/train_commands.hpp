@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <saferl/core/communicator.hpp>
+
 namespace saferl::cli {
 
 struct TrainOptions {
@@ -22,7 +24,8 @@ struct TrainOptions {
   std::string resume;
   bool quiet = false;
 };
-int run_train(const TrainOptions& options);
+// under MPI every rank runs it; rank 0 prints and writes the run directory
+int run_train(const TrainOptions& options, const Communicator& communicator);
 
 struct EvalOptions {
   std::string run;

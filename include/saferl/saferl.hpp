@@ -3,6 +3,7 @@
 
 #include "saferl/version.hpp"
 
+#include "saferl/core/communicator.hpp"
 #include "saferl/core/conjugate_gradient.hpp"
 #include "saferl/core/cpo_dual.hpp"
 #include "saferl/core/line_search.hpp"

@@ -18,8 +18,8 @@ class Fpo final : public Algorithm {
   std::string name() const override { return "fpo"; }
   UpdateStats update(GaussianPolicy& policy, const UpdateInput& in) override {
     Eigen::VectorXd penalised = in.raw_reward_advantages - options_.fpo_lambda * in.raw_cost_advantages.rowwise().sum();
-    penalised.array() -= penalised.mean();
-    const double sd = std::sqrt(penalised.squaredNorm() / static_cast<double>(penalised.size()));
+    penalised.array() -= in.batch_mean(penalised);
+    const double sd = std::sqrt(in.batch_mean(penalised.array().square().matrix()));
     penalised /= sd + 1e-8;
     UpdateStats stats = trpo_step(policy, in, penalised, options_.trust_region);
     stats.nu = Eigen::VectorXd::Constant(in.cost_advantages.cols(), options_.fpo_lambda);

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "saferl/algos/algorithm.hpp"
 #include "saferl/core/conjugate_gradient.hpp"
@@ -7,16 +8,37 @@
 namespace saferl {
 
 namespace {
-// an evenly spread subsample of the batch's columns for the Fisher-vector product
-Eigen::MatrixXd subsample(const Eigen::MatrixXd& obs, double fraction) {
+// The Fisher-vector product's subsample: k = fraction * total columns evenly spread over the whole
+// batch (global column j * total / k), of which this share [offset, offset + n) holds some. The
+// whole-batch definition makes a data-parallel update the same as a single process's.
+Eigen::MatrixXd subsample(const Eigen::MatrixXd& obs, double fraction, Eigen::Index offset, Eigen::Index total,
+                          Eigen::Index& k) {
   const Eigen::Index n = obs.cols();
-  const Eigen::Index k = std::max<Eigen::Index>(1, static_cast<Eigen::Index>(std::llround(fraction * static_cast<double>(n))));
-  if (k >= n) return obs;
-  Eigen::MatrixXd out(obs.rows(), k);
-  for (Eigen::Index j = 0; j < k; ++j) out.col(j) = obs.col(j * n / k);
+  k = std::max<Eigen::Index>(1, static_cast<Eigen::Index>(std::llround(fraction * static_cast<double>(total))));
+  if (k >= total) {
+    k = total;
+    return obs;
+  }
+  std::vector<Eigen::Index> columns;
+  // j * total / k >= offset  <=>  j >= ceil(offset * k / total)
+  for (Eigen::Index j = (offset * k + total - 1) / total; j < k; ++j) {
+    const Eigen::Index col = j * total / k - offset;
+    if (col >= n) break;
+    columns.push_back(col);
+  }
+  Eigen::MatrixXd out(obs.rows(), static_cast<Eigen::Index>(columns.size()));
+  for (std::size_t j = 0; j < columns.size(); ++j) out.col(static_cast<Eigen::Index>(j)) = obs.col(columns[j]);
   return out;
 }
 }  // namespace
+
+double UpdateInput::batch_mean(const Eigen::Ref<const Eigen::VectorXd>& values) const {
+  const Communicator& c = comm();
+  if (!c.distributed()) return values.mean();
+  Eigen::Vector2d sums(values.sum(), static_cast<double>(values.size()));
+  c.sum(sums);
+  return sums(0) / sums(1);
+}
 
 UpdateStats line_search_stats(const LineSearchResult& result, double kl, double improvement,
                               const GaussianPolicy& policy) {
@@ -36,31 +58,56 @@ TrustRegion::TrustRegion(const GaussianPolicy& policy, const UpdateInput& input,
   if (!(options.fvp_fraction > 0 && options.fvp_fraction <= 1)) throw std::invalid_argument("fvp_fraction must be in (0, 1]");
   old_means_ = policy.mean(*input.observations, ws_);
   old_log_std_ = policy.log_std();
-  fvp_ = std::make_unique<FisherVectorProduct>(policy, subsample(*input.observations, options.fvp_fraction), options.damping);
+  Eigen::Index fisher_total = 0;
+  Eigen::MatrixXd fisher_obs = subsample(*input.observations, options.fvp_fraction, input.batch_offset, input.total(),
+                                         fisher_total);
+  // a share may hold none of the subsample (then it adds nothing to the product)
+  if (fisher_obs.cols() > 0) fvp_ = std::make_unique<FisherVectorProduct>(policy, std::move(fisher_obs), options.damping);
+  if (input.comm().distributed()) {
+    // every mean over samples is this rank's local mean times its share of the whole, summed
+    batch_weight_ = static_cast<double>(input.observations->cols()) / static_cast<double>(input.total());
+    fisher_weight_ = fvp_ ? static_cast<double>(fvp_->batch_size()) / static_cast<double>(fisher_total) : 0.0;
+  }
 }
 
 Eigen::VectorXd TrustRegion::surrogate_gradient(const Eigen::Ref<const Eigen::VectorXd>& advantages) {
   Eigen::VectorXd g;
   policy_.surrogate(*input_.observations, *input_.actions, *input_.log_likelihoods, advantages, ws_, &g);
+  if (input_.comm().distributed()) {
+    g *= batch_weight_;
+    input_.comm().sum(g);
+  }
   return g;
 }
 
 Eigen::VectorXd TrustRegion::solve(const Eigen::VectorXd& v) {
   const double norm = v.norm();
   if (norm == 0.0) return Eigen::VectorXd::Zero(v.size());
-  const LinearOperator H = [this](const Eigen::VectorXd& x, Eigen::VectorXd& out) { fvp_->apply(x, out); };
+  const LinearOperator H = [this](const Eigen::VectorXd& x, Eigen::VectorXd& out) {
+    if (fvp_)
+      fvp_->apply(x, out);
+    else
+      out = Eigen::VectorXd::Zero(x.size());
+    if (input_.comm().distributed()) {
+      // the weights sum to one, so the damping term stays damping * x
+      out *= fisher_weight_;
+      input_.comm().sum(out);
+    }
+  };
   const Eigen::VectorXd unit = v / norm;
   return norm * conjugate_gradient(H, unit, {options_.cg_iterations, options_.cg_residual_tolerance}).x;
 }
 
 double TrustRegion::surrogate(const Eigen::VectorXd& theta, const Eigen::Ref<const Eigen::VectorXd>& advantages) {
   trial_.set_parameters(theta);
-  return trial_.surrogate(*input_.observations, *input_.actions, *input_.log_likelihoods, advantages, ws_);
+  const double local = trial_.surrogate(*input_.observations, *input_.actions, *input_.log_likelihoods, advantages, ws_);
+  return input_.comm().distributed() ? input_.comm().sum(batch_weight_ * local) : local;
 }
 
 double TrustRegion::kl(const Eigen::VectorXd& theta) {
   trial_.set_parameters(theta);
-  return trial_.mean_kl(*input_.observations, old_means_, old_log_std_, ws_);
+  const double local = trial_.mean_kl(*input_.observations, old_means_, old_log_std_, ws_);
+  return input_.comm().distributed() ? input_.comm().sum(batch_weight_ * local) : local;
 }
 
 LineSearchResult TrustRegion::line_search(GaussianPolicy& policy, const Eigen::VectorXd& full_step,

@@ -35,15 +35,22 @@ Eigen::VectorXd FailurePredictor::labels(const Batch& batch, int cost) const {
 
 double FailurePredictor::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
                              const Eigen::Ref<const Eigen::VectorXd>& labels) {
-  const auto n = static_cast<double>(observations.cols());
+  return fit(observations, labels, single_process(), observations.cols());
+}
+
+double FailurePredictor::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                             const Eigen::Ref<const Eigen::VectorXd>& labels, const Communicator& comm,
+                             Eigen::Index total) {
+  const auto n = static_cast<double>(total);
   gradient_.resize(net_.parameter_count());
   double loss_before = 0.0;
   for (int k = 0; k < options_.steps || k == 0; ++k) {
     const Eigen::MatrixXd& p = net_.forward(observations, ws_);
     const Eigen::RowVectorXd residual = p.row(0) - labels.transpose();
-    if (k == 0) loss_before = residual.squaredNorm() / n;
+    if (k == 0) loss_before = comm.sum(residual.squaredNorm()) / n;
     if (k >= options_.steps) break;
     net_.backward(observations, ws_, (2.0 / n) * residual, gradient_);
+    comm.sum(gradient_);
     theta_ = net_.parameters();
     adam_.step(theta_, gradient_);
     net_.set_parameters(theta_);

@@ -15,12 +15,22 @@ ObservationNormalizer::ObservationNormalizer(int size, double clip)
       clip_(clip) {}
 
 void ObservationNormalizer::update(const Eigen::Ref<const Eigen::MatrixXd>& batch) {
+  update(batch, single_process());
+}
+
+void ObservationNormalizer::update(const Eigen::Ref<const Eigen::MatrixXd>& batch, const Communicator& comm) {
   if (batch.rows() != mean_.size()) throw std::invalid_argument("ObservationNormalizer: wrong observation size");
-  const auto n = static_cast<double>(batch.cols());
+  // the batch's mean, then its variance about that mean (two passes: no cancellation)
+  Eigen::VectorXd sums(mean_.size() + 1);
+  sums.head(mean_.size()) = batch.rowwise().sum();
+  sums(mean_.size()) = static_cast<double>(batch.cols());
+  comm.sum(sums);
+  const double n = sums(mean_.size());
   if (n == 0) return;
-  const Eigen::VectorXd batch_mean = batch.rowwise().mean();
-  const Eigen::VectorXd batch_var =
-      (batch.colwise() - batch_mean).array().square().rowwise().sum().matrix() / n;
+  const Eigen::VectorXd batch_mean = sums.head(mean_.size()) / n;
+  Eigen::VectorXd squares = (batch.colwise() - batch_mean).array().square().rowwise().sum().matrix();
+  comm.sum(squares);
+  const Eigen::VectorXd batch_var = squares / n;
   const double total = count_ + n;
   const Eigen::VectorXd delta = batch_mean - mean_;
   // combine the two populations' second moments (parallel variance)

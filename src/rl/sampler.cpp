@@ -34,10 +34,39 @@ struct CopyResult {
 
 }  // namespace
 
-Sampler::Sampler(const std::string& env_name, int copies, int threads) : threads_(threads) {
-  if (copies < 1) throw std::invalid_argument("sampler: the number of environment copies must be >= 1");
+CopyRange CopyRange::share(int total, int rank, int ranks) {
+  if (ranks < 1 || rank < 0 || rank >= ranks) throw std::invalid_argument("CopyRange: bad rank");
+  if (total < ranks)
+    throw std::invalid_argument("envs = " + std::to_string(total) + " environment copies cannot be shared by " +
+                                std::to_string(ranks) + " ranks: set envs to at least the number of ranks");
+  const int base = total / ranks, extra = total % ranks;
+  return CopyRange{rank * base + std::min(rank, extra), base + (rank < extra ? 1 : 0), total};
+}
+
+Sampler::Sampler(const std::string& env_name, int copies, int threads)
+    : Sampler(env_name, CopyRange{0, copies, copies}, threads) {}
+
+Sampler::Sampler(const std::string& env_name, CopyRange range, int threads) : range_(range), threads_(threads) {
+  if (range.count < 1) throw std::invalid_argument("sampler: the number of environment copies must be >= 1");
+  if (range.first < 0 || range.first + range.count > range.total)
+    throw std::invalid_argument("sampler: the copy range is outside the batch's copies");
   if (threads < 1) throw std::invalid_argument("sampler: threads must be >= 1");
-  for (int i = 0; i < copies; ++i) envs_.push_back(make_env(env_name));
+  for (int i = 0; i < range.count; ++i) envs_.push_back(make_env(env_name));
+}
+
+namespace {
+// the first column of global copy i in a batch of `steps` over `total` copies: copy i takes
+// base (+1 for the first `extra` copies) consecutive columns, so any batch size works
+Eigen::Index copy_start(Eigen::Index steps, Eigen::Index total, Eigen::Index i) {
+  const Eigen::Index base = steps / total, extra = steps % total;
+  return i * base + std::min(i, extra);
+}
+}  // namespace
+
+Eigen::Index Sampler::share_offset(Eigen::Index steps) const { return copy_start(steps, range_.total, range_.first); }
+
+Eigen::Index Sampler::share_size(Eigen::Index steps) const {
+  return copy_start(steps, range_.total, range_.first + range_.count) - share_offset(steps);
 }
 
 Sampler::~Sampler() = default;
@@ -48,10 +77,12 @@ void Sampler::sample(const GaussianPolicy& policy, const ObservationNormalizer& 
                      std::uint64_t seed, std::int64_t iteration, Eigen::Index steps, Batch& batch) {
   const EnvSpec& spec = this->spec();
   const auto copies = static_cast<Eigen::Index>(envs_.size());
-  if (steps < copies)
+  if (steps < range_.total)
     throw std::invalid_argument("sampler: batch size " + std::to_string(steps) +
                                 " is smaller than the number of environment copies (" +
-                                std::to_string(copies) + ")");
+                                std::to_string(range_.total) + ")");
+  const Eigen::Index total_steps = steps, offset = share_offset(total_steps);
+  steps = share_size(total_steps);
   const int obs_size = spec.observation_size, act_size = spec.action_size, m = spec.cost_count();
   batch.observations.resize(obs_size, steps);
   batch.actions.resize(act_size, steps);
@@ -62,11 +93,10 @@ void Sampler::sample(const GaussianPolicy& policy, const ObservationNormalizer& 
   batch.cut.assign(static_cast<std::size_t>(steps), 0);
   batch.ended.assign(static_cast<std::size_t>(steps), 0);
 
-  // copy i takes base (+1 for the first `extra` copies) consecutive columns: any batch size works
+  // local copy i is global copy range_.first + i; its columns here are its global ones - offset
   std::vector<Eigen::Index> start(static_cast<std::size_t>(copies) + 1, 0);
-  const Eigen::Index base = steps / copies, extra = steps % copies;
-  for (Eigen::Index i = 0; i < copies; ++i)
-    start[static_cast<std::size_t>(i) + 1] = start[static_cast<std::size_t>(i)] + base + (i < extra ? 1 : 0);
+  for (Eigen::Index i = 0; i <= copies; ++i)
+    start[static_cast<std::size_t>(i)] = copy_start(total_steps, range_.total, range_.first + i) - offset;
 
   std::vector<CopyResult> results(static_cast<std::size_t>(copies));
   const Eigen::ArrayXd std_dev = policy.log_std().array().exp();
@@ -75,11 +105,12 @@ void Sampler::sample(const GaussianPolicy& policy, const ObservationNormalizer& 
   auto run_copy = [&](Eigen::Index i, PolicyWorkspace& ws) {
     Env& env = *envs_[static_cast<std::size_t>(i)];
     CopyResult& out = results[static_cast<std::size_t>(i)];
-    std::mt19937_64 noise_rng(mix_seed(seed, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(2 * i + 1)));
+    const auto global = static_cast<std::uint64_t>(range_.first + i);  // seeds follow the global copy
+    std::mt19937_64 noise_rng(mix_seed(seed, static_cast<std::uint64_t>(iteration), 2 * global + 1));
     std::normal_distribution<double> normal(0.0, 1.0);
     Eigen::VectorXd obs(obs_size), next(obs_size), costs(m), action(act_size), clipped(act_size);
     Eigen::MatrixXd normalized(obs_size, 1);
-    env.reset(mix_seed(seed, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(2 * i)), obs);
+    env.reset(mix_seed(seed, static_cast<std::uint64_t>(iteration), 2 * global), obs);
     const Eigen::Index begin = start[static_cast<std::size_t>(i)], end = start[static_cast<std::size_t>(i) + 1];
     double episode_return = 0.0;
     Eigen::VectorXd episode_cost = Eigen::VectorXd::Zero(m);

@@ -84,7 +84,10 @@ CheckpointData read_checkpoint(const std::string& path) {
   if (!in) throw std::runtime_error("no checkpoint at " + path);
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string file = buffer.str();
+  return parse_checkpoint(buffer.str(), path);
+}
+
+CheckpointData parse_checkpoint(const std::string& file, const std::string& path) {
   if (file.size() < sizeof(kMagic) || std::memcmp(file.data(), kMagic, sizeof(kMagic)) != 0)
     throw std::runtime_error("checkpoint " + path + " is not a saferl checkpoint (bad magic)");
   std::size_t pos = sizeof(kMagic);

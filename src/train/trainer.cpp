@@ -41,13 +41,6 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
-double mean_or(const std::vector<double>& v, double fallback) {
-  if (v.empty()) return fallback;
-  double s = 0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
-
 std::string format(double v) {
   if (std::isnan(v)) return "";
   std::ostringstream s;
@@ -56,13 +49,34 @@ std::string format(double v) {
 }
 
 // the progress columns that are not per cost
-const char* const kTiming[] = {"time_sample_s", "time_update_s", "steps_per_second"};
+const char* const kTiming[] = {"time_sample_s", "time_update_s", "steps_per_second", "time_shaping_s",
+                               "time_advantages_s", "time_policy_s", "time_value_s"};
 
-}  // namespace
+// Runs `work` on rank 0 only, and makes its failure every rank's: the other ranks would otherwise
+// go on to wait in a collective for a rank that has stopped.
+template <class Work>
+void on_root(const Communicator& comm, Work&& work) {
+  if (!comm.distributed()) {
+    work();
+    return;
+  }
+  std::string failure;  // kind letter + message
+  if (comm.is_root()) {
+    try {
+      work();
+    } catch (const std::invalid_argument& e) {
+      failure = std::string("i") + e.what();
+    } catch (const std::exception& e) {
+      failure = std::string("r") + e.what();
+    }
+  }
+  comm.broadcast(failure, 0);
+  if (failure.empty()) return;
+  if (failure[0] == 'i') throw std::invalid_argument(failure.substr(1));
+  throw std::runtime_error(failure.substr(1));
+}
 
-TrainConfig read_run_config(const std::string& run_dir) {
-  const std::string path = (fs::path(run_dir) / "config.yaml").string();
-  const std::string text = read_file(path);
+TrainConfig parse_run_config(const std::string& text, const std::string& path) {
   // the env decides the defaults the file's keys override
   TrainConfig probe;
   apply_yaml(probe, text, path);
@@ -72,48 +86,79 @@ TrainConfig read_run_config(const std::string& run_dir) {
   return config;
 }
 
-Trainer::Trainer(TrainConfig config, std::string run_dir) : config_(std::move(config)), run_dir_(std::move(run_dir)) {
-  validate(config_);
-  if (fs::exists(fs::path(run_dir_) / "checkpoint.bin") || fs::exists(fs::path(run_dir_) / "progress.csv"))
-    throw std::invalid_argument("run directory " + run_dir_ + " already holds a run: resume it with --resume " +
-                                run_dir_ + ", or choose another --out");
-  fs::create_directories(run_dir_);
-  build();
-  write_file_atomically((fs::path(run_dir_) / "config.yaml").string(), to_yaml(config_));
-  write_progress_header();
+}  // namespace
+
+TrainConfig read_run_config(const std::string& run_dir) {
+  const std::string path = (fs::path(run_dir) / "config.yaml").string();
+  return parse_run_config(read_file(path), path);
 }
 
-Trainer::Trainer(TrainConfig config, std::string run_dir, ResumeTag)
-    : config_(std::move(config)), run_dir_(std::move(run_dir)) {
+Trainer::Trainer(TrainConfig config, std::string run_dir, const Communicator& communicator)
+    : config_(std::move(config)), run_dir_(std::move(run_dir)), comm_(communicator) {
+  validate(config_);
+  on_root(comm_, [&] {
+    if (fs::exists(fs::path(run_dir_) / "checkpoint.bin") || fs::exists(fs::path(run_dir_) / "progress.csv"))
+      throw std::invalid_argument("run directory " + run_dir_ + " already holds a run: resume it with --resume " +
+                                  run_dir_ + ", or choose another --out");
+    fs::create_directories(run_dir_);
+  });
   build();
-  load_checkpoint();
+  on_root(comm_, [&] {
+    write_file_atomically((fs::path(run_dir_) / "config.yaml").string(), to_yaml(config_));
+    write_progress_header();
+  });
+}
+
+Trainer::Trainer(TrainConfig config, std::string run_dir, const Communicator& communicator, ResumeTag,
+                 const std::string& checkpoint_bytes)
+    : config_(std::move(config)), run_dir_(std::move(run_dir)), comm_(communicator) {
+  build();
+  load_checkpoint(checkpoint_bytes);
 }
 
 Trainer::~Trainer() = default;
 
-std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, int iterations, int threads) {
-  TrainConfig config = read_run_config(run_dir);
+std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, int iterations, int threads,
+                                         const Communicator& comm) {
+  // rank 0 reads the run's files and hands them to the others
+  const std::string config_path = (fs::path(run_dir) / "config.yaml").string();
+  const std::string checkpoint_path = (fs::path(run_dir) / "checkpoint.bin").string();
+  std::string config_text, checkpoint_bytes;
+  on_root(comm, [&] {
+    config_text = read_file(config_path);
+    std::ifstream in(checkpoint_path, std::ios::binary);
+    if (!in) throw std::runtime_error("no checkpoint at " + checkpoint_path);
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    checkpoint_bytes = buffer.str();
+  });
+  comm.broadcast(config_text, 0);
+  comm.broadcast(checkpoint_bytes, 0);
+  TrainConfig config = parse_run_config(config_text, config_path);
   if (iterations > 0) config.iterations = iterations;
   if (threads >= 0) config.threads = threads;
-  auto trainer = std::unique_ptr<Trainer>(new Trainer(config, run_dir, ResumeTag{}));
-  if (iterations > 0) write_file_atomically((fs::path(run_dir) / "config.yaml").string(), to_yaml(trainer->config_));
-  // progress rows after the checkpoint are dropped: they will be written again, identically
-  const std::string progress = (fs::path(run_dir) / "progress.csv").string();
-  std::ifstream in(progress);
-  std::string line, kept;
-  for (int row = -1; std::getline(in, line); ++row) {
-    if (row >= trainer->iteration_) break;
-    kept += line + "\n";
-  }
-  in.close();
-  write_file_atomically(progress, kept);
+  auto trainer = std::unique_ptr<Trainer>(new Trainer(config, run_dir, comm, ResumeTag{}, checkpoint_bytes));
+  on_root(comm, [&] {
+    if (iterations > 0) write_file_atomically(config_path, to_yaml(trainer->config_));
+    // progress rows after the checkpoint are dropped: they will be written again, identically
+    const std::string progress = (fs::path(run_dir) / "progress.csv").string();
+    std::ifstream in(progress);
+    std::string line, kept;
+    for (int row = -1; std::getline(in, line); ++row) {
+      if (row >= trainer->iteration_) break;
+      kept += line + "\n";
+    }
+    in.close();
+    write_file_atomically(progress, kept);
+  });
   return trainer;
 }
 
 void Trainer::build() {
   spec_ = env_spec(config_.env);
-  const int threads = config_.threads > 0 ? config_.threads : hardware_threads();
-  sampler_ = std::make_unique<Sampler>(config_.env, config_.envs, threads);
+  // threads: all of this rank's share of the machine's hardware threads by default
+  const int threads = config_.threads > 0 ? config_.threads : std::max(1, hardware_threads() / comm_.local_size());
+  sampler_ = std::make_unique<Sampler>(config_.env, CopyRange::share(config_.envs, comm_.rank(), comm_.size()), threads);
   std::mt19937_64 init(mix_seed(config_.seed, 0x1417));
   const Activation act = parse_activation(config_.activation);
   policy_ = std::make_unique<GaussianPolicy>(
@@ -168,11 +213,18 @@ void Trainer::run(std::ostream* log) {
 void Trainer::iterate(std::ostream* log) {
   const int m = spec_.cost_count();
   const auto k = static_cast<std::uint64_t>(iteration_);
-  const auto t_sample = Clock::now();
+  auto t = Clock::now();
+  auto lap = [&t] {
+    const double dt = seconds_since(t);
+    t = Clock::now();
+    return dt;
+  };
   sampler_->sample(*policy_, normalizer_, config_.seed, iteration_, config_.batch_size, batch_);
-  const double time_sample = seconds_since(t_sample);
-  const auto t_update = Clock::now();
+  timing_.sample = lap();
+  // n: this rank's share of the batch, columns [offset, offset + n) of the whole batch's total
   const Eigen::Index n = batch_.size();
+  const Eigen::Index total = config_.batch_size;
+  const Eigen::Index offset = sampler_->share_offset(total);
 
   Eigen::MatrixXd obs(spec_.observation_size, n), boot(spec_.observation_size, batch_.bootstrap_observations.cols());
   normalizer_.apply(batch_.observations, obs);
@@ -181,26 +233,35 @@ void Trainer::iterate(std::ostream* log) {
   // cost shaping: C+ = C + alpha P(s), with the predictor as it stands; then refit it
   Eigen::MatrixXd shaped = batch_.costs;
   for (int i = 0; i < static_cast<int>(predictors_.size()); ++i) {
+    FailurePredictor& predictor = *predictors_[static_cast<std::size_t>(i)];
     Eigen::VectorXd p;
-    predictors_[static_cast<std::size_t>(i)]->predict(obs, p);
-    shaped.row(i) += predictors_[static_cast<std::size_t>(i)]->options().alpha * p.transpose();
-    predictors_[static_cast<std::size_t>(i)]->fit(obs, predictors_[static_cast<std::size_t>(i)]->labels(batch_, i));
+    predictor.predict(obs, p);
+    shaped.row(i) += predictor.options().alpha * p.transpose();
+    predictor.fit(obs, predictor.labels(batch_, i), comm_, total);
   }
-  // per-episode (shaped) costs of the completed episodes, in column order
-  std::vector<std::vector<double>> shaped_episode_cost(static_cast<std::size_t>(m));
+  timing_.shaping = lap();
+
+  // the whole batch's episode statistics, summed over ranks in one go:
+  // [episodes, sum of returns, sum of lengths, true costs (m), shaped episode costs (m), shaped step costs (m)]
+  Eigen::VectorXd sums = Eigen::VectorXd::Zero(3 + 3 * m);
+  sums(0) = static_cast<double>(batch_.episode_returns.size());
+  for (double r : batch_.episode_returns) sums(1) += r;
+  for (int l : batch_.episode_lengths) sums(2) += l;
+  for (const Eigen::VectorXd& c : batch_.episode_costs) sums.segment(3, m) += c;
   {
+    // per-episode shaped costs of the completed episodes, in column order
     Eigen::VectorXd acc = Eigen::VectorXd::Zero(m);
-    for (Eigen::Index t = 0; t < n; ++t) {
-      acc += shaped.col(t);
-      const auto i = static_cast<std::size_t>(t);
-      if (batch_.ended[i]) {
-        for (int c = 0; c < m; ++c) shaped_episode_cost[static_cast<std::size_t>(c)].push_back(acc(c));
-      }
+    for (Eigen::Index col = 0; col < n; ++col) {
+      acc += shaped.col(col);
+      const auto i = static_cast<std::size_t>(col);
+      if (batch_.ended[i]) sums.segment(3 + m, m) += acc;
       if (batch_.ended[i] || batch_.cut[i]) acc.setZero();
     }
   }
-  std::vector<double> lengths(batch_.episode_lengths.begin(), batch_.episode_lengths.end());
-  const double mean_length = mean_or(lengths, spec_.max_episode_steps);
+  for (int i = 0; i < m; ++i) sums(3 + 2 * m + i) = shaped.row(i).sum();
+  comm_.sum(sums);
+  const double episodes = sums(0);
+  const double mean_length = episodes > 0 ? sums(2) / episodes : spec_.max_episode_steps;
 
   // advantages
   Eigen::VectorXd v, v_boot;
@@ -208,12 +269,15 @@ void Trainer::iterate(std::ostream* log) {
   reward_value_->predict(boot, v_boot);
   const Advantages reward = generalized_advantages(batch_, batch_.rewards, v, v_boot, config_.gamma, config_.lambda);
   UpdateInput input;
+  input.communicator = &comm_;
+  input.batch_offset = offset;
+  input.batch_total = total;
   input.observations = &obs;
   input.actions = &batch_.actions;
   input.log_likelihoods = &batch_.log_likelihoods;
   input.raw_reward_advantages = reward.advantages;
-  input.reward_advantages = reward.advantages.array() - reward.advantages.mean();
-  input.reward_advantages /= std::sqrt(input.reward_advantages.squaredNorm() / static_cast<double>(n)) + 1e-8;
+  input.reward_advantages = reward.advantages.array() - input.batch_mean(reward.advantages);
+  input.reward_advantages /= std::sqrt(input.batch_mean(input.reward_advantages.array().square().matrix())) + 1e-8;
   input.cost_advantages.resize(n, m);
   input.raw_cost_advantages.resize(n, m);
   input.episode_costs.resize(m);
@@ -227,39 +291,45 @@ void Trainer::iterate(std::ostream* log) {
     const Advantages ca = generalized_advantages(batch_, shaped.row(i).transpose(), cv, cv_boot, config_.cost_gamma,
                                                  config_.cost_lambda);
     input.raw_cost_advantages.col(i) = ca.advantages;
-    input.cost_advantages.col(i) = ca.advantages.array() - ca.advantages.mean();
+    input.cost_advantages.col(i) = ca.advantages.array() - input.batch_mean(ca.advantages);
     cost_returns.push_back(ca.returns);
     // J_C of pi_k: the mean (shaped) cost of completed episodes; without one, the per-step mean
     // times the episode length
-    const double per_step = shaped.row(i).mean();
-    input.episode_costs(i) = mean_or(shaped_episode_cost[static_cast<std::size_t>(i)], per_step * mean_length);
+    input.episode_costs(i) = episodes > 0 ? sums(3 + m + i) / episodes
+                                          : sums(3 + 2 * m + i) / static_cast<double>(total) * mean_length;
   }
+  timing_.advantages = lap();
 
   const UpdateStats stats = algorithm_->update(*policy_, input);
+  timing_.policy = lap();
 
-  const double value_loss = reward_value_->fit(obs, reward.returns, mix_seed(config_.seed, k, 0xfa1));
+  const double value_loss = reward_value_->fit(obs, reward.returns, mix_seed(config_.seed, k, 0xfa1), comm_, offset, total);
   double cost_value_loss = 0.0;
   for (int i = 0; i < m; ++i)
-    cost_value_loss += cost_values_[static_cast<std::size_t>(i)]->fit(obs, cost_returns[static_cast<std::size_t>(i)],
-                                                                      mix_seed(config_.seed, k, 0xfa2 + static_cast<std::uint64_t>(i)));
-  if (config_.normalize_observations) normalizer_.update(batch_.observations);
-  const double time_update = seconds_since(t_update);
+    cost_value_loss += cost_values_[static_cast<std::size_t>(i)]->fit(
+        obs, cost_returns[static_cast<std::size_t>(i)], mix_seed(config_.seed, k, 0xfa2 + static_cast<std::uint64_t>(i)),
+        comm_, offset, total);
+  if (config_.normalize_observations) normalizer_.update(batch_.observations, comm_);
+  timing_.value = lap();
 
   ++iteration_;
-  env_steps_ += n;
+  env_steps_ += total;
+  // data-parallel ranks must hold the same state: compared every iteration, so a divergence is
+  // caught where it happens
+  if (comm_.distributed() && !comm_.agree(state_hash()))
+    throw std::runtime_error("after iteration " + std::to_string(iteration_) +
+                             " the ranks hold different parameters (state hashes differ)");
+  if (!comm_.is_root()) return;  // rank 0 writes the row, the log line and the checkpoint
 
   // the progress row
-  const double episodes = static_cast<double>(batch_.episode_returns.size());
   Eigen::VectorXd true_cost = Eigen::VectorXd::Constant(m, std::nan(""));
-  if (!batch_.episode_costs.empty()) {
-    true_cost.setZero();
-    for (const Eigen::VectorXd& c : batch_.episode_costs) true_cost += c;
-    true_cost /= episodes;
-  }
-  const double ret = mean_or(batch_.episode_returns, std::nan(""));
+  if (episodes > 0) true_cost = sums.segment(3, m) / episodes;
+  const double ret = episodes > 0 ? sums(1) / episodes : std::nan("");
+  const double time_update = timing_.update(), time_sample = timing_.sample;
   std::ostringstream row;
-  row << iteration_ << ',' << env_steps_ << ',' << batch_.episode_returns.size() << ',' << format(lengths.empty() ? std::nan("") : mean_length)
-      << ',' << format(ret) << ',' << format(batch_.episode_costs.empty() ? std::nan("") : true_cost.sum());
+  row << iteration_ << ',' << env_steps_ << ',' << static_cast<std::int64_t>(episodes) << ','
+      << format(episodes > 0 ? mean_length : std::nan("")) << ',' << format(ret) << ','
+      << format(episodes > 0 ? true_cost.sum() : std::nan(""));
   if (m > 1)
     for (int i = 0; i < m; ++i) row << ',' << format(true_cost(i));
   if (config_.shaping) {
@@ -275,7 +345,8 @@ void Trainer::iterate(std::ostream* log) {
   row << ',' << stats.line_search_steps << ',' << format(stats.step_fraction) << ',' << format(value_loss) << ','
       << format(cost_value_loss) << ',' << std::hex << parameter_hash(policy_->parameters()) << std::dec;
   row << ',' << format(time_sample) << ',' << format(time_update) << ','
-      << format(static_cast<double>(n) / (time_sample + time_update));
+      << format(static_cast<double>(total) / (time_sample + time_update)) << ',' << format(timing_.shaping) << ','
+      << format(timing_.advantages) << ',' << format(timing_.policy) << ',' << format(timing_.value);
   {
     std::ofstream out((fs::path(run_dir_) / "progress.csv").string(), std::ios::app);
     out << row.str() << "\n";
@@ -290,12 +361,28 @@ void Trainer::iterate(std::ostream* log) {
     if (stats.cpo_case >= 0) *log << "  case " << stats.cpo_case;
     if (config_.algo == "pdo") *log << "  nu " << nu.sum();
     *log << "  ls " << stats.line_search_steps << (stats.accepted ? "" : " (kept theta_k)") << "  "
-         << std::setprecision(3) << time_sample << "s+" << time_update << "s" << std::endl;
+         << std::setprecision(3) << time_sample << "s+" << time_update << "s";
+    if (comm_.distributed()) *log << "  ranks " << comm_.size() << " hash " << std::hex << state_hash() << std::dec;
+    *log << std::endl;
   }
   if (iteration_ % config_.checkpoint_every == 0 || iteration_ == config_.iterations) save_checkpoint();
 }
 
+std::uint64_t Trainer::state_hash() const {
+  // the checkpoint's arrays (less the counters), hashed in turn
+  std::uint64_t h = parameter_hash(policy_->parameters());
+  auto mix = [&h](const Eigen::VectorXd& v) { h = mix_seed(h, parameter_hash(v)); };
+  mix(reward_value_->network().parameters());
+  for (const auto& c : cost_values_) mix(c->network().parameters());
+  for (const auto& p : predictors_) mix(p->network().parameters());
+  mix(normalizer_.mean());
+  mix(normalizer_.variance());
+  mix(algorithm_->state());
+  return h;
+}
+
 void Trainer::save_checkpoint() const {
+  if (!comm_.is_root()) return;
   CheckpointData data;
   data["iteration"] = Eigen::VectorXd::Constant(1, iteration_);
   data["env_steps"] = Eigen::VectorXd::Constant(1, static_cast<double>(env_steps_));
@@ -318,8 +405,8 @@ void Trainer::save_checkpoint() const {
   write_checkpoint((fs::path(run_dir_) / "checkpoint.bin").string(), data);
 }
 
-void Trainer::load_checkpoint() {
-  const CheckpointData data = read_checkpoint((fs::path(run_dir_) / "checkpoint.bin").string());
+void Trainer::load_checkpoint(const std::string& bytes) {
+  const CheckpointData data = parse_checkpoint(bytes, (fs::path(run_dir_) / "checkpoint.bin").string());
   // every entry is checked before anything is changed
   const auto& policy = checkpoint_entry(data, "policy", policy_->parameter_count());
   auto check_fit = [&](const std::string& name, Mlp& net) {

@@ -4,3 +4,8 @@ project(saferl_consumer LANGUAGES CXX)
 find_package(saferl CONFIG REQUIRED)
 add_executable(saferl_consumer main.cpp)
 target_link_libraries(saferl_consumer PRIVATE saferl::saferl)
+# the MPI piece, when the package has it
+if(TARGET saferl::mpi)
+  target_link_libraries(saferl_consumer PRIVATE saferl::mpi)
+  target_compile_definitions(saferl_consumer PRIVATE CONSUMER_HAS_MPI=1)
+endif()

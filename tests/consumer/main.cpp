@@ -4,8 +4,20 @@
 #include <random>
 
 #include <saferl/saferl.hpp>
+#ifdef CONSUMER_HAS_MPI
+#include <saferl/mpi.hpp>
+#endif
 
-int main() {
+int main(int argc, char** argv) {
+#ifdef CONSUMER_HAS_MPI
+  // outside mpirun the session is the single process
+  saferl::MpiSession mpi(argc, argv);
+  if (mpi.world().size() != 1) return 1;
+  std::printf("saferl::mpi linked; ranks: %d\n", mpi.world().size());
+#else
+  (void)argc;
+  (void)argv;
+#endif
   std::mt19937_64 rng(1);
   saferl::GaussianPolicy policy(saferl::GaussianPolicySpec{4, 2, {16}, saferl::Activation::tanh, 1.0});
   policy.initialize(rng);

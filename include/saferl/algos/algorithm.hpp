@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "saferl/core/communicator.hpp"
 #include "saferl/core/line_search.hpp"
 #include "saferl/nn/gaussian_policy.hpp"
 
@@ -24,8 +25,12 @@ struct TrustRegionOptions {
 };
 
 // What an update sees of an iteration: the batch at theta_k (normalised observations), the
-// advantages, and the constraints in per-episode units.
+// advantages, and the constraints in per-episode units. Under data-parallel training the batch
+// arrays hold this rank's share only; the episode costs, limits and length are the whole batch's.
 struct UpdateInput {
+  const Communicator* communicator = nullptr;          // null: this process holds the whole batch
+  Eigen::Index batch_offset = 0;                       // this share's first column in the whole batch
+  Eigen::Index batch_total = 0;                        // columns of the whole batch (0: this share's)
   const Eigen::MatrixXd* observations = nullptr;       // normalised, obs x N
   const Eigen::MatrixXd* actions = nullptr;            // act x N
   const Eigen::VectorXd* log_likelihoods = nullptr;    // log pi_k(a|s)
@@ -36,6 +41,11 @@ struct UpdateInput {
   Eigen::VectorXd episode_costs;                       // J_Ci(pi_k): mean episode cost (shaped if on)
   Eigen::VectorXd cost_limits;                         // d_i
   double mean_episode_length = 1.0;                    // turns per-step cost gradients into per-episode ones
+
+  const Communicator& comm() const { return communicator != nullptr ? *communicator : single_process(); }
+  Eigen::Index total() const { return batch_total > 0 ? batch_total : observations->cols(); }
+  // the mean over the whole batch (every rank's share) of a per-sample vector of this share
+  double batch_mean(const Eigen::Ref<const Eigen::VectorXd>& values) const;
 };
 
 struct UpdateStats {
@@ -97,6 +107,8 @@ class TrustRegion {
   const TrustRegionOptions& options() const { return options_; }
 
  private:
+  // this rank's share of the batch and of the Fisher subsample, as weights of its local means
+  double batch_weight_ = 1.0, fisher_weight_ = 1.0;
   const GaussianPolicy& policy_;
   const UpdateInput& input_;
   TrustRegionOptions options_;

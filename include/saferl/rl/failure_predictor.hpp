@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <random>
 
+#include "saferl/core/communicator.hpp"
 #include "saferl/nn/adam.hpp"
 #include "saferl/nn/mlp.hpp"
 #include "saferl/rl/sampler.hpp"
@@ -32,6 +33,10 @@ class FailurePredictor {
   Eigen::VectorXd labels(const Batch& batch, int cost) const;
   // `steps` Adam steps on the batch; returns the loss before
   double fit(const Eigen::Ref<const Eigen::MatrixXd>& observations, const Eigen::Ref<const Eigen::VectorXd>& labels);
+  // the same, data-parallel: this rank holds `observations` out of `total` columns over the
+  // communicator's ranks; gradients are summed over ranks before every step
+  double fit(const Eigen::Ref<const Eigen::MatrixXd>& observations, const Eigen::Ref<const Eigen::VectorXd>& labels,
+             const Communicator& communicator, Eigen::Index total);
 
   const FailurePredictorOptions& options() const { return options_; }
   Mlp& network() { return net_; }

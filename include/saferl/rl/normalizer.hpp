@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include "saferl/core/communicator.hpp"
+
 namespace saferl {
 
 class ObservationNormalizer {
@@ -12,6 +14,8 @@ class ObservationNormalizer {
 
   // folds a batch (one observation per column) into the statistics
   void update(const Eigen::Ref<const Eigen::MatrixXd>& batch);
+  // folds the union of every rank's batch into the statistics (the same on every rank)
+  void update(const Eigen::Ref<const Eigen::MatrixXd>& batch, const Communicator& communicator);
   // normalised copy of `in` (columns are observations); identity while count() == 0
   void apply(const Eigen::Ref<const Eigen::MatrixXd>& in, Eigen::Ref<Eigen::MatrixXd> out) const;
 

@@ -45,15 +45,32 @@ struct Batch {
   Eigen::Index size() const { return rewards.size(); }
 };
 
+// The copies a sampler steps, out of all the copies of a (possibly distributed) batch: under MPI
+// each rank takes a contiguous range, so the ranks' batches put together are exactly the batch a
+// single process with every copy would sample.
+struct CopyRange {
+  int first = 0;   // global index of the first copy stepped here
+  int count = 1;   // copies stepped here
+  int total = 1;   // copies in the whole batch
+  // the range of `rank` out of `ranks` when `total` copies are dealt out as evenly as possible
+  static CopyRange share(int total, int rank, int ranks);
+};
+
 class Sampler {
  public:
   Sampler(const std::string& env_name, int copies, int threads);
+  Sampler(const std::string& env_name, CopyRange range, int threads);
   ~Sampler();
 
   const EnvSpec& spec() const;
   int copies() const { return static_cast<int>(envs_.size()); }
+  const CopyRange& range() const { return range_; }
+  // of a whole batch of `steps` steps: the first column of this sampler's share, and its size
+  Eigen::Index share_offset(Eigen::Index steps) const;
+  Eigen::Index share_size(Eigen::Index steps) const;
 
-  // samples `steps` transitions with the policy applied to normalised observations
+  // samples this sampler's share of a batch of `steps` transitions (all of it when it steps
+  // every copy) with the policy applied to normalised observations
   void sample(const GaussianPolicy& policy, const ObservationNormalizer& normalizer,
               std::uint64_t seed, std::int64_t iteration, Eigen::Index steps, Batch& batch);
 
@@ -67,8 +84,8 @@ class Sampler {
                             std::uint64_t seed, int episodes, bool deterministic);
 
  private:
-  struct Worker;
   std::vector<std::unique_ptr<Env>> envs_;
+  CopyRange range_;
   int threads_;
 };
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <random>
 
+#include "saferl/core/communicator.hpp"
 #include "saferl/nn/adam.hpp"
 #include "saferl/nn/mlp.hpp"
 
@@ -29,6 +30,13 @@ class ValueFunction {
   // fits to targets; returns the mean squared error before fitting
   double fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
              const Eigen::Ref<const Eigen::VectorXd>& targets, std::uint64_t shuffle_seed);
+  // the same fit, data-parallel: this rank holds columns [offset, offset + cols) of a batch of
+  // `total` columns spread over the communicator's ranks. The minibatches are drawn from the whole
+  // batch exactly as a single process would; each rank computes the gradient over the members it
+  // holds, and the gradients are summed over ranks before every Adam step.
+  double fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+             const Eigen::Ref<const Eigen::VectorXd>& targets, std::uint64_t shuffle_seed,
+             const Communicator& communicator, Eigen::Index offset, Eigen::Index total);
 
   Mlp& network() { return net_; }
   const Mlp& network() const { return net_; }

@@ -15,6 +15,8 @@ using CheckpointData = std::map<std::string, Eigen::VectorXd>;
 void write_checkpoint(const std::string& path, const CheckpointData& data);
 // throws std::runtime_error naming the file and what is wrong with it
 CheckpointData read_checkpoint(const std::string& path);
+// the same from a checkpoint file's bytes; `source` names it in error messages
+CheckpointData parse_checkpoint(const std::string& bytes, const std::string& source);
 
 // the entry `name`, with `size` values (size < 0: any); throws naming the entry when missing or wrong
 const Eigen::VectorXd& checkpoint_entry(const CheckpointData& data, const std::string& name, Eigen::Index size = -1);

@@ -2,6 +2,13 @@
 // The training loop: sample -> shape costs -> values -> advantages -> policy update -> value fit ->
 // log -> checkpoint, in a run directory holding config.yaml (resolved), progress.csv and
 // checkpoint.bin.
+//
+// Data-parallel training: every rank of a communicator builds the same Trainer; rank r samples its
+// range of the environment copies (CopyRange::share), so the ranks' shares together are exactly
+// the batch one process would sample, and every sum over samples is summed over ranks. Every rank
+// ends each iteration with identical parameters, which the trainer checks (a hash of its whole
+// state, compared across ranks: a mismatch is an error). Only rank 0 touches the run directory;
+// on resume it reads the files and broadcasts them, so the other ranks need no shared disk.
 
 #include <iosfwd>
 #include <memory>
@@ -10,6 +17,7 @@
 #include <vector>
 
 #include "saferl/algos/algorithm.hpp"
+#include "saferl/core/communicator.hpp"
 #include "saferl/nn/gaussian_policy.hpp"
 #include "saferl/rl/failure_predictor.hpp"
 #include "saferl/rl/normalizer.hpp"
@@ -19,12 +27,24 @@
 
 namespace saferl {
 
+// wall-clock seconds of the parts of the last iteration (on this rank)
+struct IterationTiming {
+  double sample = 0;      // the sampler
+  double shaping = 0;     // failure predictor: predictions and fit
+  double advantages = 0;  // value predictions, GAE, normalisation
+  double policy = 0;      // the algorithm's update
+  double value = 0;       // value-function fits, normaliser update
+  double update() const { return shaping + advantages + policy + value; }
+  double total() const { return sample + update(); }
+};
+
 class Trainer {
  public:
   // a new run in run_dir (created; refused if it already holds a run)
-  Trainer(TrainConfig config, std::string run_dir);
+  Trainer(TrainConfig config, std::string run_dir, const Communicator& communicator = single_process());
   // continues the run in run_dir from its checkpoint; `iterations` > 0 replaces the target
-  static std::unique_ptr<Trainer> resume(const std::string& run_dir, int iterations, int threads);
+  static std::unique_ptr<Trainer> resume(const std::string& run_dir, int iterations, int threads,
+                                         const Communicator& communicator = single_process());
   ~Trainer();
 
   // trains until config().iterations, printing one line per iteration to `log` when non-null
@@ -37,17 +57,25 @@ class Trainer {
   const GaussianPolicy& policy() const { return *policy_; }
   const ObservationNormalizer& normalizer() const { return normalizer_; }
   const std::string& run_dir() const { return run_dir_; }
+  const IterationTiming& last_timing() const { return timing_; }
+  // this rank's share of each batch, and the whole batch's size
+  Eigen::Index share_size() const { return sampler_->share_size(config_.batch_size); }
+  // FNV-1a over every parameter and statistic the next iteration depends on
+  std::uint64_t state_hash() const;
   void save_checkpoint() const;
 
  private:
   struct ResumeTag {};
-  Trainer(TrainConfig config, std::string run_dir, ResumeTag);
+  Trainer(TrainConfig config, std::string run_dir, const Communicator& communicator, ResumeTag,
+          const std::string& checkpoint_bytes);
   void build();
-  void load_checkpoint();
+  void load_checkpoint(const std::string& bytes);
   void write_progress_header();
 
   TrainConfig config_;
   std::string run_dir_;
+  const Communicator& comm_;
+  IterationTiming timing_;
   EnvSpec spec_;
   std::unique_ptr<Sampler> sampler_;
   std::unique_ptr<GaussianPolicy> policy_;

@@ -1,0 +1,142 @@
+// Data-parallel training under MPI. Run by ctest as `mpirun -np 2 test_mpi`; every rank runs
+// every test. Checks, independently of the trainer's own per-iteration hash check:
+//   - after training, rank 1 holds bit for bit rank 0's policy parameters and state;
+//   - a batch that does not divide evenly (2001 steps, 3 copies over 2 ranks) works;
+//   - the 2-rank run equals a single-process run of the same config up to rounding (the ranks'
+//     shares together are the single process's batch, and every sum is summed over ranks);
+//   - a run checkpointed and resumed under MPI ends exactly where an uninterrupted run ends;
+//   - an error on one rank reaches every rank (no rank is left waiting in a collective).
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <saferl/mpi.hpp>
+#include <saferl/train/trainer.hpp>
+
+namespace saferl {
+namespace {
+namespace fs = std::filesystem;
+
+const Communicator* world = nullptr;
+
+// a directory every rank agrees on (rank 0 clears it)
+std::string shared_dir(const std::string& name) {
+  const fs::path p = fs::path(SAFERL_TEST_BINARY_DIR) / "mpi-runs" / name;
+  if (world->is_root()) fs::remove_all(p);
+  world->sum(0.0);  // a barrier
+  return p.string();
+}
+
+TrainConfig small_config(int iterations) {
+  TrainConfig c = default_config("PointCircle");
+  c.iterations = iterations;
+  c.batch_size = 2001;  // odd, over 3 copies shared by 2 ranks: shares of 1334 and 667 steps
+  c.envs = 3;
+  c.threads = 1;
+  c.seed = 3;
+  c.checkpoint_every = 2;
+  return c;
+}
+
+// rank 0's vector on every rank
+Eigen::VectorXd from_root(const Eigen::VectorXd& v) {
+  std::string bytes(reinterpret_cast<const char*>(v.data()), sizeof(double) * static_cast<std::size_t>(v.size()));
+  world->broadcast(bytes, 0);
+  Eigen::VectorXd out(static_cast<Eigen::Index>(bytes.size() / sizeof(double)));
+  std::memcpy(out.data(), bytes.data(), bytes.size());
+  return out;
+}
+
+TEST(Mpi, RunsOnTwoRanks) {
+  ASSERT_EQ(world->size(), 2) << "run this test with mpirun -np 2";
+}
+
+TEST(Mpi, RanksEndWithIdenticalParametersOnAnUnevenBatch) {
+  const std::string dir = shared_dir("identical");
+  Trainer trainer(small_config(3), dir, *world);
+  EXPECT_EQ(trainer.share_size(), world->rank() == 0 ? 1334 : 667);
+  trainer.run(nullptr);
+  const Eigen::VectorXd mine = trainer.policy().parameters();
+  const Eigen::VectorXd root = from_root(mine);
+  ASSERT_EQ(root.size(), mine.size());
+  EXPECT_EQ(std::memcmp(root.data(), mine.data(), sizeof(double) * static_cast<std::size_t>(mine.size())), 0)
+      << "rank " << world->rank() << " differs from rank 0";
+  const Eigen::VectorXd hash = from_root(Eigen::VectorXd::Constant(1, static_cast<double>(trainer.state_hash() >> 12)));
+  EXPECT_EQ(hash(0), static_cast<double>(trainer.state_hash() >> 12));
+  // only rank 0 wrote the run directory, and it holds every iteration's row
+  if (world->is_root()) {
+    std::ifstream in(fs::path(dir) / "progress.csv");
+    int lines = 0;
+    for (std::string line; std::getline(in, line);) ++lines;
+    EXPECT_EQ(lines, 4);
+  }
+}
+
+TEST(Mpi, EqualsASingleProcessRunUpToRounding) {
+  const std::string dir = shared_dir("distributed");
+  Trainer distributed(small_config(3), dir, *world);
+  distributed.run(nullptr);
+  // the reference: one process holding every copy, on rank 0
+  if (world->is_root()) {
+    const std::string single_dir = (fs::path(dir).parent_path() / "single").string();
+    fs::remove_all(single_dir);
+    Trainer single(small_config(3), single_dir, single_process());
+    single.run(nullptr);
+    const Eigen::VectorXd a = distributed.policy().parameters(), b = single.policy().parameters();
+    const double relative = (a - b).norm() / b.norm();
+    EXPECT_LT(relative, 1e-8) << "2-rank and 1-process parameters differ beyond rounding";
+    const Eigen::VectorXd ma = distributed.normalizer().mean(), mb = single.normalizer().mean();
+    EXPECT_LT((ma - mb).norm(), 1e-10 * (1 + mb.norm()));
+  }
+}
+
+TEST(Mpi, ResumeContinuesExactly) {
+  const std::string straight_dir = shared_dir("straight"), resumed_dir = shared_dir("resumed");
+  Trainer straight(small_config(4), straight_dir, *world);
+  straight.run(nullptr);
+  {
+    Trainer first(small_config(2), resumed_dir, *world);
+    first.run(nullptr);  // checkpoint at iteration 2
+  }
+  auto resumed = Trainer::resume(resumed_dir, 4, -1, *world);
+  EXPECT_EQ(resumed->iteration(), 2);
+  resumed->run(nullptr);
+  EXPECT_EQ(resumed->state_hash(), straight.state_hash());
+}
+
+TEST(Mpi, AnErrorOnRankZeroReachesEveryRank) {
+  const std::string dir = shared_dir("taken");
+  { Trainer(small_config(1), dir, *world).run(nullptr); }
+  // rank 0 finds the directory taken; the other rank must throw too rather than go on
+  EXPECT_THROW(Trainer(small_config(1), dir, *world), std::invalid_argument);
+}
+
+TEST(Mpi, TooFewCopiesForTheRanksIsNamed) {
+  TrainConfig c = small_config(1);
+  c.envs = 1;
+  try {
+    Trainer trainer(c, shared_dir("too-few"), *world);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("envs"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace saferl
+
+int main(int argc, char** argv) {
+  saferl::MpiSession mpi(argc, argv);
+  saferl::world = &mpi.world();
+  ::testing::InitGoogleTest(&argc, argv);
+  if (!mpi.world().is_root()) {
+    // one report: rank 0's (failures on other ranks still fail the run through the exit code)
+    auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
+    delete listeners.Release(listeners.default_result_printer());
+  }
+  const int failed = RUN_ALL_TESTS();
+  return mpi.world().sum(failed != 0 ? 1.0 : 0.0) > 0 ? 1 : 0;
+}
