@@ -74,6 +74,7 @@ add_library(saferl
   src/train/config.cpp
   src/train/checkpoint.cpp
   src/train/trainer.cpp
+  src/train/bench.cpp
   ${SAFERL_EMBEDDED_MODELS}
 )
 add_library(saferl::saferl ALIAS saferl)
@@ -123,7 +124,8 @@ endif()
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp apps/saferl/env_commands.cpp
   apps/saferl/train_commands.cpp
-  apps/saferl/experiment_commands.cpp)
+  apps/saferl/experiment_commands.cpp
+  apps/saferl/bench_command.cpp)
 set_target_properties(saferl_cli PROPERTIES OUTPUT_NAME saferl)
 target_link_libraries(saferl_cli PRIVATE saferl CLI11::CLI11 yaml-cpp saferl_warnings)
 if(SAFERL_HAVE_MPI)

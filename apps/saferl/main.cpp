@@ -10,6 +10,7 @@
 #include <saferl/mpi.hpp>
 #endif
 
+#include "bench_command.hpp"
 #include "demo.hpp"
 #include "env_commands.hpp"
 #include "experiment_commands.hpp"
@@ -99,6 +100,21 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--title", plot.title, "title");
   plot_cmd->add_option("--trajectory", plot.trajectory, "rollout CSV to draw instead");
 
+  saferl::cli::BenchOptions bench;
+  auto* bench_cmd = app.add_subcommand(
+      "bench", "speed against the simulator's limit: (a) bare mj_step, (b) the environment, (c) the sampler, "
+               "(d) a training iteration split into its parts, per thread count (under mpirun: per rank group); "
+               "then the update's kernels against the machine's matrix multiply");
+  bench_cmd->add_option("--env", bench.env, "environment")->capture_default_str();
+  bench_cmd->add_option("--algo", bench.algo, "algorithm of the training iteration")->capture_default_str();
+  bench_cmd->add_option("--threads", bench.threads, "thread counts to measure (default 1..all)");
+  bench_cmd->add_option("--seconds", bench.seconds, "seconds per speed measurement")->capture_default_str();
+  bench_cmd->add_option("--iterations", bench.iterations, "training iterations measured per thread count, after a warm-up")
+      ->capture_default_str();
+  bench_cmd->add_option("--batch-size", bench.batch_size, "steps per iteration (default: the environment's)");
+  bench_cmd->add_option("--set", bench.set, "key=value for any config key (repeatable)");
+  bench_cmd->add_option("--out", bench.out, "also write the figures to this CSV file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -109,6 +125,7 @@ int main(int argc, char** argv) {
     if (*envs_cmd) return saferl::cli::run_envs(xml_of);
     if (*rollout_cmd) return saferl::cli::run_rollout(rollout);
     if (*train_cmd) return saferl::cli::run_train(train, world);
+    if (*bench_cmd) return saferl::cli::run_bench(bench, world);
     if (*eval_cmd) return saferl::cli::run_eval(eval);
     if (*sweep_cmd) return saferl::cli::run_sweep(sweep);
     if (*plot_cmd) return saferl::cli::run_plot(plot);

@@ -36,6 +36,8 @@ class MujocoEnv : public Env {
                  const Eigen::Ref<const Eigen::VectorXd>& qvel) final;
   void observation(Eigen::Ref<Eigen::VectorXd> out) const final { write_observation(out); }
   const std::string& model_xml() const final { return model_text(model_file_); }
+  // the compiled model this environment simulates (shared by every copy)
+  std::shared_ptr<const mjModel> model() const { return model_; }
 
  protected:
   // spec.frame_skip and spec.timestep are checked against the model

@@ -1,0 +1,192 @@
+// saferl bench: (a) bare simulator, (b) environment interface, (c) sampler with the policy,
+// (d) a full training iteration split into its parts, for each thread count; then the update's
+// two heavy kernels (Fisher-vector product, value fit) against the machine's matrix multiply.
+#include "bench_command.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+#include <saferl/nn/gaussian_policy.hpp>
+#include <saferl/rl/value_function.hpp>
+#include <saferl/train/bench.hpp>
+#include <saferl/train/trainer.hpp>
+
+namespace saferl::cli {
+namespace {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Row {
+  int threads;
+  double bare, env, sampler;
+  IterationTiming iteration;
+  double iteration_rate;
+};
+
+// the iteration's parts, averaged over `iterations` after a warm-up one, on this rank
+IterationTiming measure_iterations(const TrainConfig& base, int threads, int iterations, const Communicator& comm) {
+  TrainConfig config = base;
+  config.threads = threads;
+  config.iterations = iterations + 1;
+  config.checkpoint_every = 1000000;  // the final checkpoint only
+  std::string dir = comm.is_root() ? (fs::temp_directory_path() / ("saferl-bench-" + std::to_string(::getpid()) + "-" +
+                                                                   std::to_string(threads)))
+                                         .string()
+                                   : std::string();
+  comm.broadcast(dir, 0);
+  if (comm.is_root()) fs::remove_all(dir);
+  IterationTiming mean;
+  {
+    Trainer trainer(config, dir, comm);
+    trainer.iterate(nullptr);  // warm-up
+    for (int i = 0; i < iterations; ++i) {
+      trainer.iterate(nullptr);
+      const IterationTiming& t = trainer.last_timing();
+      mean.sample += t.sample / iterations;
+      mean.shaping += t.shaping / iterations;
+      mean.advantages += t.advantages / iterations;
+      mean.policy += t.policy / iterations;
+      mean.value += t.value / iterations;
+    }
+  }
+  if (comm.is_root()) fs::remove_all(dir);
+  return mean;
+}
+
+}  // namespace
+
+int run_bench(const BenchOptions& o, const Communicator& comm) {
+  TrainConfig config = default_config(o.env);
+  apply_yaml(config, "env: \"" + o.env + "\"", "--env");
+  apply_assignment(config, "algo=" + o.algo);
+  if (o.batch_size > 0) apply_assignment(config, "batch_size=" + std::to_string(o.batch_size));
+  for (const std::string& a : o.set) apply_assignment(config, a);
+  validate(config);
+  if (!(o.seconds > 0)) throw std::invalid_argument("--seconds must be > 0");
+  if (o.iterations < 1) throw std::invalid_argument("--iterations must be >= 1");
+  const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  std::vector<int> thread_counts = o.threads;
+  if (thread_counts.empty())
+    for (int t = 1; t <= std::max(1, hardware / comm.local_size()); ++t) thread_counts.push_back(t);
+  for (int t : thread_counts)
+    if (t < 1) throw std::invalid_argument("--threads: every count must be >= 1");
+  const bool root = comm.is_root();
+  const EnvSpec spec = env_spec(config.env);
+  const CopyRange range = CopyRange::share(config.envs, comm.rank(), comm.size());
+  if (root)
+    std::printf("saferl bench: %s, %s, batch %lld over %d copies, %d rank(s), %d hardware thread(s) here\n",
+                config.env.c_str(), config.algo.c_str(), static_cast<long long>(config.batch_size), config.envs,
+                comm.size(), hardware);
+
+  std::vector<Row> rows;
+  for (int threads : thread_counts) {
+    Row r{};
+    r.threads = threads;
+    // every rank measures at once; the group's rate is the sum
+    r.bare = comm.sum(bare_simulator_rate(config.env, o.seconds, threads));
+    r.env = comm.sum(environment_rate(config.env, o.seconds, threads));
+    r.sampler = comm.sum(sampler_rate(config, config.batch_size, threads, o.seconds, range));
+    r.iteration = measure_iterations(config, threads, o.iterations, comm);
+    r.iteration_rate = static_cast<double>(config.batch_size) / r.iteration.total();
+    rows.push_back(r);
+  }
+
+  if (root) {
+    std::printf("\nsteps per second (ratio to (a), the bare simulator, at the same thread count)\n");
+    std::printf("%7s %14s %14s %7s %14s %7s %14s %7s\n", "threads", "(a) bare sim", "(b) env", "b/a", "(c) sampler",
+                "c/a", "(d) training", "d/a");
+    for (const Row& r : rows)
+      std::printf("%7d %14.0f %14.0f %6.1f%% %14.0f %6.1f%% %14.0f %6.1f%%\n", r.threads, r.bare, r.env,
+                  100 * r.env / r.bare, r.sampler, 100 * r.sampler / r.bare, r.iteration_rate,
+                  100 * r.iteration_rate / r.bare);
+    std::printf("\n(d) one training iteration, seconds (share of the iteration)\n");
+    std::printf("%7s %9s %16s %16s %16s %16s %16s\n", "threads", "total", "sampling", "shaping", "advantages",
+                "policy update", "value fits");
+    auto part = [](double x, double total) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.3f (%4.1f%%)", x, 100 * x / total);
+      return std::string(buf);
+    };
+    for (const Row& r : rows) {
+      const IterationTiming& t = r.iteration;
+      std::printf("%7d %9.3f %16s %16s %16s %16s %16s\n", r.threads, t.total(), part(t.sample, t.total()).c_str(),
+                  part(t.shaping, t.total()).c_str(), part(t.advantages, t.total()).c_str(),
+                  part(t.policy, t.total()).c_str(), part(t.value, t.total()).c_str());
+    }
+  }
+
+  // the update's kernels on one thread of rank 0, against the machine's matrix multiply
+  double gemm = 0, fvp_rate = 0, value_rate = 0, fvp_flops = 0, value_flops = 0;
+  Eigen::Index fisher_batch = 0;
+  if (root) {
+    gemm = matmul_rate(512, o.seconds);
+    GaussianPolicy policy(GaussianPolicySpec{spec.observation_size, spec.action_size, config.policy_hidden,
+                                             parse_activation(config.activation), config.initial_std});
+    std::mt19937_64 rng(config.seed);
+    policy.initialize(rng);
+    // observations of a real batch, normalised by its own statistics
+    Sampler sampler(config.env, config.envs, 1);
+    Batch batch;
+    ObservationNormalizer normalizer(spec.observation_size);
+    sampler.sample(policy, normalizer, config.seed, 0, config.batch_size, batch);
+    normalizer.update(batch.observations);
+    Eigen::MatrixXd obs(spec.observation_size, batch.size());
+    normalizer.apply(batch.observations, obs);
+    fisher_batch = std::max<Eigen::Index>(1, static_cast<Eigen::Index>(config.fvp_fraction * static_cast<double>(obs.cols())));
+    Eigen::MatrixXd fisher_obs(obs.rows(), fisher_batch);
+    for (Eigen::Index j = 0; j < fisher_batch; ++j) fisher_obs.col(j) = obs.col(j * obs.cols() / fisher_batch);
+    FisherVectorProduct fvp(policy, fisher_obs, config.damping);
+    Eigen::VectorXd v = Eigen::VectorXd::Random(policy.parameter_count()), out;
+    fvp.apply(v, out);
+    long products = 0;
+    auto t0 = Clock::now();
+    do {
+      fvp.apply(v, out);
+      ++products;
+    } while (since(t0) < o.seconds);
+    fvp_flops = fisher_vector_product_flops(policy.mean_network().spec()) * static_cast<double>(fisher_batch);
+    fvp_rate = fvp_flops * static_cast<double>(products) / since(t0);
+
+    ValueFunction value(spec.observation_size, config.value_hidden, parse_activation(config.activation),
+                        ValueFitOptions{config.value_epochs, config.value_minibatch, config.value_lr, config.value_l2}, rng);
+    const Eigen::VectorXd targets = Eigen::VectorXd::Random(obs.cols());
+    const MlpSpec& vspec = value.network().spec();
+    const Eigen::Index used = obs.cols() / config.value_minibatch * config.value_minibatch;  // whole minibatches
+    value_flops = forward_flops(vspec) * static_cast<double>(obs.cols()) +
+                  training_step_flops(vspec) * static_cast<double>(used) * config.value_epochs;
+    t0 = Clock::now();
+    value.fit(obs, targets, 1);
+    value_rate = value_flops / since(t0);
+    std::printf("\nupdate kernels, one thread (double precision; GFLOP/s and share of the matrix multiply)\n");
+    std::printf("  matrix multiply 512^3:          %7.2f GFLOP/s\n", gemm * 1e-9);
+    std::printf("  Fisher-vector product (%6lld samples, %.3g FLOP): %7.2f GFLOP/s  %5.1f%%\n",
+                static_cast<long long>(fisher_batch), fvp_flops, fvp_rate * 1e-9, 100 * fvp_rate / gemm);
+    std::printf("  value fit (%lld samples x %d epochs, minibatch %d, %.3g FLOP): %7.2f GFLOP/s  %5.1f%%\n",
+                static_cast<long long>(obs.cols()), config.value_epochs, config.value_minibatch, value_flops,
+                value_rate * 1e-9, 100 * value_rate / gemm);
+  }
+
+  if (root && !o.out.empty()) {
+    std::ofstream csv(o.out);
+    csv << "env,algo,batch,ranks,threads,bare_sim_steps_s,env_steps_s,sampler_steps_s,training_steps_s,"
+           "iteration_s,sample_s,shaping_s,advantages_s,policy_s,value_s,matmul_flops,fvp_flops_s,value_fit_flops_s\n";
+    for (const Row& r : rows)
+      csv << config.env << ',' << config.algo << ',' << config.batch_size << ',' << comm.size() << ',' << r.threads << ','
+          << r.bare << ',' << r.env << ',' << r.sampler << ',' << r.iteration_rate << ',' << r.iteration.total() << ','
+          << r.iteration.sample << ',' << r.iteration.shaping << ',' << r.iteration.advantages << ','
+          << r.iteration.policy << ',' << r.iteration.value << ',' << gemm << ',' << fvp_rate << ',' << value_rate
+          << '\n';
+    if (!csv) throw std::runtime_error("cannot write " + o.out);
+    std::printf("wrote %s\n", o.out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace saferl::cli

@@ -1,0 +1,33 @@
+#pragma once
+// Speed measurements behind `saferl bench`: how close each layer of the training loop comes to the
+// simulator's own speed, and how fast the update's kernels run against the machine's
+// matrix-multiply throughput. Each function measures for about `seconds` of wall-clock time and
+// returns a rate; `threads` runs that many independent copies side by side (rates summed).
+
+#include <Eigen/Core>
+#include <string>
+
+#include "saferl/nn/mlp.hpp"
+#include "saferl/rl/sampler.hpp"
+#include "saferl/train/config.hpp"
+
+namespace saferl {
+
+// (a) bare MuJoCo: mj_step x frame_skip on the environment's own compiled model, random controls,
+// restarted as often as the task's episodes; environment steps per second
+double bare_simulator_rate(const std::string& env, double seconds, int threads);
+// (b) the environment through saferl's interface with uniformly random actions
+double environment_rate(const std::string& env, double seconds, int threads);
+// (c) the sampler with an (untrained) policy of the config: this range's share of `batch` steps
+// over config.envs copies, on `threads` threads, sampled repeatedly for about `seconds`
+double sampler_rate(const TrainConfig& config, Eigen::Index batch, int threads, double seconds,
+                    const CopyRange& range);
+
+// double-precision n x n x n matrix product (Eigen), FLOP/s
+double matmul_rate(int n, double seconds);
+// floating-point operations of the matrix products of one pass over one sample
+double forward_flops(const MlpSpec& spec);
+double fisher_vector_product_flops(const MlpSpec& spec);  // forward-mode JVP + reverse pass
+double training_step_flops(const MlpSpec& spec);          // forward + reverse pass (weights and inputs)
+
+}  // namespace saferl

@@ -1,0 +1,143 @@
+#include "saferl/train/bench.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <chrono>
+#include <random>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "envs/mujoco_env.hpp"
+#include "saferl/rl/sampler.hpp"
+
+namespace saferl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// runs `work(thread index)` -> steps per second on `threads` threads at once; the sum
+template <class Work>
+double on_threads(int threads, Work&& work) {
+  if (threads < 1) throw std::invalid_argument("bench: threads must be >= 1");
+  std::vector<double> rates(static_cast<std::size_t>(threads), 0.0);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back([&, t] { rates[static_cast<std::size_t>(t)] = work(t); });
+  for (std::thread& th : pool) th.join();
+  double sum = 0;
+  for (double r : rates) sum += r;
+  return sum;
+}
+
+// uniformly random actions in the environment's box, 4096 of them reused in turn
+Eigen::MatrixXd random_actions(const EnvSpec& spec, std::uint64_t seed) {
+  Eigen::MatrixXd actions(spec.action_size, 4096);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (Eigen::Index j = 0; j < actions.cols(); ++j)
+    for (int i = 0; i < spec.action_size; ++i)
+      actions(i, j) = spec.action_low(i) + (spec.action_high(i) - spec.action_low(i)) * u(rng);
+  return actions;
+}
+
+}  // namespace
+
+double bare_simulator_rate(const std::string& name, double seconds, int threads) {
+  return on_threads(threads, [&](int t) {
+    const auto env = make_env(name);
+    const auto* mujoco_env = dynamic_cast<const envs::MujocoEnv*>(env.get());
+    if (mujoco_env == nullptr) throw std::invalid_argument("bench: " + name + " is not a MuJoCo environment");
+    const std::shared_ptr<const mjModel> model = mujoco_env->model();
+    const mjModel* m = model.get();
+    mjData* d = mj_makeData(m);
+    const EnvSpec& spec = env->spec();
+    const Eigen::MatrixXd controls = random_actions(spec, 1 + static_cast<std::uint64_t>(t));
+    long steps = 0;
+    const auto t0 = Clock::now();
+    do {
+      for (int k = 0; k < 500; ++k, ++steps) {
+        // restart as often as the task's episodes would, so that the simulation stays in the
+        // regime the environment measures (no runaway states)
+        if (steps % spec.max_episode_steps == 0) mj_resetData(m, d);
+        const double* c = controls.col(steps % controls.cols()).data();
+        for (int i = 0; i < m->nu; ++i) d->ctrl[i] = c[i];
+        for (int f = 0; f < spec.frame_skip; ++f) mj_step(m, d);
+      }
+    } while (since(t0) < seconds);
+    const double rate = static_cast<double>(steps) / since(t0);
+    mj_deleteData(d);
+    return rate;
+  });
+}
+
+double environment_rate(const std::string& name, double seconds, int threads) {
+  return on_threads(threads, [&](int t) {
+    const auto env = make_env(name);
+    const EnvSpec& spec = env->spec();
+    Eigen::VectorXd obs(spec.observation_size), costs(spec.cost_count());
+    const Eigen::MatrixXd actions = random_actions(spec, 1 + static_cast<std::uint64_t>(t));
+    env->reset(static_cast<std::uint64_t>(t), obs);
+    long steps = 0;
+    const auto t0 = Clock::now();
+    do {
+      for (int k = 0; k < 500; ++k, ++steps) {
+        const StepOutcome s = env->step(actions.col(steps % actions.cols()), obs, costs);
+        if (s.terminated || s.truncated) env->reset(obs);
+      }
+    } while (since(t0) < seconds);
+    return static_cast<double>(steps) / since(t0);
+  });
+}
+
+double sampler_rate(const TrainConfig& config, Eigen::Index batch, int threads, double seconds,
+                    const CopyRange& range) {
+  const EnvSpec spec = env_spec(config.env);
+  GaussianPolicy policy(GaussianPolicySpec{spec.observation_size, spec.action_size, config.policy_hidden,
+                                           parse_activation(config.activation), config.initial_std});
+  std::mt19937_64 rng(config.seed);
+  policy.initialize(rng);
+  ObservationNormalizer normalizer(spec.observation_size);
+  Sampler sampler(config.env, range, threads);
+  Batch out;
+  sampler.sample(policy, normalizer, config.seed, 0, batch, out);  // warm-up: first touch of the buffers
+  long steps = 0;
+  const auto t0 = Clock::now();
+  for (int it = 1; steps == 0 || since(t0) < seconds; ++it) {
+    sampler.sample(policy, normalizer, config.seed, it, batch, out);
+    steps += out.size();
+  }
+  return static_cast<double>(steps) / since(t0);
+}
+
+double matmul_rate(int n, double seconds) {
+  const Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n), b = Eigen::MatrixXd::Random(n, n);
+  Eigen::MatrixXd c(n, n);
+  c.noalias() = a * b;  // warm-up
+  long products = 0;
+  const auto t0 = Clock::now();
+  do {
+    c.noalias() = a * b;
+    ++products;
+  } while (since(t0) < seconds);
+  const double rate = 2.0 * n * n * static_cast<double>(n) * static_cast<double>(products) / since(t0);
+  return c(0, 0) == c(0, 0) ? rate : 0.0;  // reads the result so the products stay
+}
+
+namespace {
+// 2 * in * out per layer, each counted `first` times for the first layer and `other` times after
+double layer_flops(const MlpSpec& spec, double first, double other) {
+  double flops = 0;
+  for (std::size_t l = 0; l + 1 < spec.layer_sizes.size(); ++l)
+    flops += (l == 0 ? first : other) * 2.0 * spec.layer_sizes[l] * spec.layer_sizes[l + 1];
+  return flops;
+}
+}  // namespace
+
+double forward_flops(const MlpSpec& spec) { return layer_flops(spec, 1, 1); }
+// JVP: dW a (+ W t after the first layer); reverse: dz a' (+ W' dz after the first layer)
+double fisher_vector_product_flops(const MlpSpec& spec) { return layer_flops(spec, 2, 4); }
+// forward, then dz a' (+ W' dz after the first layer)
+double training_step_flops(const MlpSpec& spec) { return layer_flops(spec, 2, 3); }
+
+}  // namespace saferl
