@@ -126,8 +126,9 @@ std::vector<std::string> without_timing(const std::vector<Row>& rows) {
   return out;
 }
 
-// Tests that the thread count does not change results: one and two sampler threads give the
-// same progress rows (timings aside) and the same final policy, bit for bit.
+// Tests that the thread count does not change results: one and two threads (sampler copies, and
+// the policy update, value fits and predictor fit running side by side) give the same progress
+// rows (timings aside) and the same final state, bit for bit.
 TEST(Training, ResultsDoNotDependOnTheThreadCount) {
   const std::string a = temp_dir("threads1"), b = temp_dir("threads2");
   TrainConfig c = point_circle("cpo", 3, 3000);
@@ -139,6 +140,7 @@ TEST(Training, ResultsDoNotDependOnTheThreadCount) {
   tb.run(nullptr);
   EXPECT_EQ(without_timing(read_progress(a)), without_timing(read_progress(b)));
   EXPECT_EQ(ta.policy().parameters(), tb.policy().parameters());
+  EXPECT_EQ(ta.state_hash(), tb.state_hash());
   fs::remove_all(a);
   fs::remove_all(b);
 }

@@ -54,6 +54,7 @@ IterationTiming measure_iterations(const TrainConfig& base, int threads, int ite
       mean.advantages += t.advantages / iterations;
       mean.policy += t.policy / iterations;
       mean.value += t.value / iterations;
+      mean.update_wall += t.update_wall / iterations;
     }
   }
   if (comm.is_root()) fs::remove_all(dir);
@@ -106,9 +107,10 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
       std::printf("%7d %14.0f %14.0f %6.1f%% %14.0f %6.1f%% %14.0f %6.1f%%\n", r.threads, r.bare, r.env,
                   100 * r.env / r.bare, r.sampler, 100 * r.sampler / r.bare, r.iteration_rate,
                   100 * r.iteration_rate / r.bare);
-    std::printf("\n(d) one training iteration, seconds (share of the iteration)\n");
-    std::printf("%7s %9s %16s %16s %16s %16s %16s\n", "threads", "total", "sampling", "shaping", "advantages",
-                "policy update", "value fits");
+    std::printf("\n(d) one training iteration, seconds (share of the iteration); with one rank and several threads\n"
+                "    the policy update, value fits and predictor fit run side by side, so the parts overlap\n");
+    std::printf("%7s %9s %16s %16s %16s %16s %16s %16s\n", "threads", "total", "sampling", "update (wall)", "shaping",
+                "advantages", "policy update", "value fits");
     auto part = [](double x, double total) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.3f (%4.1f%%)", x, 100 * x / total);
@@ -116,8 +118,8 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
     };
     for (const Row& r : rows) {
       const IterationTiming& t = r.iteration;
-      std::printf("%7d %9.3f %16s %16s %16s %16s %16s\n", r.threads, t.total(), part(t.sample, t.total()).c_str(),
-                  part(t.shaping, t.total()).c_str(), part(t.advantages, t.total()).c_str(),
+      std::printf("%7d %9.3f %16s %16s %16s %16s %16s %16s\n", r.threads, t.total(), part(t.sample, t.total()).c_str(),
+                  part(t.update(), t.total()).c_str(), part(t.shaping, t.total()).c_str(), part(t.advantages, t.total()).c_str(),
                   part(t.policy, t.total()).c_str(), part(t.value, t.total()).c_str());
     }
   }
@@ -176,11 +178,11 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
   if (root && !o.out.empty()) {
     std::ofstream csv(o.out);
     csv << "env,algo,batch,ranks,threads,bare_sim_steps_s,env_steps_s,sampler_steps_s,training_steps_s,"
-           "iteration_s,sample_s,shaping_s,advantages_s,policy_s,value_s,matmul_flops,fvp_flops_s,value_fit_flops_s\n";
+           "iteration_s,sample_s,update_s,shaping_s,advantages_s,policy_s,value_s,matmul_flops,fvp_flops_s,value_fit_flops_s\n";
     for (const Row& r : rows)
       csv << config.env << ',' << config.algo << ',' << config.batch_size << ',' << comm.size() << ',' << r.threads << ','
           << r.bare << ',' << r.env << ',' << r.sampler << ',' << r.iteration_rate << ',' << r.iteration.total() << ','
-          << r.iteration.sample << ',' << r.iteration.shaping << ',' << r.iteration.advantages << ','
+          << r.iteration.sample << ',' << r.iteration.update() << ',' << r.iteration.shaping << ',' << r.iteration.advantages << ','
           << r.iteration.policy << ',' << r.iteration.value << ',' << gemm << ',' << fvp_rate << ',' << value_rate
           << '\n';
     if (!csv) throw std::runtime_error("cannot write " + o.out);

@@ -58,6 +58,7 @@ TrustRegion::TrustRegion(const GaussianPolicy& policy, const UpdateInput& input,
   if (!(options.fvp_fraction > 0 && options.fvp_fraction <= 1)) throw std::invalid_argument("fvp_fraction must be in (0, 1]");
   old_means_ = policy.mean(*input.observations, ws_);
   old_log_std_ = policy.log_std();
+  evaluate_means(theta_k_, old_means_);  // theta_k's surrogates need no forward pass
   Eigen::Index fisher_total = 0;
   Eigen::MatrixXd fisher_obs = subsample(*input.observations, options.fvp_fraction, input.batch_offset, input.total(),
                                          fisher_total);
@@ -98,16 +99,32 @@ Eigen::VectorXd TrustRegion::solve(const Eigen::VectorXd& v) {
   return norm * conjugate_gradient(H, unit, {options_.cg_iterations, options_.cg_residual_tolerance}).x;
 }
 
-double TrustRegion::surrogate(const Eigen::VectorXd& theta, const Eigen::Ref<const Eigen::VectorXd>& advantages) {
+void TrustRegion::evaluate_means(const Eigen::VectorXd& theta, const Eigen::MatrixXd& means) {
   trial_.set_parameters(theta);
-  const double local = trial_.surrogate(*input_.observations, *input_.actions, *input_.log_likelihoods, advantages, ws_);
+  trial_.log_likelihood_of_means(means, *input_.actions, ws_, scratch_);
+  cached_ratio_ = (scratch_ - *input_.log_likelihoods).array().exp();
+  cached_kl_ = trial_.mean_kl_of_means(means, old_means_, old_log_std_, ws_);
+  cached_theta_ = theta;
+}
+
+void TrustRegion::evaluate(const Eigen::VectorXd& theta) {
+  if (theta.size() == cached_theta_.size() && theta == cached_theta_) return;
+  trial_.set_parameters(theta);
+  evaluate_means(theta, trial_.mean(*input_.observations, ws_));
+}
+
+double TrustRegion::surrogate(const Eigen::VectorXd& theta, const Eigen::Ref<const Eigen::VectorXd>& advantages) {
+  if (advantages.size() != cached_ratio_.size() && cached_ratio_.size() > 0)
+    throw std::invalid_argument("TrustRegion::surrogate: one advantage per sample");
+  evaluate(theta);
+  // mean_i(ratio_i * A_i), as GaussianPolicy::surrogate computes it
+  const double local = (cached_ratio_ * advantages.array() / static_cast<double>(advantages.size())).sum();
   return input_.comm().distributed() ? input_.comm().sum(batch_weight_ * local) : local;
 }
 
 double TrustRegion::kl(const Eigen::VectorXd& theta) {
-  trial_.set_parameters(theta);
-  const double local = trial_.mean_kl(*input_.observations, old_means_, old_log_std_, ws_);
-  return input_.comm().distributed() ? input_.comm().sum(batch_weight_ * local) : local;
+  evaluate(theta);
+  return input_.comm().distributed() ? input_.comm().sum(batch_weight_ * cached_kl_) : cached_kl_;
 }
 
 LineSearchResult TrustRegion::line_search(GaussianPolicy& policy, const Eigen::VectorXd& full_step,

@@ -91,7 +91,13 @@ void GaussianPolicy::log_likelihood(const Eigen::Ref<const Eigen::MatrixXd>& obs
                                     const Eigen::Ref<const Eigen::MatrixXd>& actions,
                                     PolicyWorkspace& workspace, Eigen::VectorXd& out) const {
   check_batch("actions", actions.rows(), action_size(), actions.cols(), observations.cols());
-  const Eigen::MatrixXd& mu = mean(observations, workspace);
+  log_likelihood_of_means(mean(observations, workspace), actions, workspace, out);
+}
+
+void GaussianPolicy::log_likelihood_of_means(const Eigen::Ref<const Eigen::MatrixXd>& mu,
+                                             const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                                             PolicyWorkspace& workspace, Eigen::VectorXd& out) const {
+  check_batch("actions", actions.rows(), action_size(), actions.cols(), mu.cols());
   const Eigen::ArrayXd inv_std = (-log_std_.array()).exp();
   workspace.scratch = ((actions - mu).array().colwise() * inv_std).matrix();
   out = -0.5 * workspace.scratch.colwise().squaredNorm().transpose();
@@ -106,7 +112,15 @@ void GaussianPolicy::weighted_log_likelihood_gradient(
   check_batch("actions", actions.rows(), action_size(), actions.cols(), observations.cols());
   if (weights.size() != observations.cols() || gradient.size() != parameter_count())
     throw std::invalid_argument("GaussianPolicy: weights or gradient have the wrong size");
-  const Eigen::MatrixXd& mu = mean(observations, workspace);
+  mean(observations, workspace);
+  gradient_after_forward(observations, actions, weights, workspace, gradient);
+}
+
+void GaussianPolicy::gradient_after_forward(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                                            const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                                            const Eigen::Ref<const Eigen::VectorXd>& weights,
+                                            PolicyWorkspace& workspace, Eigen::Ref<Eigen::VectorXd> gradient) const {
+  const Eigen::MatrixXd& mu = workspace.network.post.back();
   const Eigen::ArrayXd inv_std = (-log_std_.array()).exp();
   // standardised residuals z = (a - mu) / std
   workspace.scratch = ((actions - mu).array().colwise() * inv_std).matrix();
@@ -141,8 +155,8 @@ double GaussianPolicy::surrogate(const Eigen::Ref<const Eigen::MatrixXd>& observ
   const double value = workspace.per_sample.sum();
   if (gradient != nullptr) {
     gradient->resize(parameter_count());
-    weighted_log_likelihood_gradient(observations, actions, workspace.per_sample, workspace,
-                                     *gradient);
+    // log_likelihood left the forward pass in the workspace
+    gradient_after_forward(observations, actions, workspace.per_sample, workspace, *gradient);
   }
   return value;
 }
@@ -156,16 +170,12 @@ double GaussianPolicy::mean_kl(const Eigen::Ref<const Eigen::MatrixXd>& observat
   if (old_log_std.size() != action_size())
     throw std::invalid_argument("GaussianPolicy::mean_kl: old_log_std has the wrong size");
   const Eigen::MatrixXd& mu = mean(observations, workspace);
-  const Eigen::ArrayXd inv_var = (-2.0 * log_std_.array()).exp();
-  const Eigen::ArrayXd old_var = (2.0 * old_log_std.array()).exp();
-  // KL(N(mu_o, s_o^2) || N(mu, s^2)) = log s - log s_o + (s_o^2 + (mu_o - mu)^2) / (2 s^2) - 1/2
-  workspace.scratch = mu - old_means;  // mu - mu_o
-  const Eigen::ArrayXd mean_square_diff =
-      workspace.scratch.array().square().rowwise().sum() / static_cast<double>(n);
-  const double value = (log_std_ - old_log_std).sum() +
-                       (0.5 * inv_var * (old_var + mean_square_diff)).sum() -
-                       0.5 * static_cast<double>(action_size());
+  const double value = mean_kl_of_means(mu, old_means, old_log_std, workspace);
   if (gradient != nullptr) {
+    const Eigen::ArrayXd inv_var = (-2.0 * log_std_.array()).exp();
+    const Eigen::ArrayXd old_var = (2.0 * old_log_std.array()).exp();
+    const Eigen::ArrayXd mean_square_diff =
+        workspace.scratch.array().square().rowwise().sum() / static_cast<double>(n);
     gradient->resize(parameter_count());
     const Eigen::Index n_net = mean_network_.parameter_count();
     // d/d log s_j: 1 - (s_o^2 + mean (mu_o - mu)^2) / s^2
@@ -177,6 +187,24 @@ double GaussianPolicy::mean_kl(const Eigen::Ref<const Eigen::MatrixXd>& observat
                            gradient->head(n_net));
   }
   return value;
+}
+
+double GaussianPolicy::mean_kl_of_means(const Eigen::Ref<const Eigen::MatrixXd>& mu,
+                                        const Eigen::Ref<const Eigen::MatrixXd>& old_means,
+                                        const Eigen::Ref<const Eigen::VectorXd>& old_log_std,
+                                        PolicyWorkspace& workspace) const {
+  const Eigen::Index n = mu.cols();
+  check_batch("old_means", old_means.rows(), action_size(), old_means.cols(), n);
+  if (old_log_std.size() != action_size())
+    throw std::invalid_argument("GaussianPolicy::mean_kl: old_log_std has the wrong size");
+  const Eigen::ArrayXd inv_var = (-2.0 * log_std_.array()).exp();
+  const Eigen::ArrayXd old_var = (2.0 * old_log_std.array()).exp();
+  // KL(N(mu_o, s_o^2) || N(mu, s^2)) = log s - log s_o + (s_o^2 + (mu_o - mu)^2) / (2 s^2) - 1/2
+  workspace.scratch = mu - old_means;  // mu - mu_o, left in the workspace for mean_kl's gradient
+  const Eigen::ArrayXd mean_square_diff =
+      workspace.scratch.array().square().rowwise().sum() / static_cast<double>(n);
+  return (log_std_ - old_log_std).sum() + (0.5 * inv_var * (old_var + mean_square_diff)).sum() -
+         0.5 * static_cast<double>(action_size());
 }
 
 FisherVectorProduct::FisherVectorProduct(const GaussianPolicy& policy,

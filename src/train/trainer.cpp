@@ -1,9 +1,11 @@
 #include "saferl/train/trainer.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -158,6 +160,7 @@ void Trainer::build() {
   spec_ = env_spec(config_.env);
   // threads: all of this rank's share of the machine's hardware threads by default
   const int threads = config_.threads > 0 ? config_.threads : std::max(1, hardware_threads() / comm_.local_size());
+  threads_ = threads;
   sampler_ = std::make_unique<Sampler>(config_.env, CopyRange::share(config_.envs, comm_.rank(), comm_.size()), threads);
   std::mt19937_64 init(mix_seed(config_.seed, 0x1417));
   const Activation act = parse_activation(config_.activation);
@@ -230,14 +233,14 @@ void Trainer::iterate(std::ostream* log) {
   normalizer_.apply(batch_.observations, obs);
   normalizer_.apply(batch_.bootstrap_observations, boot);
 
-  // cost shaping: C+ = C + alpha P(s), with the predictor as it stands; then refit it
+  const auto t_update = Clock::now();
+  // cost shaping: C+ = C + alpha P(s), with the predictor as it stands (refitted below)
   Eigen::MatrixXd shaped = batch_.costs;
   for (int i = 0; i < static_cast<int>(predictors_.size()); ++i) {
     FailurePredictor& predictor = *predictors_[static_cast<std::size_t>(i)];
     Eigen::VectorXd p;
     predictor.predict(obs, p);
     shaped.row(i) += predictor.options().alpha * p.transpose();
-    predictor.fit(obs, predictor.labels(batch_, i), comm_, total);
   }
   timing_.shaping = lap();
 
@@ -300,17 +303,71 @@ void Trainer::iterate(std::ostream* log) {
   }
   timing_.advantages = lap();
 
-  const UpdateStats stats = algorithm_->update(*policy_, input);
-  timing_.policy = lap();
-
-  const double value_loss = reward_value_->fit(obs, reward.returns, mix_seed(config_.seed, k, 0xfa1), comm_, offset, total);
+  // what is left is independent tasks: the policy update, each value fit, each predictor fit.
+  // Each reads the batch and writes only its own model, so running them at the same time on
+  // several threads gives the same result as one after another. Under MPI they run in turn (every
+  // rank must enter the collectives in the same order, from one thread).
+  UpdateStats stats;
+  std::vector<double> value_losses(static_cast<std::size_t>(m) + 1, 0.0);
+  std::vector<double> task_seconds(3, 0.0);  // policy, value fits, predictor fits
+  std::vector<std::function<void()>> tasks;
+  std::vector<int> task_kind;
+  tasks.emplace_back([&] { stats = algorithm_->update(*policy_, input); });
+  task_kind.push_back(0);
+  tasks.emplace_back([&] {
+    value_losses[0] = reward_value_->fit(obs, reward.returns, mix_seed(config_.seed, k, 0xfa1), comm_, offset, total);
+  });
+  task_kind.push_back(1);
+  for (int i = 0; i < m; ++i) {
+    tasks.emplace_back([&, i] {
+      value_losses[static_cast<std::size_t>(i) + 1] = cost_values_[static_cast<std::size_t>(i)]->fit(
+          obs, cost_returns[static_cast<std::size_t>(i)],
+          mix_seed(config_.seed, k, 0xfa2 + static_cast<std::uint64_t>(i)), comm_, offset, total);
+    });
+    task_kind.push_back(1);
+  }
+  for (int i = 0; i < static_cast<int>(predictors_.size()); ++i) {
+    tasks.emplace_back([&, i] {
+      FailurePredictor& predictor = *predictors_[static_cast<std::size_t>(i)];
+      predictor.fit(obs, predictor.labels(batch_, i), comm_, total);
+    });
+    task_kind.push_back(2);
+  }
+  std::vector<double> durations(tasks.size(), 0.0);
+  auto run_task = [&](std::size_t j) {
+    const auto t0 = Clock::now();
+    tasks[j]();
+    durations[j] = seconds_since(t0);
+  };
+  const int workers = comm_.distributed() ? 1 : std::min<int>(threads_, static_cast<int>(tasks.size()));
+  if (workers <= 1) {
+    for (std::size_t j = 0; j < tasks.size(); ++j) run_task(j);
+  } else {
+    std::atomic<std::size_t> next{0};
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
+    std::vector<std::thread> pool;
+    for (int w = 0; w < workers; ++w)
+      pool.emplace_back([&, w] {
+        try {
+          for (std::size_t j = next++; j < tasks.size(); j = next++) run_task(j);
+        } catch (...) {
+          errors[static_cast<std::size_t>(w)] = std::current_exception();
+        }
+      });
+    for (std::thread& th : pool) th.join();
+    for (const std::exception_ptr& e : errors)
+      if (e) std::rethrow_exception(e);
+  }
+  for (std::size_t j = 0; j < tasks.size(); ++j) task_seconds[static_cast<std::size_t>(task_kind[j])] += durations[j];
+  const double value_loss = value_losses[0];
   double cost_value_loss = 0.0;
-  for (int i = 0; i < m; ++i)
-    cost_value_loss += cost_values_[static_cast<std::size_t>(i)]->fit(
-        obs, cost_returns[static_cast<std::size_t>(i)], mix_seed(config_.seed, k, 0xfa2 + static_cast<std::uint64_t>(i)),
-        comm_, offset, total);
+  for (int i = 0; i < m; ++i) cost_value_loss += value_losses[static_cast<std::size_t>(i) + 1];
+  lap();
   if (config_.normalize_observations) normalizer_.update(batch_.observations, comm_);
-  timing_.value = lap();
+  timing_.policy = task_seconds[0];
+  timing_.value = task_seconds[1] + lap();
+  timing_.shaping += task_seconds[2];
+  timing_.update_wall = seconds_since(t_update);
 
   ++iteration_;
   env_steps_ += total;

@@ -109,6 +109,13 @@ class TrustRegion {
  private:
   // this rank's share of the batch and of the Fisher subsample, as weights of its local means
   double batch_weight_ = 1.0, fisher_weight_ = 1.0;
+  // the last candidate evaluated: one forward pass gives its KL and every surrogate
+  void evaluate(const Eigen::VectorXd& theta);
+  void evaluate_means(const Eigen::VectorXd& theta, const Eigen::MatrixXd& means);
+  Eigen::VectorXd cached_theta_;
+  Eigen::ArrayXd cached_ratio_;  // pi_theta(a|s) / pi_k(a|s) per sample
+  double cached_kl_ = 0.0;
+  Eigen::VectorXd scratch_;
   const GaussianPolicy& policy_;
   const UpdateInput& input_;
   TrustRegionOptions options_;

@@ -62,6 +62,15 @@ class GaussianPolicy {
                                         PolicyWorkspace& workspace,
                                         Eigen::Ref<Eigen::VectorXd> gradient) const;
 
+  // the same quantities from means already computed by mean() (no forward pass)
+  void log_likelihood_of_means(const Eigen::Ref<const Eigen::MatrixXd>& means,
+                               const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                               PolicyWorkspace& workspace, Eigen::VectorXd& out) const;
+  double mean_kl_of_means(const Eigen::Ref<const Eigen::MatrixXd>& means,
+                          const Eigen::Ref<const Eigen::MatrixXd>& old_means,
+                          const Eigen::Ref<const Eigen::VectorXd>& old_log_std,
+                          PolicyWorkspace& workspace) const;
+
   // entropy of the (state-independent) action distribution, in nats
   double entropy() const;
 
@@ -81,6 +90,12 @@ class GaussianPolicy {
                  Eigen::VectorXd* gradient = nullptr) const;
 
  private:
+  // weighted_log_likelihood_gradient once the workspace holds the forward pass on `observations`
+  void gradient_after_forward(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                              const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                              const Eigen::Ref<const Eigen::VectorXd>& weights, PolicyWorkspace& workspace,
+                              Eigen::Ref<Eigen::VectorXd> gradient) const;
+
   Mlp mean_network_;
   Eigen::VectorXd log_std_;
   double initial_std_;

@@ -27,15 +27,18 @@
 
 namespace saferl {
 
-// wall-clock seconds of the parts of the last iteration (on this rank)
+// wall-clock seconds of the parts of the last iteration (on this rank). With several threads and
+// one rank the policy update, the value fits and the failure predictor's fit run at the same time
+// (they are independent), so the parts can add up to more than update().
 struct IterationTiming {
   double sample = 0;      // the sampler
   double shaping = 0;     // failure predictor: predictions and fit
   double advantages = 0;  // value predictions, GAE, normalisation
   double policy = 0;      // the algorithm's update
   double value = 0;       // value-function fits, normaliser update
-  double update() const { return shaping + advantages + policy + value; }
-  double total() const { return sample + update(); }
+  double update_wall = 0; // everything after sampling
+  double update() const { return update_wall; }
+  double total() const { return sample + update_wall; }
 };
 
 class Trainer {
@@ -75,6 +78,7 @@ class Trainer {
   TrainConfig config_;
   std::string run_dir_;
   const Communicator& comm_;
+  int threads_ = 1;
   IterationTiming timing_;
   EnvSpec spec_;
   std::unique_ptr<Sampler> sampler_;
