@@ -42,14 +42,28 @@ double FailurePredictor::fit(const Eigen::Ref<const Eigen::MatrixXd>& observatio
                              const Eigen::Ref<const Eigen::VectorXd>& labels, const Communicator& comm,
                              Eigen::Index total) {
   const auto n = static_cast<double>(total);
+  const Eigen::Index cols = observations.cols();
   gradient_.resize(net_.parameter_count());
+  block_gradient_.resize(net_.parameter_count());
   double loss_before = 0.0;
   for (int k = 0; k < options_.steps || k == 0; ++k) {
-    const Eigen::MatrixXd& p = net_.forward(observations, ws_);
-    const Eigen::RowVectorXd residual = p.row(0) - labels.transpose();
-    if (k == 0) loss_before = comm.sum(residual.squaredNorm()) / n;
+    // over blocks of columns, so that a block's activations stay in cache between the forward and
+    // the reverse pass (measured: the full-batch passes were memory-bound); gradients add up
+    gradient_.setZero();
+    double squared_error = 0.0;
+    for (Eigen::Index start = 0; start < cols; start += kBlock) {
+      const Eigen::Index width = std::min(kBlock, cols - start);
+      const auto block = observations.middleCols(start, width);
+      const Eigen::MatrixXd& p = net_.forward(block, ws_);
+      residual_ = p.row(0) - labels.segment(start, width).transpose();
+      squared_error += residual_.squaredNorm();
+      if (k >= options_.steps) continue;
+      residual_ *= 2.0 / n;
+      net_.backward(block, ws_, residual_, block_gradient_);
+      gradient_ += block_gradient_;
+    }
+    if (k == 0) loss_before = comm.sum(squared_error) / n;
     if (k >= options_.steps) break;
-    net_.backward(observations, ws_, (2.0 / n) * residual, gradient_);
     comm.sum(gradient_);
     theta_ = net_.parameters();
     adam_.step(theta_, gradient_);

@@ -46,8 +46,10 @@ class FailurePredictor {
   FailurePredictorOptions options_;
   Mlp net_;
   Adam adam_;
+  static constexpr Eigen::Index kBlock = 1024;  // columns per pass in fit
   MlpWorkspace ws_;
-  Eigen::VectorXd gradient_, theta_;
+  Eigen::RowVectorXd residual_;
+  Eigen::VectorXd gradient_, block_gradient_, theta_;
 };
 
 }  // namespace saferl
