@@ -1,5 +1,8 @@
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "saferl/algos/algorithm.hpp"
@@ -52,32 +55,79 @@ UpdateStats line_search_stats(const LineSearchResult& result, double kl, double 
   return stats;
 }
 
+namespace {
+constexpr Eigen::Index kChunks = 8;  // column chunks of every pass over the batch
+}
+
+template <class Work>
+void TrustRegion::for_each_chunk(std::size_t count, Work&& work) {
+  const auto workers = static_cast<std::size_t>(std::max(1, std::min<int>(options_.threads, static_cast<int>(count))));
+  if (workers <= 1) {
+    for (std::size_t c = 0; c < count; ++c) work(c);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> errors(workers);
+  std::vector<std::thread> pool;
+  for (std::size_t w = 0; w < workers; ++w)
+    pool.emplace_back([&, w] {
+      try {
+        for (std::size_t c = next++; c < count; c = next++) work(c);
+      } catch (...) {
+        errors[w] = std::current_exception();
+      }
+    });
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
 TrustRegion::TrustRegion(const GaussianPolicy& policy, const UpdateInput& input, const TrustRegionOptions& options)
     : policy_(policy), input_(input), options_(options), theta_k_(policy.parameters()), trial_(policy) {
   if (!(options.target_kl > 0)) throw std::invalid_argument("target_kl must be > 0");
   if (!(options.fvp_fraction > 0 && options.fvp_fraction <= 1)) throw std::invalid_argument("fvp_fraction must be in (0, 1]");
-  old_means_ = policy.mean(*input.observations, ws_);
+  const Eigen::MatrixXd& obs = *input.observations;
+  const Eigen::Index n = obs.cols();
+  const auto total = static_cast<double>(input.total());
+  const Eigen::Index count = std::min(kChunks, n);
+  chunks_.resize(static_cast<std::size_t>(count));
+  for (Eigen::Index c = 0; c < count; ++c) {
+    Chunk& chunk = chunks_[static_cast<std::size_t>(c)];
+    chunk.begin = c * n / count;
+    chunk.size = (c + 1) * n / count - chunk.begin;
+    chunk.weight = static_cast<double>(chunk.size) / total;
+  }
+  old_means_.resize(policy.action_size(), n);
+  for_each_chunk(chunks_.size(), [&](std::size_t c) {
+    Chunk& chunk = chunks_[c];
+    old_means_.middleCols(chunk.begin, chunk.size) = policy.mean(obs.middleCols(chunk.begin, chunk.size), chunk.ws);
+  });
   old_log_std_ = policy.log_std();
   evaluate_means(theta_k_, old_means_);  // theta_k's surrogates need no forward pass
   Eigen::Index fisher_total = 0;
-  Eigen::MatrixXd fisher_obs = subsample(*input.observations, options.fvp_fraction, input.batch_offset, input.total(),
-                                         fisher_total);
+  const Eigen::MatrixXd fisher_obs = subsample(obs, options.fvp_fraction, input.batch_offset, input.total(), fisher_total);
   // a share may hold none of the subsample (then it adds nothing to the product)
-  if (fisher_obs.cols() > 0) fvp_ = std::make_unique<FisherVectorProduct>(policy, std::move(fisher_obs), options.damping);
-  if (input.comm().distributed()) {
-    // every mean over samples is this rank's local mean times its share of the whole, summed
-    batch_weight_ = static_cast<double>(input.observations->cols()) / static_cast<double>(input.total());
-    fisher_weight_ = fvp_ ? static_cast<double>(fvp_->batch_size()) / static_cast<double>(fisher_total) : 0.0;
+  const Eigen::Index fisher_count = std::min(kChunks, fisher_obs.cols());
+  for (Eigen::Index c = 0; c < fisher_count; ++c) {
+    const Eigen::Index begin = c * fisher_obs.cols() / fisher_count;
+    const Eigen::Index size = (c + 1) * fisher_obs.cols() / fisher_count - begin;
+    fvps_.push_back(std::make_unique<FisherVectorProduct>(policy, fisher_obs.middleCols(begin, size), options.damping));
+    fvp_weights_.push_back(static_cast<double>(size) / static_cast<double>(fisher_total));
   }
+  fvp_outputs_.resize(fvps_.size());
 }
 
 Eigen::VectorXd TrustRegion::surrogate_gradient(const Eigen::Ref<const Eigen::VectorXd>& advantages) {
-  Eigen::VectorXd g;
-  policy_.surrogate(*input_.observations, *input_.actions, *input_.log_likelihoods, advantages, ws_, &g);
-  if (input_.comm().distributed()) {
-    g *= batch_weight_;
-    input_.comm().sum(g);
-  }
+  const Eigen::MatrixXd& obs = *input_.observations;
+  for_each_chunk(chunks_.size(), [&](std::size_t c) {
+    Chunk& chunk = chunks_[c];
+    policy_.surrogate(obs.middleCols(chunk.begin, chunk.size), input_.actions->middleCols(chunk.begin, chunk.size),
+                      input_.log_likelihoods->segment(chunk.begin, chunk.size),
+                      advantages.segment(chunk.begin, chunk.size), chunk.ws, &chunk.gradient);
+  });
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(policy_.parameter_count());
+  for (const Chunk& chunk : chunks_) g += chunk.weight * chunk.gradient;
+  input_.comm().sum(g);
   return g;
 }
 
@@ -85,15 +135,11 @@ Eigen::VectorXd TrustRegion::solve(const Eigen::VectorXd& v) {
   const double norm = v.norm();
   if (norm == 0.0) return Eigen::VectorXd::Zero(v.size());
   const LinearOperator H = [this](const Eigen::VectorXd& x, Eigen::VectorXd& out) {
-    if (fvp_)
-      fvp_->apply(x, out);
-    else
-      out = Eigen::VectorXd::Zero(x.size());
-    if (input_.comm().distributed()) {
-      // the weights sum to one, so the damping term stays damping * x
-      out *= fisher_weight_;
-      input_.comm().sum(out);
-    }
+    for_each_chunk(fvps_.size(), [&](std::size_t c) { fvps_[c]->apply(x, fvp_outputs_[c]); });
+    // the weights sum to one over every chunk of every rank, so the damping stays damping * x
+    out = Eigen::VectorXd::Zero(x.size());
+    for (std::size_t c = 0; c < fvps_.size(); ++c) out += fvp_weights_[c] * fvp_outputs_[c];
+    input_.comm().sum(out);
   };
   const Eigen::VectorXd unit = v / norm;
   return norm * conjugate_gradient(H, unit, {options_.cg_iterations, options_.cg_residual_tolerance}).x;
@@ -110,7 +156,13 @@ void TrustRegion::evaluate_means(const Eigen::VectorXd& theta, const Eigen::Matr
 void TrustRegion::evaluate(const Eigen::VectorXd& theta) {
   if (theta.size() == cached_theta_.size() && theta == cached_theta_) return;
   trial_.set_parameters(theta);
-  evaluate_means(theta, trial_.mean(*input_.observations, ws_));
+  const Eigen::MatrixXd& obs = *input_.observations;
+  means_.resize(policy_.action_size(), obs.cols());
+  for_each_chunk(chunks_.size(), [&](std::size_t c) {
+    Chunk& chunk = chunks_[c];
+    means_.middleCols(chunk.begin, chunk.size) = trial_.mean(obs.middleCols(chunk.begin, chunk.size), chunk.ws);
+  });
+  evaluate_means(theta, means_);
 }
 
 double TrustRegion::surrogate(const Eigen::VectorXd& theta, const Eigen::Ref<const Eigen::VectorXd>& advantages) {
@@ -118,13 +170,14 @@ double TrustRegion::surrogate(const Eigen::VectorXd& theta, const Eigen::Ref<con
     throw std::invalid_argument("TrustRegion::surrogate: one advantage per sample");
   evaluate(theta);
   // mean_i(ratio_i * A_i), as GaussianPolicy::surrogate computes it
-  const double local = (cached_ratio_ * advantages.array() / static_cast<double>(advantages.size())).sum();
-  return input_.comm().distributed() ? input_.comm().sum(batch_weight_ * local) : local;
+  const double local = (cached_ratio_ * advantages.array()).sum() / static_cast<double>(input_.total());
+  return input_.comm().distributed() ? input_.comm().sum(local) : local;
 }
 
 double TrustRegion::kl(const Eigen::VectorXd& theta) {
   evaluate(theta);
-  return input_.comm().distributed() ? input_.comm().sum(batch_weight_ * cached_kl_) : cached_kl_;
+  const double local = cached_kl_ * static_cast<double>(input_.observations->cols()) / static_cast<double>(input_.total());
+  return input_.comm().distributed() ? input_.comm().sum(local) : local;
 }
 
 LineSearchResult TrustRegion::line_search(GaussianPolicy& policy, const Eigen::VectorXd& full_step,

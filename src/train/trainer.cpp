@@ -182,7 +182,8 @@ void Trainer::build() {
   AlgorithmOptions options;
   options.trust_region = TrustRegionOptions{config_.target_kl, config_.damping, config_.cg_iterations,
                                             config_.cg_residual_tol, config_.fvp_fraction,
-                                            LineSearchOptions{config_.line_search_ratio, config_.line_search_steps}};
+                                            LineSearchOptions{config_.line_search_ratio, config_.line_search_steps},
+                                            threads};
   options.cost_count = spec_.cost_count();
   options.pdo_nu0 = config_.pdo_nu0;
   options.pdo_learning_rate = config_.pdo_lr;
@@ -303,17 +304,17 @@ void Trainer::iterate(std::ostream* log) {
   }
   timing_.advantages = lap();
 
-  // what is left is independent tasks: the policy update, each value fit, each predictor fit.
-  // Each reads the batch and writes only its own model, so running them at the same time on
-  // several threads gives the same result as one after another. Under MPI they run in turn (every
-  // rank must enter the collectives in the same order, from one thread).
-  UpdateStats stats;
-  std::vector<double> value_losses(static_cast<std::size_t>(m) + 1, 0.0);
+  // The policy update spreads its passes over the batch across the threads itself; after it come
+  // independent tasks: each value fit, each predictor fit. Each reads the batch and writes only its
+  // own model, so running them at the same time on several threads gives the same result as one
+  // after another. Under MPI they run in turn (every rank must enter the collectives in the same
+  // order, from one thread).
   std::vector<double> task_seconds(3, 0.0);  // policy, value fits, predictor fits
+  const UpdateStats stats = algorithm_->update(*policy_, input);
+  task_seconds[0] = lap();
+  std::vector<double> value_losses(static_cast<std::size_t>(m) + 1, 0.0);
   std::vector<std::function<void()>> tasks;
   std::vector<int> task_kind;
-  tasks.emplace_back([&] { stats = algorithm_->update(*policy_, input); });
-  task_kind.push_back(0);
   tasks.emplace_back([&] {
     value_losses[0] = reward_value_->fit(obs, reward.returns, mix_seed(config_.seed, k, 0xfa1), comm_, offset, total);
   });

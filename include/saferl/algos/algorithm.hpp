@@ -22,6 +22,7 @@ struct TrustRegionOptions {
   double cg_residual_tolerance = 1e-10;
   double fvp_fraction = 0.2;     // share of the batch the Fisher-vector product uses
   LineSearchOptions line_search{0.8, 15};
+  int threads = 1;               // threads for the passes over the batch (results do not depend on it)
 };
 
 // What an update sees of an iteration: the batch at theta_k (normalised observations), the
@@ -107,24 +108,38 @@ class TrustRegion {
   const TrustRegionOptions& options() const { return options_; }
 
  private:
-  // this rank's share of the batch and of the Fisher subsample, as weights of its local means
-  double batch_weight_ = 1.0, fisher_weight_ = 1.0;
+  // Passes over the batch go chunk by chunk: a fixed number of column ranges (it depends on the
+  // batch size only), each a mean weighted by its share of the whole batch (every rank's), summed
+  // in chunk order. The chunks run on options.threads threads, so the result is the same for any
+  // thread count, and under MPI the ranks' weighted sums add up to the whole batch's mean.
+  struct Chunk {
+    Eigen::Index begin = 0, size = 0;
+    double weight = 0.0;  // size / columns of the whole batch
+    PolicyWorkspace ws;
+    Eigen::VectorXd gradient;
+  };
+  template <class Work>
+  void for_each_chunk(std::size_t count, Work&& work);
   // the last candidate evaluated: one forward pass gives its KL and every surrogate
   void evaluate(const Eigen::VectorXd& theta);
   void evaluate_means(const Eigen::VectorXd& theta, const Eigen::MatrixXd& means);
-  Eigen::VectorXd cached_theta_;
-  Eigen::ArrayXd cached_ratio_;  // pi_theta(a|s) / pi_k(a|s) per sample
-  double cached_kl_ = 0.0;
-  Eigen::VectorXd scratch_;
+
   const GaussianPolicy& policy_;
   const UpdateInput& input_;
   TrustRegionOptions options_;
   Eigen::VectorXd theta_k_;
-  Eigen::MatrixXd old_means_;
+  Eigen::MatrixXd old_means_, means_;
   Eigen::VectorXd old_log_std_;
   GaussianPolicy trial_;
   PolicyWorkspace ws_;
-  std::unique_ptr<FisherVectorProduct> fvp_;
+  std::vector<Chunk> chunks_;
+  std::vector<std::unique_ptr<FisherVectorProduct>> fvps_;  // one per chunk of the subsample
+  std::vector<double> fvp_weights_;
+  std::vector<Eigen::VectorXd> fvp_outputs_;
+  Eigen::VectorXd cached_theta_;
+  Eigen::ArrayXd cached_ratio_;  // pi_theta(a|s) / pi_k(a|s) per sample
+  double cached_kl_ = 0.0;
+  Eigen::VectorXd scratch_;
 };
 
 }  // namespace saferl
