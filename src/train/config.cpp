@@ -188,6 +188,11 @@ TrainConfig default_config(const std::string& env) {
     c.damping = 0.1;
     c.cg_iterations = 15;
     c.shaping = false;
+    // its Gaussian actor starts at std 0.5 (the top of its std range); its critic takes Adam steps
+    // on minibatches of 128 with a penalty 0.001 |theta|^2, whose gradient is ours with l2 = 0.002
+    c.initial_std = 0.5;
+    c.value_minibatch = 128;
+    c.value_l2 = 0.002;
   }
   return c;
 }
