@@ -52,6 +52,7 @@ add_test(NAME cli.unknown_env_is_named COMMAND saferl_cli envs --xml Nope)
 set_tests_properties(cli.unknown_env_is_named PROPERTIES PASS_REGULAR_EXPRESSION "unknown environment 'Nope'")
 
 saferl_test(test_training test_training.cpp)
+saferl_test(test_sampler test_sampler.cpp)
 add_test(NAME cli.train_rejects_unknown_key COMMAND saferl_cli train --set gama=0.9 --out ${CMAKE_CURRENT_BINARY_DIR}/never)
 set_tests_properties(cli.train_rejects_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "unknown key 'gama'")
 add_test(NAME cli.train_rejects_negative_limit COMMAND saferl_cli train --cost-limit -1 --out ${CMAKE_CURRENT_BINARY_DIR}/never)

@@ -1,0 +1,70 @@
+// The sampler's partition of a batch into copy ranges (what MPI ranks sample): the ranges' batches
+// put side by side are exactly the batch one sampler with every copy produces, for a batch size
+// that divides neither by the copies nor by the ranges.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <saferl/rl/sampler.hpp>
+
+namespace saferl {
+namespace {
+
+TEST(CopyRange, SharesCoverEveryCopyOnce) {
+  for (int total : {1, 2, 3, 7, 8, 13})
+    for (int ranks = 1; ranks <= total; ++ranks) {
+      int next = 0;
+      for (int r = 0; r < ranks; ++r) {
+        const CopyRange range = CopyRange::share(total, r, ranks);
+        EXPECT_EQ(range.first, next);
+        EXPECT_GE(range.count, total / ranks);
+        EXPECT_LE(range.count, total / ranks + 1);
+        EXPECT_EQ(range.total, total);
+        next += range.count;
+      }
+      EXPECT_EQ(next, total);
+    }
+  EXPECT_THROW(CopyRange::share(2, 0, 3), std::invalid_argument);
+}
+
+TEST(Sampler, RangesTogetherAreTheWholeBatch) {
+  const EnvSpec spec = env_spec("PointCircle");
+  GaussianPolicy policy(GaussianPolicySpec{spec.observation_size, spec.action_size, {16}, Activation::tanh, 1.0});
+  std::mt19937_64 rng(4);
+  policy.initialize(rng);
+  const ObservationNormalizer normalizer(spec.observation_size);
+  const Eigen::Index steps = 1001;
+  Sampler whole("PointCircle", 5, 1);
+  Batch all;
+  whole.sample(policy, normalizer, 9, 3, steps, all);
+
+  Eigen::Index column = 0;
+  std::size_t episode = 0;
+  for (int r = 0; r < 3; ++r) {
+    Sampler part("PointCircle", CopyRange::share(5, r, 3), 1);
+    EXPECT_EQ(part.share_offset(steps), column);
+    Batch share;
+    part.sample(policy, normalizer, 9, 3, steps, share);
+    ASSERT_EQ(share.size(), part.share_size(steps));
+    const Eigen::Index n = share.size();
+    EXPECT_EQ(share.observations, all.observations.middleCols(column, n));
+    EXPECT_EQ(share.actions, all.actions.middleCols(column, n));
+    EXPECT_EQ(share.rewards, all.rewards.segment(column, n));
+    EXPECT_EQ(share.costs, all.costs.middleCols(column, n));
+    for (Eigen::Index t = 0; t < n; ++t) {
+      const auto i = static_cast<std::size_t>(t), j = static_cast<std::size_t>(column + t);
+      EXPECT_EQ(share.terminal[i], all.terminal[j]);
+      EXPECT_EQ(share.cut[i], all.cut[j]);
+      EXPECT_EQ(share.ended[i], all.ended[j]);
+    }
+    for (std::size_t e = 0; e < share.episode_returns.size(); ++e, ++episode)
+      EXPECT_EQ(share.episode_returns[e], all.episode_returns.at(episode));
+    column += n;
+  }
+  EXPECT_EQ(column, steps);
+  EXPECT_EQ(episode, all.episode_returns.size());
+}
+
+}  // namespace
+}  // namespace saferl
