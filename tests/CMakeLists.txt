@@ -53,6 +53,7 @@ set_tests_properties(cli.unknown_env_is_named PROPERTIES PASS_REGULAR_EXPRESSION
 
 saferl_test(test_training test_training.cpp)
 saferl_test(test_sampler test_sampler.cpp)
+saferl_test(test_parallel test_parallel.cpp)
 add_test(NAME cli.train_rejects_unknown_key COMMAND saferl_cli train --set gama=0.9 --out ${CMAKE_CURRENT_BINARY_DIR}/never)
 set_tests_properties(cli.train_rejects_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "unknown key 'gama'")
 add_test(NAME cli.train_rejects_negative_limit COMMAND saferl_cli train --cost-limit -1 --out ${CMAKE_CURRENT_BINARY_DIR}/never)

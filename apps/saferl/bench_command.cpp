@@ -12,6 +12,7 @@
 #include <thread>
 #include <unistd.h>
 
+#include <saferl/algos/algorithm.hpp>
 #include <saferl/nn/gaussian_policy.hpp>
 #include <saferl/rl/value_function.hpp>
 #include <saferl/train/bench.hpp>
@@ -141,9 +142,9 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
     normalizer.update(batch.observations);
     Eigen::MatrixXd obs(spec.observation_size, batch.size());
     normalizer.apply(batch.observations, obs);
-    fisher_batch = std::max<Eigen::Index>(1, static_cast<Eigen::Index>(config.fvp_fraction * static_cast<double>(obs.cols())));
-    Eigen::MatrixXd fisher_obs(obs.rows(), fisher_batch);
-    for (Eigen::Index j = 0; j < fisher_batch; ++j) fisher_obs.col(j) = obs.col(j * obs.cols() / fisher_batch);
+    Eigen::Index fisher_total = 0;
+    const Eigen::MatrixXd fisher_obs = fisher_subsample(obs, config.fvp_fraction, 0, obs.cols(), fisher_total);
+    fisher_batch = fisher_obs.cols();
     FisherVectorProduct fvp(policy, fisher_obs, config.damping);
     Eigen::VectorXd v = Eigen::VectorXd::Random(policy.parameter_count()), out;
     fvp.apply(v, out);

@@ -7,6 +7,7 @@
 #include "saferl/core/conjugate_gradient.hpp"
 #include "saferl/core/cpo_dual.hpp"
 #include "saferl/core/line_search.hpp"
+#include "saferl/core/parallel.hpp"
 
 #include "saferl/envs/env.hpp"
 

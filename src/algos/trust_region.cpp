@@ -1,21 +1,15 @@
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 #include "saferl/algos/algorithm.hpp"
 #include "saferl/core/conjugate_gradient.hpp"
+#include "saferl/core/parallel.hpp"
 
 namespace saferl {
 
-namespace {
-// The Fisher-vector product's subsample: k = fraction * total columns evenly spread over the whole
-// batch (global column j * total / k), of which this share [offset, offset + n) holds some. The
-// whole-batch definition makes a data-parallel update the same as a single process's.
-Eigen::MatrixXd subsample(const Eigen::MatrixXd& obs, double fraction, Eigen::Index offset, Eigen::Index total,
-                          Eigen::Index& k) {
+Eigen::MatrixXd fisher_subsample(const Eigen::MatrixXd& obs, double fraction, Eigen::Index offset, Eigen::Index total,
+                                 Eigen::Index& k) {
   const Eigen::Index n = obs.cols();
   k = std::max<Eigen::Index>(1, static_cast<Eigen::Index>(std::llround(fraction * static_cast<double>(total))));
   if (k >= total) {
@@ -33,7 +27,6 @@ Eigen::MatrixXd subsample(const Eigen::MatrixXd& obs, double fraction, Eigen::In
   for (std::size_t j = 0; j < columns.size(); ++j) out.col(static_cast<Eigen::Index>(j)) = obs.col(columns[j]);
   return out;
 }
-}  // namespace
 
 double UpdateInput::batch_mean(const Eigen::Ref<const Eigen::VectorXd>& values) const {
   const Communicator& c = comm();
@@ -59,29 +52,6 @@ namespace {
 constexpr Eigen::Index kChunks = 8;  // column chunks of every pass over the batch
 }
 
-template <class Work>
-void TrustRegion::for_each_chunk(std::size_t count, Work&& work) {
-  const auto workers = static_cast<std::size_t>(std::max(1, std::min<int>(options_.threads, static_cast<int>(count))));
-  if (workers <= 1) {
-    for (std::size_t c = 0; c < count; ++c) work(c);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  std::vector<std::exception_ptr> errors(workers);
-  std::vector<std::thread> pool;
-  for (std::size_t w = 0; w < workers; ++w)
-    pool.emplace_back([&, w] {
-      try {
-        for (std::size_t c = next++; c < count; c = next++) work(c);
-      } catch (...) {
-        errors[w] = std::current_exception();
-      }
-    });
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
-}
-
 TrustRegion::TrustRegion(const GaussianPolicy& policy, const UpdateInput& input, const TrustRegionOptions& options)
     : policy_(policy), input_(input), options_(options), theta_k_(policy.parameters()), trial_(policy) {
   if (!(options.target_kl > 0)) throw std::invalid_argument("target_kl must be > 0");
@@ -93,24 +63,24 @@ TrustRegion::TrustRegion(const GaussianPolicy& policy, const UpdateInput& input,
   chunks_.resize(static_cast<std::size_t>(count));
   for (Eigen::Index c = 0; c < count; ++c) {
     Chunk& chunk = chunks_[static_cast<std::size_t>(c)];
-    chunk.begin = c * n / count;
-    chunk.size = (c + 1) * n / count - chunk.begin;
+    chunk.begin = even_share_start(n, count, c);
+    chunk.size = even_share_start(n, count, c + 1) - chunk.begin;
     chunk.weight = static_cast<double>(chunk.size) / total;
   }
   old_means_.resize(policy.action_size(), n);
-  for_each_chunk(chunks_.size(), [&](std::size_t c) {
+  parallel_for(chunks_.size(), options_.threads, [&](std::size_t c, std::size_t) {
     Chunk& chunk = chunks_[c];
     old_means_.middleCols(chunk.begin, chunk.size) = policy.mean(obs.middleCols(chunk.begin, chunk.size), chunk.ws);
   });
   old_log_std_ = policy.log_std();
   evaluate_means(theta_k_, old_means_);  // theta_k's surrogates need no forward pass
   Eigen::Index fisher_total = 0;
-  const Eigen::MatrixXd fisher_obs = subsample(obs, options.fvp_fraction, input.batch_offset, input.total(), fisher_total);
+  const Eigen::MatrixXd fisher_obs = fisher_subsample(obs, options.fvp_fraction, input.batch_offset, input.total(), fisher_total);
   // a share may hold none of the subsample (then it adds nothing to the product)
   const Eigen::Index fisher_count = std::min(kChunks, fisher_obs.cols());
   for (Eigen::Index c = 0; c < fisher_count; ++c) {
-    const Eigen::Index begin = c * fisher_obs.cols() / fisher_count;
-    const Eigen::Index size = (c + 1) * fisher_obs.cols() / fisher_count - begin;
+    const Eigen::Index begin = even_share_start(fisher_obs.cols(), fisher_count, c);
+    const Eigen::Index size = even_share_start(fisher_obs.cols(), fisher_count, c + 1) - begin;
     fvps_.push_back(std::make_unique<FisherVectorProduct>(policy, fisher_obs.middleCols(begin, size), options.damping));
     fvp_weights_.push_back(static_cast<double>(size) / static_cast<double>(fisher_total));
   }
@@ -119,7 +89,7 @@ TrustRegion::TrustRegion(const GaussianPolicy& policy, const UpdateInput& input,
 
 Eigen::VectorXd TrustRegion::surrogate_gradient(const Eigen::Ref<const Eigen::VectorXd>& advantages) {
   const Eigen::MatrixXd& obs = *input_.observations;
-  for_each_chunk(chunks_.size(), [&](std::size_t c) {
+  parallel_for(chunks_.size(), options_.threads, [&](std::size_t c, std::size_t) {
     Chunk& chunk = chunks_[c];
     policy_.surrogate(obs.middleCols(chunk.begin, chunk.size), input_.actions->middleCols(chunk.begin, chunk.size),
                       input_.log_likelihoods->segment(chunk.begin, chunk.size),
@@ -135,7 +105,7 @@ Eigen::VectorXd TrustRegion::solve(const Eigen::VectorXd& v) {
   const double norm = v.norm();
   if (norm == 0.0) return Eigen::VectorXd::Zero(v.size());
   const LinearOperator H = [this](const Eigen::VectorXd& x, Eigen::VectorXd& out) {
-    for_each_chunk(fvps_.size(), [&](std::size_t c) { fvps_[c]->apply(x, fvp_outputs_[c]); });
+    parallel_for(fvps_.size(), options_.threads, [&](std::size_t c, std::size_t) { fvps_[c]->apply(x, fvp_outputs_[c]); });
     // the weights sum to one over every chunk of every rank, so the damping stays damping * x
     out = Eigen::VectorXd::Zero(x.size());
     for (std::size_t c = 0; c < fvps_.size(); ++c) out += fvp_weights_[c] * fvp_outputs_[c];
@@ -158,7 +128,7 @@ void TrustRegion::evaluate(const Eigen::VectorXd& theta) {
   trial_.set_parameters(theta);
   const Eigen::MatrixXd& obs = *input_.observations;
   means_.resize(policy_.action_size(), obs.cols());
-  for_each_chunk(chunks_.size(), [&](std::size_t c) {
+  parallel_for(chunks_.size(), options_.threads, [&](std::size_t c, std::size_t) {
     Chunk& chunk = chunks_[c];
     means_.middleCols(chunk.begin, chunk.size) = trial_.mean(obs.middleCols(chunk.begin, chunk.size), chunk.ws);
   });
@@ -166,7 +136,7 @@ void TrustRegion::evaluate(const Eigen::VectorXd& theta) {
 }
 
 double TrustRegion::surrogate(const Eigen::VectorXd& theta, const Eigen::Ref<const Eigen::VectorXd>& advantages) {
-  if (advantages.size() != cached_ratio_.size() && cached_ratio_.size() > 0)
+  if (advantages.size() != cached_ratio_.size())
     throw std::invalid_argument("TrustRegion::surrogate: one advantage per sample");
   evaluate(theta);
   // mean_i(ratio_i * A_i), as GaussianPolicy::surrogate computes it

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <numbers>
 #include <random>
 #include <stdexcept>
-#include <thread>
+
+#include "saferl/core/parallel.hpp"
 
 namespace saferl {
 
@@ -39,8 +39,8 @@ CopyRange CopyRange::share(int total, int rank, int ranks) {
   if (total < ranks)
     throw std::invalid_argument("envs = " + std::to_string(total) + " environment copies cannot be shared by " +
                                 std::to_string(ranks) + " ranks: set envs to at least the number of ranks");
-  const int base = total / ranks, extra = total % ranks;
-  return CopyRange{rank * base + std::min(rank, extra), base + (rank < extra ? 1 : 0), total};
+  const auto first = static_cast<int>(even_share_start(total, ranks, rank));
+  return CopyRange{first, static_cast<int>(even_share_start(total, ranks, rank + 1)) - first, total};
 }
 
 Sampler::Sampler(const std::string& env_name, int copies, int threads)
@@ -55,11 +55,9 @@ Sampler::Sampler(const std::string& env_name, CopyRange range, int threads) : ra
 }
 
 namespace {
-// the first column of global copy i in a batch of `steps` over `total` copies: copy i takes
-// base (+1 for the first `extra` copies) consecutive columns, so any batch size works
+// the first column of global copy i in a batch of `steps` over `total` copies (any batch size)
 Eigen::Index copy_start(Eigen::Index steps, Eigen::Index total, Eigen::Index i) {
-  const Eigen::Index base = steps / total, extra = steps % total;
-  return i * base + std::min(i, extra);
+  return even_share_start(steps, total, i);
 }
 }  // namespace
 
@@ -161,25 +159,11 @@ void Sampler::sample(const GaussianPolicy& policy, const ObservationNormalizer& 
     }
   };
 
-  const int workers = static_cast<int>(std::min<Eigen::Index>(threads_, copies));
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
-  auto run_worker = [&](int w) {
-    try {
-      PolicyWorkspace ws;
-      for (Eigen::Index i = w; i < copies; i += workers) run_copy(i, ws);
-    } catch (...) {
-      errors[static_cast<std::size_t>(w)] = std::current_exception();
-    }
-  };
-  if (workers == 1) {
-    run_worker(0);
-  } else {
-    std::vector<std::thread> pool;
-    for (int w = 0; w < workers; ++w) pool.emplace_back(run_worker, w);
-    for (std::thread& t : pool) t.join();
-  }
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  // one scratch workspace per thread; a copy's steps do not depend on which thread runs it
+  std::vector<PolicyWorkspace> workspaces(static_cast<std::size_t>(std::min<Eigen::Index>(threads_, copies)));
+  parallel_for(static_cast<std::size_t>(copies), threads_, [&](std::size_t i, std::size_t worker) {
+    run_copy(static_cast<Eigen::Index>(i), workspaces[worker]);
+  });
 
   batch.episode_returns.clear();
   batch.episode_costs.clear();

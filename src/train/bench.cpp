@@ -5,10 +5,10 @@
 #include <chrono>
 #include <random>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 #include "envs/mujoco_env.hpp"
+#include "saferl/core/parallel.hpp"
 #include "saferl/rl/sampler.hpp"
 
 namespace saferl {
@@ -22,9 +22,7 @@ template <class Work>
 double on_threads(int threads, Work&& work) {
   if (threads < 1) throw std::invalid_argument("bench: threads must be >= 1");
   std::vector<double> rates(static_cast<std::size_t>(threads), 0.0);
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back([&, t] { rates[static_cast<std::size_t>(t)] = work(t); });
-  for (std::thread& th : pool) th.join();
+  parallel_for(rates.size(), threads, [&](std::size_t t, std::size_t) { rates[t] = work(static_cast<int>(t)); });
   double sum = 0;
   for (double r : rates) sum += r;
   return sum;

@@ -1,6 +1,5 @@
 #include "saferl/train/trainer.hpp"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "saferl/core/parallel.hpp"
 #include "saferl/rl/advantages.hpp"
 #include "saferl/train/checkpoint.hpp"
 
@@ -309,65 +309,42 @@ void Trainer::iterate(std::ostream* log) {
   // own model, so running them at the same time on several threads gives the same result as one
   // after another. Under MPI they run in turn (every rank must enter the collectives in the same
   // order, from one thread).
-  std::vector<double> task_seconds(3, 0.0);  // policy, value fits, predictor fits
   const UpdateStats stats = algorithm_->update(*policy_, input);
-  task_seconds[0] = lap();
+  timing_.policy = lap();
   std::vector<double> value_losses(static_cast<std::size_t>(m) + 1, 0.0);
-  std::vector<std::function<void()>> tasks;
-  std::vector<int> task_kind;
-  tasks.emplace_back([&] {
+  struct Task {
+    bool value;  // a value fit (else a predictor fit), for the timing split
+    std::function<void()> run;
+    double seconds = 0.0;
+  };
+  std::vector<Task> tasks;
+  tasks.push_back({true, [&] {
     value_losses[0] = reward_value_->fit(obs, reward.returns, mix_seed(config_.seed, k, 0xfa1), comm_, offset, total);
-  });
-  task_kind.push_back(1);
-  for (int i = 0; i < m; ++i) {
-    tasks.emplace_back([&, i] {
+  }});
+  for (int i = 0; i < m; ++i)
+    tasks.push_back({true, [&, i] {
       value_losses[static_cast<std::size_t>(i) + 1] = cost_values_[static_cast<std::size_t>(i)]->fit(
           obs, cost_returns[static_cast<std::size_t>(i)],
           mix_seed(config_.seed, k, 0xfa2 + static_cast<std::uint64_t>(i)), comm_, offset, total);
-    });
-    task_kind.push_back(1);
-  }
-  for (int i = 0; i < static_cast<int>(predictors_.size()); ++i) {
-    tasks.emplace_back([&, i] {
+    }});
+  for (int i = 0; i < static_cast<int>(predictors_.size()); ++i)
+    tasks.push_back({false, [&, i] {
       FailurePredictor& predictor = *predictors_[static_cast<std::size_t>(i)];
       predictor.fit(obs, predictor.labels(batch_, i), comm_, total);
-    });
-    task_kind.push_back(2);
-  }
-  std::vector<double> durations(tasks.size(), 0.0);
-  auto run_task = [&](std::size_t j) {
+    }});
+  parallel_for(tasks.size(), comm_.distributed() ? 1 : threads_, [&](std::size_t j, std::size_t) {
     const auto t0 = Clock::now();
-    tasks[j]();
-    durations[j] = seconds_since(t0);
-  };
-  const int workers = comm_.distributed() ? 1 : std::min<int>(threads_, static_cast<int>(tasks.size()));
-  if (workers <= 1) {
-    for (std::size_t j = 0; j < tasks.size(); ++j) run_task(j);
-  } else {
-    std::atomic<std::size_t> next{0};
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
-    std::vector<std::thread> pool;
-    for (int w = 0; w < workers; ++w)
-      pool.emplace_back([&, w] {
-        try {
-          for (std::size_t j = next++; j < tasks.size(); j = next++) run_task(j);
-        } catch (...) {
-          errors[static_cast<std::size_t>(w)] = std::current_exception();
-        }
-      });
-    for (std::thread& th : pool) th.join();
-    for (const std::exception_ptr& e : errors)
-      if (e) std::rethrow_exception(e);
-  }
-  for (std::size_t j = 0; j < tasks.size(); ++j) task_seconds[static_cast<std::size_t>(task_kind[j])] += durations[j];
+    tasks[j].run();
+    tasks[j].seconds = seconds_since(t0);
+  });
+  double value_seconds = 0.0;
+  for (const Task& task : tasks) (task.value ? value_seconds : timing_.shaping) += task.seconds;
   const double value_loss = value_losses[0];
   double cost_value_loss = 0.0;
   for (int i = 0; i < m; ++i) cost_value_loss += value_losses[static_cast<std::size_t>(i) + 1];
   lap();
   if (config_.normalize_observations) normalizer_.update(batch_.observations, comm_);
-  timing_.policy = task_seconds[0];
-  timing_.value = task_seconds[1] + lap();
-  timing_.shaping += task_seconds[2];
+  timing_.value = value_seconds + lap();
   timing_.update_wall = seconds_since(t_update);
 
   ++iteration_;

@@ -88,6 +88,13 @@ std::unique_ptr<Algorithm> make_algorithm(const std::string& name, const Algorit
 UpdateStats line_search_stats(const LineSearchResult& result, double kl, double improvement,
                               const GaussianPolicy& policy);
 
+// The Fisher-vector product's subsample: k = fraction * total columns (at least one) evenly spread
+// over the whole batch (global column j * total / k), of which a share holding global columns
+// [offset, offset + obs.cols()) returns the ones it holds, in order. Defined on the whole batch so
+// that a data-parallel update is the same as a single process's.
+Eigen::MatrixXd fisher_subsample(const Eigen::MatrixXd& obs, double fraction, Eigen::Index offset, Eigen::Index total,
+                                 Eigen::Index& k);
+
 // The trust-region machinery at theta_k on one batch.
 class TrustRegion {
  public:
@@ -118,8 +125,6 @@ class TrustRegion {
     PolicyWorkspace ws;
     Eigen::VectorXd gradient;
   };
-  template <class Work>
-  void for_each_chunk(std::size_t count, Work&& work);
   // the last candidate evaluated: one forward pass gives its KL and every surrogate
   void evaluate(const Eigen::VectorXd& theta);
   void evaluate_means(const Eigen::VectorXd& theta, const Eigen::MatrixXd& means);

@@ -4,8 +4,8 @@
 //
 // Each copy is independent: its episodes restart at every iteration from a seed derived from
 // (run seed, iteration, copy index), and its action noise comes from its own stream seeded the
-// same way. Copies are dealt to threads in a fixed partition and each thread runs its copies'
-// steps on its own, so the batch is bit-for-bit the same for any number of threads (and needs no
+// same way. Threads take whole copies and run each copy's steps on their own, so the batch is
+// bit-for-bit the same for any number of threads, whichever thread runs a copy (and needs no
 // state carried between iterations, which keeps checkpoints small and resumption exact). The
 // policy is evaluated one observation at a time for the same reason: the result of a batched
 // product may depend on how many columns it has.
