@@ -351,7 +351,8 @@ void Trainer::iterate(std::ostream* log) {
   env_steps_ += total;
   // data-parallel ranks must hold the same state: compared every iteration, so a divergence is
   // caught where it happens
-  if (comm_.distributed() && !comm_.agree(state_hash()))
+  const std::uint64_t hash = comm_.distributed() ? state_hash() : 0;
+  if (comm_.distributed() && !comm_.agree(hash))
     throw std::runtime_error("after iteration " + std::to_string(iteration_) +
                              " the ranks hold different parameters (state hashes differ)");
   if (!comm_.is_root()) return;  // rank 0 writes the row, the log line and the checkpoint
@@ -397,7 +398,7 @@ void Trainer::iterate(std::ostream* log) {
     if (config_.algo == "pdo") *log << "  nu " << nu.sum();
     *log << "  ls " << stats.line_search_steps << (stats.accepted ? "" : " (kept theta_k)") << "  "
          << std::setprecision(3) << time_sample << "s+" << time_update << "s";
-    if (comm_.distributed()) *log << "  ranks " << comm_.size() << " hash " << std::hex << state_hash() << std::dec;
+    if (comm_.distributed()) *log << "  ranks " << comm_.size() << " hash " << std::hex << hash << std::dec;
     *log << std::endl;
   }
   if (iteration_ % config_.checkpoint_every == 0 || iteration_ == config_.iterations) save_checkpoint();
