@@ -75,6 +75,15 @@ foreach(experiment IN LISTS SAFERL_EXPERIMENTS)
   set_tests_properties(experiments.${stem}_runs_one_iteration PROPERTIES
     PASS_REGULAR_EXPRESSION "finished" FAIL_REGULAR_EXPRESSION "FAILED")
 endforeach()
+# --only: the named runs and no others; a label the file lacks is named with the ones it has
+add_test(NAME experiments.sweep_only_named_runs COMMAND ${CMAKE_COMMAND} -E env bash -c
+  "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/only' && $<TARGET_FILE:saferl_cli> sweep '${PROJECT_SOURCE_DIR}/experiments/figure1-point-circle.yaml' --seeds 1 --jobs 1 --only trpo --out '${CMAKE_CURRENT_BINARY_DIR}/only' --set iterations=1 --set batch_size=1000 && ls -d '${CMAKE_CURRENT_BINARY_DIR}/only/figure1-point-circle'/*/")
+set_tests_properties(experiments.sweep_only_named_runs PROPERTIES
+  PASS_REGULAR_EXPRESSION "1 run\\(s\\) to do.*finished [^\n]*\n[^\n]*/trpo-seed0/\n$")
+add_test(NAME experiments.sweep_only_rejects_unknown_label COMMAND saferl_cli sweep
+  ${PROJECT_SOURCE_DIR}/experiments/figure1-point-circle.yaml --only cpo tpro --out ${CMAKE_CURRENT_BINARY_DIR}/never)
+set_tests_properties(experiments.sweep_only_rejects_unknown_label PROPERTIES
+  PASS_REGULAR_EXPRESSION "--only tpro: .* has no run of that name \\(its runs: cpo, pdo, trpo, pdo-nu1000\\)")
 add_test(NAME experiments.plot_learning_curves COMMAND saferl_cli plot
   ${CMAKE_CURRENT_BINARY_DIR}/smoke/figure1-point-circle/cpo-seed0 ${CMAKE_CURRENT_BINARY_DIR}/smoke/figure1-point-circle/trpo-seed0
   --title smoke --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/curves.png)

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -74,6 +76,28 @@ TEST(Training, CpoTracksTheLimitWhileTrpoViolatesIt) {
   EXPECT_GT(trpo_cost, 10.0) << "TRPO's cost: the unconstrained optimum violates the constraint";
   // CPO still learns: its return rises from where it started
   EXPECT_GT(mean_over_last(cpo, "episode_return", 8), cpo.front().number("episode_return"));
+  // the predicted cost change it records is the one its line search accepted: in recovery
+  // (case 0) both predictions fall; otherwise the surrogate's rise is within the slack max(-c, 0)
+  // on C+ (what CPO constrains here) and the linear model's sign agrees with the surrogate's
+  // whenever the change is not tiny. TRPO predicts no cost change, and leaves the fields empty.
+  int recoveries = 0;
+  for (const Row& r : cpo) {
+    if (r.number("step_fraction") == 0.0) continue;  // theta_k kept
+    const double linear = r.number("cost_change_linear"), surrogate = r.number("cost_change_surrogate");
+    const double c = r.number("episode_cost_shaped") - 5.0;
+    if (r.number("cpo_case") == 0) {
+      ++recoveries;
+      EXPECT_LT(linear, 0.0) << "iteration " << r.fields.at("iteration");
+      EXPECT_LT(surrogate, 0.0) << "iteration " << r.fields.at("iteration");
+    } else {
+      EXPECT_LE(surrogate, std::max(-c, 0.0) + 1e-9) << "iteration " << r.fields.at("iteration");
+    }
+    if (std::abs(linear) > 1.0) {
+      EXPECT_GT(linear * surrogate, 0.0) << "iteration " << r.fields.at("iteration");
+    }
+  }
+  EXPECT_GT(recoveries, 0) << "the run starts far above the limit: its first steps are recoveries";
+  EXPECT_EQ(trpo.front().fields.at("cost_change_linear"), "");
   fs::remove_all(cpo_dir);
   fs::remove_all(trpo_dir);
 }

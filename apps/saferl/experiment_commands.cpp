@@ -80,10 +80,20 @@ int run_sweep(const SweepOptions& o) {
     for (const auto& kv : root["set"]) common.push_back(kv.first.as<std::string>() + "=" + flow(kv.second));
   for (const std::string& s : o.set) common.push_back(s);
 
+  std::vector<std::string> labels;
+  for (const auto& run : root["runs"]) labels.push_back(run.first.as<std::string>());
+  for (const std::string& wanted : o.only)
+    if (std::find(labels.begin(), labels.end(), wanted) == labels.end()) {
+      std::string known;
+      for (const std::string& l : labels) known += (known.empty() ? "" : ", ") + l;
+      throw std::invalid_argument("--only " + wanted + ": " + o.file + " has no run of that name (its runs: " + known + ")");
+    }
+
   std::vector<Job> jobs;
   int skipped = 0;
   for (const auto& run : root["runs"]) {
     const std::string label = run.first.as<std::string>();
+    if (!o.only.empty() && std::find(o.only.begin(), o.only.end(), label) == o.only.end()) continue;
     std::vector<std::string> keys = common;
     for (const auto& kv : run.second) keys.push_back(kv.first.as<std::string>() + "=" + flow(kv.second));
     for (int seed = 0; seed < o.seeds; ++seed) {

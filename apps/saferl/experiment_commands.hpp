@@ -13,6 +13,7 @@ struct SweepOptions {
   int jobs = 0;  // 0: the machine's cores
   std::string out = "experiments/runs";
   std::vector<std::string> set;  // extra key=value for every run (e.g. iterations=3 for a smoke test)
+  std::vector<std::string> only;  // run labels to do (empty: all of the file's runs)
 };
 int run_sweep(const SweepOptions& options);
 

@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--jobs", sweep.jobs, "runs at once (0: the machine's cores)")->capture_default_str();
   sweep_cmd->add_option("--out", sweep.out, "where run directories go")->capture_default_str();
   sweep_cmd->add_option("--set", sweep.set, "key=value for every run (repeatable)");
+  sweep_cmd->add_option("--only", sweep.only, "run labels of the file to do (default: all)");
 
   saferl::cli::PlotOptions plot;
   auto* plot_cmd = app.add_subcommand("plot", "learning curves of runs (mean and std band across seeds, the limit "

@@ -52,6 +52,7 @@ class Cpo final : public Algorithm {
     Eigen::VectorXd cost_before(m);
     for (Eigen::Index i = 0; i < m; ++i) cost_before(i) = tr.surrogate(theta_k, in.cost_advantages.col(i));
     double improvement = 0.0, kl = 0.0;
+    Eigen::VectorXd rises = Eigen::VectorXd::Zero(m);  // of the last candidate evaluated
     const LineSearchResult ls = tr.line_search(policy, full_step, [&](const Eigen::VectorXd& theta) {
       kl = tr.kl(theta);
       if (!(kl <= options_.trust_region.target_kl)) return false;
@@ -60,6 +61,7 @@ class Cpo final : public Algorithm {
       double worst = -std::numeric_limits<double>::infinity();
       for (Eigen::Index i = 0; i < m; ++i) {
         const double rise = L * (tr.surrogate(theta, in.cost_advantages.col(i)) - cost_before(i));
+        rises(i) = rise;
         if (!std::isfinite(rise)) return false;
         if (!recovery && !(rise <= std::max(-c(i), 0.0))) return false;
         worst = std::max(worst, c(i) + rise);
@@ -71,6 +73,9 @@ class Cpo final : public Algorithm {
     stats.cpo_case = static_cast<int>(step.kind);
     stats.lambda = step.lambda;
     stats.nu = step.nu;
+    stats.cost_change_linear = ls.accepted ? Eigen::VectorXd(ls.fraction * (B.transpose() * full_step))
+                                           : Eigen::VectorXd::Zero(m);
+    stats.cost_change_surrogate = ls.accepted ? rises : Eigen::VectorXd::Zero(m);
     return stats;
   }
 

@@ -7,6 +7,7 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -142,13 +143,15 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, int iterati
   auto trainer = std::unique_ptr<Trainer>(new Trainer(config, run_dir, comm, ResumeTag{}, checkpoint_bytes));
   on_root(comm, [&] {
     if (iterations > 0) write_file_atomically(config_path, to_yaml(trainer->config_));
-    // progress rows after the checkpoint are dropped: they will be written again, identically
+    // progress rows after the checkpoint are dropped: they will be written again, identically.
+    // The header is this version's (a run begun by an older one keeps its rows; columns added
+    // since are empty in them)
     const std::string progress = (fs::path(run_dir) / "progress.csv").string();
     std::ifstream in(progress);
-    std::string line, kept;
+    std::string line, kept = trainer->progress_header() + "\n";
     for (int row = -1; std::getline(in, line); ++row) {
       if (row >= trainer->iteration_) break;
-      kept += line + "\n";
+      if (row >= 0) kept += line + "\n";
     }
     in.close();
     write_file_atomically(progress, kept);
@@ -192,8 +195,8 @@ void Trainer::build() {
   normalizer_ = ObservationNormalizer(spec_.observation_size);
 }
 
-void Trainer::write_progress_header() {
-  std::ofstream out((fs::path(run_dir_) / "progress.csv").string());
+std::string Trainer::progress_header() const {
+  std::ostringstream out;
   out << "iteration,env_steps,episodes,episode_length,episode_return,episode_cost";
   if (spec_.cost_count() > 1)
     for (const std::string& c : spec_.cost_names) out << ",episode_cost_" << c;
@@ -207,7 +210,16 @@ void Trainer::write_progress_header() {
     for (const std::string& c : spec_.cost_names) out << ",nu_" << c;
   out << ",line_search_steps,step_fraction,value_loss,cost_value_loss,policy_hash";
   for (const char* t : kTiming) out << "," << t;
-  out << "\n";
+  out << ",cost_change_linear,cost_change_surrogate";
+  if (spec_.cost_count() > 1)
+    for (const char* kind : {"linear", "surrogate"})
+      for (const std::string& c : spec_.cost_names) out << ",cost_change_" << kind << "_" << c;
+  return out.str();
+}
+
+void Trainer::write_progress_header() {
+  std::ofstream out((fs::path(run_dir_) / "progress.csv").string());
+  out << progress_header() << "\n";
 }
 
 void Trainer::run(std::ostream* log) {
@@ -383,6 +395,15 @@ void Trainer::iterate(std::ostream* log) {
   row << ',' << format(time_sample) << ',' << format(time_update) << ','
       << format(static_cast<double>(total) / (time_sample + time_update)) << ',' << format(timing_.shaping) << ','
       << format(timing_.advantages) << ',' << format(timing_.policy) << ',' << format(timing_.value);
+  {
+    const double none = std::numeric_limits<double>::quiet_NaN();  // written as an empty field
+    const bool predicted = stats.cost_change_linear.size() == m;
+    row << ',' << format(predicted ? stats.cost_change_linear.sum() : none) << ','
+        << format(predicted ? stats.cost_change_surrogate.sum() : none);
+    if (m > 1)
+      for (const Eigen::VectorXd* change : {&stats.cost_change_linear, &stats.cost_change_surrogate})
+        for (int i = 0; i < m; ++i) row << ',' << format(predicted ? (*change)(i) : none);
+  }
   {
     std::ofstream out((fs::path(run_dir_) / "progress.csv").string(), std::ios::app);
     out << row.str() << "\n";

@@ -59,6 +59,11 @@ struct UpdateStats {
   bool accepted = false;         // false: theta_k kept
   double step_fraction = 0.0;
   double surrogate_improvement = 0.0;
+  // CPO: what the update predicted for each J_Ci (episode units) at the step it took:
+  // b_i . (theta_k+1 - theta_k) of the linear model, and the sample surrogate's rise
+  // L * (mean(ratio * A_Ci) - mean(A_Ci)); the next batch's J_Ci - J_Ci(pi_k) is what happened.
+  // Empty for the other algorithms.
+  Eigen::VectorXd cost_change_linear, cost_change_surrogate;
 };
 
 class Algorithm {

@@ -73,6 +73,7 @@ class Trainer {
           const std::string& checkpoint_bytes);
   void build();
   void load_checkpoint(const std::string& bytes);
+  std::string progress_header() const;  // progress.csv's first line, without the newline
   void write_progress_header();
 
   TrainConfig config_;
