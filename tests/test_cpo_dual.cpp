@@ -339,6 +339,60 @@ TEST(CpoDual, RecoveryIsEquation14AndMinimisesTheWorstConstraint) {
   }
 }
 
+// Tests solve_cpo_step_with_model against the brute force: a linear model of the constraints,
+// u_i = a_i g + B e_i (random, in the span the step lives in), is handed over only as its values
+// r_model = U'g and S_model = U'B, while the trust region is measured with g and B. The step
+// written on g and B must solve max g'y s.t. c + U'y <= 0, (1/2)|y|^2 <= delta (the brute force
+// on the problem with U as the constraint normals), and minimise the worst of the model's
+// constraints when that is infeasible. With U = B it is solve_cpo_step's step.
+TEST(CpoDual, ModelStepSolvesTheProblemOfTheModel) {
+  std::mt19937_64 rng(1214);
+  std::normal_distribution<double> normal;
+  std::uniform_int_distribution<Eigen::Index> dim(2, 12);
+  int feasible = 0, infeasible = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Eigen::Index m = 1 + trial % 3;
+    const Eigen::Index n = std::max<Eigen::Index>(m + 1, dim(rng));
+    SCOPED_TRACE("trial " + std::to_string(trial) + " n=" + std::to_string(n) + " m=" + std::to_string(m));
+    const WhitenedProblem p = random_problem(rng, n, m, Degeneracy::none);
+    Eigen::VectorXd a(m);
+    Eigen::MatrixXd E(m, m);
+    for (Eigen::Index i = 0; i < m; ++i) a(i) = 0.3 * normal(rng) * p.B.norm() / (p.g.norm() + 1e-300);
+    for (Eigen::Index k = 0; k < E.size(); ++k) E.data()[k] = (k % (m + 1) == 0 ? 1.0 : 0.0) + 0.3 * normal(rng);
+    WhitenedProblem model = p;
+    model.B = p.g * a.transpose() + p.B * E;  // the model's constraint normals, n x m
+    const Eigen::VectorXd r_model = model.B.transpose() * p.g;
+    const Eigen::MatrixXd S_model = model.B.transpose() * p.B;
+    const CpoStep step = solve_cpo_step_with_model(p.q(), p.r(), p.S(), p.c, p.delta, r_model, S_model);
+    const Eigen::VectorXd y = step_of(p, step);
+    ASSERT_TRUE(y.allFinite());
+    ASSERT_LE(0.5 * y.squaredNorm(), p.delta * (1 + 1e-8));
+    const BruteForce truth = brute_force(model);
+    ASSERT_EQ(step.kind != CpoCase::infeasible_recovery, truth.feasible);
+    if (truth.feasible) {
+      ++feasible;
+      ASSERT_TRUE(model.feasible_point(y, 1e-7)) << "step violates a model constraint";
+      const double scale = std::max(std::abs(truth.objective), std::sqrt(2.0 * p.delta * p.q()));
+      ASSERT_NEAR(p.g.dot(y), truth.objective, 1e-6 * scale);
+    } else {
+      ++infeasible;
+      ASSERT_TRUE(minimax_certificate(model, y, 1e-6));
+    }
+    // the model equal to the trust region's own directions is the plain solver
+    const CpoStep plain = solve_cpo_step(p.q(), p.r(), p.S(), p.c, p.delta);
+    const CpoStep same = solve_cpo_step_with_model(p.q(), p.r(), p.S(), p.c, p.delta, p.r(), p.S());
+    ASSERT_EQ(same.kind, plain.kind);
+    ASSERT_LE((step_of(p, same) - step_of(p, plain)).norm(), 1e-7 * std::sqrt(2.0 * p.delta));
+  }
+  EXPECT_GT(feasible, 1000);
+  EXPECT_GT(infeasible, 200);
+  // g in the span of B: the model cannot be written on the span's coordinates
+  EXPECT_THROW(solve_cpo_step_with_model(1.0, Eigen::VectorXd::Constant(1, 1.0), Eigen::MatrixXd::Constant(1, 1, 1.0),
+                                         Eigen::VectorXd::Constant(1, -1.0), 0.01, Eigen::VectorXd::Constant(1, 0.5),
+                                         Eigen::MatrixXd::Constant(1, 1, 0.5)),
+               std::invalid_argument);
+}
+
 // Tests that bad inputs are refused with a message naming the input, and that degenerate but
 // valid inputs never produce NaN.
 TEST(CpoDual, BadInputsGiveClearErrors) {

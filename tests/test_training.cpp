@@ -102,6 +102,43 @@ TEST(Training, CpoTracksTheLimitWhileTrpoViolatesIt) {
   fs::remove_all(trpo_dir);
 }
 
+// Tests the cost-noise estimate on the paper's cost model: measuring it changes no step (the
+// policies stay bit for bit those of a run without it), and the share of s it reports is a share.
+// Then the corrected model (cost_noise = correct) end to end on the reduced batch: it takes other
+// steps, and still brings the true cost from ~30 to the limit and holds it there while the
+// return rises.
+TEST(Training, CostNoiseEstimateChangesNoStepAndCorrectionTracksTheLimit) {
+  const std::string plain_dir = temp_dir("noise-plain"), estimate_dir = temp_dir("noise-estimate");
+  TrainConfig plain = point_circle("cpo", 5, 4000);
+  plain.shaping = false;
+  TrainConfig estimate = plain;
+  estimate.cost_noise = "estimate";
+  Trainer(plain, plain_dir).run(nullptr);
+  Trainer(estimate, estimate_dir).run(nullptr);
+  const auto a = read_progress(plain_dir), b = read_progress(estimate_dir);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].fields.at("policy_hash"), b[i].fields.at("policy_hash")) << "iteration " << i + 1;
+    const double share = b[i].number("cost_noise_share");
+    EXPECT_GE(share, -1.0);  // an estimate: slightly negative is possible, more than 0.95 is capped
+    EXPECT_LE(share, 0.95 + 1e-12);
+  }
+  EXPECT_EQ(a.front().fields.count("cost_noise_share"), 0u);
+
+  const std::string corrected_dir = temp_dir("noise-correct");
+  TrainConfig corrected = point_circle("cpo", 40, 8000);
+  corrected.shaping = false;
+  corrected.cost_noise = "correct";
+  Trainer(corrected, corrected_dir).run(nullptr);
+  const auto rows = read_progress(corrected_dir);
+  ASSERT_EQ(rows.size(), 40u);
+  EXPECT_GT(rows.front().number("episode_cost"), 20.0);
+  // at this batch (~120 episodes) one iteration's cost is noisy; over the last 16 it tracks 5
+  EXPECT_NEAR(mean_over_last(rows, "episode_cost", 16), 5.0, 1.5);
+  EXPECT_GT(mean_over_last(rows, "episode_return", 8), rows.front().number("episode_return"));
+  for (const std::string& d : {plain_dir, estimate_dir, corrected_dir}) fs::remove_all(d);
+}
+
 // Tests PDO's dual variable: while the constraint is violated (the initial policy's cost is far
 // above 5) nu rises from nu_0 = 0 by the learning rate times the violation each iteration.
 TEST(Training, PdoDualVariableRisesWhileViolated) {
@@ -257,6 +294,13 @@ TEST(Training, ConfigErrorsNameTheKey) {
   TrainConfig two = default_config("PointCircle");
   two.cost_limit = {5, 5};
   EXPECT_NE(message([&] { validate(two); }).find("PointCircle has 1 cost(s)"), std::string::npos);
+  TrainConfig noise = default_config("PointCircle");
+  apply_assignment(noise, "algo=trpo");
+  apply_assignment(noise, "cost_noise=correct");
+  EXPECT_NE(message([&] { validate(noise); }).find("cost_noise: correct is for cpo's cost model, not trpo"),
+            std::string::npos);
+  EXPECT_NE(message([&] { apply_assignment(noise, "cost_noise=fix"); }).find("'fix' is not one of ignore, estimate, correct"),
+            std::string::npos);
   // and the round trip: the resolved config reads back to itself
   TrainConfig d = default_config("AntGather");
   TrainConfig back = default_config("AntGather");

@@ -13,8 +13,18 @@
 //              not rise above max_i c_i: for m = 1 that is the same rule (the cost must not
 //              rise); for m > 1 it lets the minimax step (see cpo_dual.hpp) trade a violated
 //              constraint that is not the worst against the worst one.
+// With cost_noise = estimate the update also measures how much of its linear cost model is
+// sampling noise (it does not change the step): d_i = b_i(first half) - b_i(second half) of the
+// batch has covariance 4 Cov(b_i), so tr(H^-1 Cov(b_i)) ~ d_i' H^-1 d_i / 4, and likewise for the
+// reward gradient's cross term. The step's direction H^-1 b_i carries the noise it is predicted
+// with, which makes b_i'x expect, on average, g_coef * tr(H^-1 Cov(b_i, g)) -
+// sum_j b_coef_j tr(H^-1 Cov(b_i, b_j)) more than the true gradient would (the optimism).
+// With cost_noise = correct the step solves (11) with the noise's share removed from the linear
+// model (solve_cpo_step_with_model; the trust region is still measured with the sample's
+// directions), and the line search takes the same share off each cost surrogate's rise.
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "saferl/algos/algorithm.hpp"
 #include "saferl/core/cpo_dual.hpp"
@@ -43,8 +53,50 @@ class Cpo final : public Algorithm {
     const Eigen::MatrixXd S_cg = B.transpose() * W;
     const Eigen::MatrixXd S = 0.5 * (S_cg + S_cg.transpose());  // inexact CG is not symmetric
     const Eigen::VectorXd c = in.episode_costs - in.cost_limits;
-    const CpoStep step = solve_cpo_step(std::max(q, 0.0), r, S, c, options_.trust_region.target_kl);
+    const double delta = options_.trust_region.target_kl;
+
+    // the linear cost model's values of b_i'H^-1 g and b_i'H^-1 b_j: the sample's, or the
+    // sample's less the noise's share (row i: constraint i)
+    Eigen::VectorXd r_model = r;
+    Eigen::MatrixXd S_model = S;
+    if (options_.cost_noise_estimate) {
+      // +2 a on the first half of this share's columns, -2 a on the second: the gradient of the
+      // surrogate with it is the difference of the two half batches' gradients
+      const auto halves = [](const Eigen::Ref<const Eigen::VectorXd>& a) {
+        Eigen::VectorXd d = 2.0 * a;
+        d.tail(a.size() - a.size() / 2) *= -1.0;
+        return d;
+      };
+      const Eigen::VectorXd dg = tr.surrogate_gradient(halves(in.reward_advantages));
+      Eigen::MatrixXd D(g.size(), m), WD(g.size(), m);
+      for (Eigen::Index i = 0; i < m; ++i) {
+        D.col(i) = L * tr.surrogate_gradient(halves(in.cost_advantages.col(i)));
+        WD.col(i) = tr.solve(D.col(i));
+      }
+      const Eigen::MatrixXd cross = 0.25 * D.transpose() * WD;
+      const Eigen::MatrixXd S_noise = 0.5 * (cross + cross.transpose());
+      const Eigen::VectorXd r_noise = 0.25 * WD.transpose() * dg;
+      for (Eigen::Index i = 0; i < m; ++i) {
+        // an estimate is itself noisy: never let it claim more than 95% of s_i
+        const double keep = S_noise(i, i) > 0.95 * S(i, i) ? 0.95 * S(i, i) / S_noise(i, i) : 1.0;
+        r_model(i) -= keep * r_noise(i);
+        S_model.row(i) -= keep * S_noise.row(i);
+      }
+    }
+    CpoStep step = solve_cpo_step(std::max(q, 0.0), r, S, c, delta);
+    bool corrected = false;
+    if (options_.cost_noise_correct && q > 0.0) {
+      try {
+        step = solve_cpo_step_with_model(q, r, S, c, delta, r_model, S_model);
+        corrected = true;
+      } catch (const std::invalid_argument&) {
+        // H^-1 g (numerically) in the span of H^-1 B: the model cannot be expressed; plain step
+      }
+    }
     const Eigen::VectorXd full_step = step.g_coefficient * v - W * step.b_coefficients;
+    // how much more the sample's b_i predicts for the full step than the model does
+    const Eigen::VectorXd optimism = step.g_coefficient * (r - r_model) - (S - S_model) * step.b_coefficients;
+    const double step_norm2 = full_step.squaredNorm();
 
     const bool recovery = step.kind == CpoCase::infeasible_recovery;
     const Eigen::VectorXd& theta_k = tr.theta_k();
@@ -60,7 +112,12 @@ class Cpo final : public Algorithm {
       if (!recovery && !(improvement > 0)) return false;
       double worst = -std::numeric_limits<double>::infinity();
       for (Eigen::Index i = 0; i < m; ++i) {
-        const double rise = L * (tr.surrogate(theta, in.cost_advantages.col(i)) - cost_before(i));
+        double rise = L * (tr.surrogate(theta, in.cost_advantages.col(i)) - cost_before(i));
+        if (corrected) {
+          // the surrogate on the batch shares the sample's optimism: take the model's share off
+          const double fraction = step_norm2 > 0.0 ? (theta - theta_k).dot(full_step) / step_norm2 : 0.0;
+          rise -= fraction * optimism(i);
+        }
         rises(i) = rise;
         if (!std::isfinite(rise)) return false;
         if (!recovery && !(rise <= std::max(-c(i), 0.0))) return false;
@@ -73,9 +130,15 @@ class Cpo final : public Algorithm {
     stats.cpo_case = static_cast<int>(step.kind);
     stats.lambda = step.lambda;
     stats.nu = step.nu;
-    stats.cost_change_linear = ls.accepted ? Eigen::VectorXd(ls.fraction * (B.transpose() * full_step))
-                                           : Eigen::VectorXd::Zero(m);
+    const Eigen::VectorXd linear =
+        corrected ? Eigen::VectorXd(step.g_coefficient * r_model - S_model * step.b_coefficients)
+                  : Eigen::VectorXd(B.transpose() * full_step);
+    stats.cost_change_linear = ls.accepted ? Eigen::VectorXd(ls.fraction * linear) : Eigen::VectorXd::Zero(m);
     stats.cost_change_surrogate = ls.accepted ? rises : Eigen::VectorXd::Zero(m);
+    if (options_.cost_noise_estimate) {
+      stats.cost_noise_share = (S - S_model).diagonal().cwiseQuotient(S.diagonal());
+      stats.cost_change_optimism = ls.accepted ? Eigen::VectorXd(ls.fraction * optimism) : Eigen::VectorXd::Zero(m);
+    }
     return stats;
   }
 

@@ -440,6 +440,42 @@ CpoStep cpo_recovery_step(double q, const Eigen::VectorXd& r, const Eigen::Matri
   return p.m() == 1 ? recovery_single(p) : recovery_general(p);
 }
 
+CpoStep solve_cpo_step_with_model(double q, const Eigen::VectorXd& r, const Eigen::MatrixXd& S,
+                                  const Eigen::VectorXd& c, double delta, const Eigen::VectorXd& r_model,
+                                  const Eigen::MatrixXd& S_model) {
+  const Eigen::Index m = c.size();
+  validated(q, r, S, c, delta);
+  if (r_model.size() != m || S_model.rows() != m || S_model.cols() != m)
+    throw std::invalid_argument("cpo model: r_model and S_model must be m and m x m for m = " + std::to_string(m));
+  if (!r_model.allFinite() || !S_model.allFinite())
+    throw std::invalid_argument("cpo model: r_model and S_model must be finite");
+  // Gram matrix of (H^-1 g, H^-1 b_1..m) in the H inner product
+  Eigen::MatrixXd G(m + 1, m + 1);
+  G(0, 0) = q;
+  G.block(1, 0, m, 1) = r;
+  G.block(0, 1, 1, m) = r.transpose();
+  G.block(1, 1, m, m) = S;
+  // column i: <u_i, H^-1 g>, <u_i, H^-1 b_j>  ->  u_i's coordinates (a_i, e_i) on (H^-1 g, H^-1 B)
+  Eigen::MatrixXd rhs(m + 1, m);
+  rhs.row(0) = r_model.transpose();
+  rhs.bottomRows(m) = S_model.transpose();
+  const Eigen::LLT<Eigen::MatrixXd> llt(G);
+  if (llt.info() != Eigen::Success || !(G.diagonal().minCoeff() > 0.0))
+    throw std::invalid_argument("cpo model: H^-1 g lies in the span of H^-1 B (Gram matrix not positive definite)");
+  const Eigen::MatrixXd coords = llt.solve(rhs);
+  if (!coords.allFinite())
+    throw std::invalid_argument("cpo model: Gram matrix too ill-conditioned to express the model");
+  Eigen::MatrixXd S_u = rhs.transpose() * coords;  // <u_i, u_j>
+  S_u = 0.5 * (S_u + S_u.transpose());
+  CpoStep step = solve_cpo_step(q, r_model, S_u, c, delta);
+  // x = g_u H^-1 g - U b_u with U = H^-1 g a' + H^-1 B E
+  const Eigen::VectorXd a = coords.row(0).transpose();
+  const Eigen::MatrixXd E = coords.bottomRows(m);
+  step.g_coefficient -= a.dot(step.b_coefficients);
+  step.b_coefficients = (E * step.b_coefficients).eval();
+  return step;
+}
+
 namespace detail {
 CpoStep solve_cpo_step_single(double q, double r, double s, double c, double delta) {
   return single(validated(q, Eigen::VectorXd::Constant(1, r), Eigen::MatrixXd::Constant(1, 1, s),

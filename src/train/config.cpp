@@ -138,6 +138,9 @@ const std::vector<Key>& keys() {
       number<double>("pdo_nu0", &TrainConfig::pdo_nu0, 0.0, inf, "PDO initial dual variable"),
       number<double>("pdo_lr", &TrainConfig::pdo_lr, 0.0, inf, "PDO dual learning rate"),
       number<double>("fpo_lambda", &TrainConfig::fpo_lambda, 0.0, inf, "FPO fixed penalty"),
+      choice("cost_noise", &TrainConfig::cost_noise, {"ignore", "estimate", "correct"},
+             "CPO: the sampling noise of the cost gradient, from two half batches: ignore it (the paper), "
+             "estimate its share of the predicted cost change, or correct the linear model for it"),
       number<int>("checkpoint_every", &TrainConfig::checkpoint_every, 1, 1000000000, "iterations between checkpoints"),
   };
   return table;
@@ -240,6 +243,8 @@ void validate(TrainConfig& config) {
                                 " cost(s) (" + names + "), got " + std::to_string(config.cost_limit.size()) +
                                 " limit(s)");
   }
+  if (config.cost_noise != "ignore" && config.algo != "cpo")
+    throw std::invalid_argument("cost_noise: " + config.cost_noise + " is for cpo's cost model, not " + config.algo);
   if (config.batch_size < config.envs)
     throw std::invalid_argument("batch_size: must be at least envs (" + std::to_string(config.envs) + "), got " +
                                 std::to_string(config.batch_size));

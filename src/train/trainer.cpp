@@ -191,6 +191,8 @@ void Trainer::build() {
   options.pdo_nu0 = config_.pdo_nu0;
   options.pdo_learning_rate = config_.pdo_lr;
   options.fpo_lambda = config_.fpo_lambda;
+  options.cost_noise_estimate = config_.cost_noise != "ignore";
+  options.cost_noise_correct = config_.cost_noise == "correct";
   algorithm_ = make_algorithm(config_.algo, options);
   normalizer_ = ObservationNormalizer(spec_.observation_size);
 }
@@ -214,6 +216,12 @@ std::string Trainer::progress_header() const {
   if (spec_.cost_count() > 1)
     for (const char* kind : {"linear", "surrogate"})
       for (const std::string& c : spec_.cost_names) out << ",cost_change_" << kind << "_" << c;
+  if (config_.cost_noise != "ignore") {
+    out << ",cost_noise_share,cost_change_optimism";
+    if (spec_.cost_count() > 1)
+      for (const char* kind : {"cost_noise_share_", "cost_change_optimism_"})
+        for (const std::string& c : spec_.cost_names) out << "," << kind << c;
+  }
   return out.str();
 }
 
@@ -403,6 +411,16 @@ void Trainer::iterate(std::ostream* log) {
     if (m > 1)
       for (const Eigen::VectorXd* change : {&stats.cost_change_linear, &stats.cost_change_surrogate})
         for (int i = 0; i < m; ++i) row << ',' << format(predicted ? (*change)(i) : none);
+    if (config_.cost_noise != "ignore") {
+      const bool measured = stats.cost_noise_share.size() == m;
+      // the share of each constraint's own s_i; their sum is not a share, so the first column
+      // holds the first constraint's (the only one when m = 1)
+      row << ',' << format(measured ? stats.cost_noise_share(0) : none) << ','
+          << format(measured ? stats.cost_change_optimism.sum() : none);
+      if (m > 1)
+        for (const Eigen::VectorXd* values : {&stats.cost_noise_share, &stats.cost_change_optimism})
+          for (int i = 0; i < m; ++i) row << ',' << format(measured ? (*values)(i) : none);
+    }
   }
   {
     std::ofstream out((fs::path(run_dir_) / "progress.csv").string(), std::ios::app);

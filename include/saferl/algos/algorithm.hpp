@@ -64,6 +64,11 @@ struct UpdateStats {
   // L * (mean(ratio * A_Ci) - mean(A_Ci)); the next batch's J_Ci - J_Ci(pi_k) is what happened.
   // Empty for the other algorithms.
   Eigen::VectorXd cost_change_linear, cost_change_surrogate;
+  // CPO with cost_noise_estimate: the share of s_i = b_i' H^-1 b_i that is sampling noise,
+  // tr(H^-1 Cov(b_i)) / s_i, and the part of cost_change_linear that the noise alone makes the
+  // linear model expect (its optimism: the expected difference between the prediction from the
+  // sample's b_i and from the true b_i, for this step). Estimated from two half batches.
+  Eigen::VectorXd cost_noise_share, cost_change_optimism;
 };
 
 class Algorithm {
@@ -83,6 +88,10 @@ struct AlgorithmOptions {
   double pdo_nu0 = 0.0;
   double pdo_learning_rate = 0.01;
   double fpo_lambda = 1.0;
+  // CPO: estimate the sampling noise of the cost model (UpdateStats::cost_noise_share and
+  // cost_change_optimism); with correct, also take the step and line search of the corrected model
+  bool cost_noise_estimate = false;
+  bool cost_noise_correct = false;
 };
 
 // "cpo", "trpo", "pdo", "fpo"; throws std::invalid_argument naming the allowed values

@@ -73,6 +73,20 @@ CpoStep solve_cpo_step(double q, const Eigen::VectorXd& r, const Eigen::MatrixXd
 CpoStep cpo_recovery_step(double q, const Eigen::VectorXd& r, const Eigen::MatrixXd& S,
                           const Eigen::VectorXd& c, double delta);
 
+// (11) with a different linear model of the constraints than the trust region's directions:
+// the step x = a H^-1 g - H^-1 B beta on the span CG computes that maximises g'x subject to
+// (1/2) x'Hx <= delta (measured with q, r, S as above) and c_i + r_model_i a - (S_model beta)_i <= 0,
+// where r_model and S_model are the model's values of b_i'H^-1 g and b_i'H^-1 b_j (S_model need
+// not be symmetric: row i is constraint i). With r_model = r and S_model = S it is solve_cpo_step.
+// Solved exactly by writing the model's constraint functionals as vectors u_i in the span,
+// <u_i, H^-1 g>_H = r_model_i and <u_i, H^-1 b_j>_H = S_model_ij, and calling solve_cpo_step
+// with them; kind, lambda and nu are those of that problem, the coefficients are on g and B.
+// Needs the Gram matrix [[q, r'], [r, S]] positive definite (H^-1 g not in the span of H^-1 B);
+// throws std::invalid_argument otherwise.
+CpoStep solve_cpo_step_with_model(double q, const Eigen::VectorXd& r, const Eigen::MatrixXd& S,
+                                  const Eigen::VectorXd& c, double delta, const Eigen::VectorXd& r_model,
+                                  const Eigen::MatrixXd& S_model);
+
 namespace detail {
 // The two solution routes, exposed so that tests can hold one against the other.
 CpoStep solve_cpo_step_single(double q, double r, double s, double c, double delta);

@@ -46,6 +46,9 @@ struct TrainConfig {
   double pdo_nu0 = 0.0;
   double pdo_lr = 0.01;
   double fpo_lambda = 1.0;
+  // CPO's linear cost model and the sampling noise of b (docs/training.md): "ignore" (the
+  // paper), "estimate" (measure its optimism, same steps), "correct" (remove it from the model)
+  std::string cost_noise = "ignore";
   int checkpoint_every = 10;
 };
 
