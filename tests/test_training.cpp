@@ -229,6 +229,46 @@ TEST(Training, ResumedRunEqualsUninterruptedRun) {
   fs::remove_all(part);
 }
 
+// Tests resuming a run whose progress.csv an older saferl wrote, without the columns added since
+// (here: the last two): its rows are kept as they were, the header becomes this version's, and
+// the rows written after the resume have every column.
+TEST(Training, ResumeKeepsTheRowsOfAnOlderProgressFile) {
+  const std::string dir = temp_dir("older");
+  TrainConfig c = point_circle("cpo", 4, 2000);
+  c.checkpoint_every = 2;
+  {
+    Trainer t(c, dir);
+    for (int i = 0; i < 2; ++i) t.iterate(nullptr);
+  }
+  const fs::path progress = fs::path(dir) / "progress.csv";
+  std::string current_header, old_text;
+  {
+    std::ifstream in(progress);
+    std::getline(in, current_header);
+    // each row without its last two fields, as the older version wrote it
+    for (std::string line; std::getline(in, line);)
+      old_text += line.substr(0, line.rfind(',', line.rfind(',') - 1)) + "\n";
+  }
+  const std::string old_header = current_header.substr(0, current_header.rfind(',', current_header.rfind(',') - 1));
+  ASSERT_EQ(old_header + ",cost_change_linear,cost_change_surrogate", current_header);
+  { std::ofstream(progress) << old_header << "\n" << old_text; }
+  Trainer::resume(dir, 0, 1)->run(nullptr);
+  std::ifstream in(progress);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[0], current_header);
+  std::stringstream kept(old_text);
+  for (int i = 1; i <= 2; ++i) {
+    std::string line;
+    std::getline(kept, line);
+    EXPECT_EQ(lines[static_cast<std::size_t>(i)], line);
+  }
+  const auto rows = read_progress(dir);
+  EXPECT_FALSE(rows[3].fields.at("cost_change_linear").empty());
+  fs::remove_all(dir);
+}
+
 // Tests checkpoint integrity: truncated, bit-flipped or foreign files are refused with a message
 // naming the problem, and a failed resume changes nothing in the run directory.
 TEST(Training, CorruptCheckpointsAreRefusedAndNothingIsLost) {
