@@ -111,13 +111,13 @@ class Cpo final : public Algorithm {
       improvement = tr.surrogate(theta, in.reward_advantages) - reward_before;
       if (!recovery && !(improvement > 0)) return false;
       double worst = -std::numeric_limits<double>::infinity();
+      // the surrogate on the batch shares the sample's optimism: the model's share comes off
+      // in proportion to the fraction of the step this candidate takes
+      const double fraction =
+          corrected && step_norm2 > 0.0 ? (theta - theta_k).dot(full_step) / step_norm2 : 0.0;
       for (Eigen::Index i = 0; i < m; ++i) {
-        double rise = L * (tr.surrogate(theta, in.cost_advantages.col(i)) - cost_before(i));
-        if (corrected) {
-          // the surrogate on the batch shares the sample's optimism: take the model's share off
-          const double fraction = step_norm2 > 0.0 ? (theta - theta_k).dot(full_step) / step_norm2 : 0.0;
-          rise -= fraction * optimism(i);
-        }
+        const double rise = L * (tr.surrogate(theta, in.cost_advantages.col(i)) - cost_before(i)) -
+                            (corrected ? fraction * optimism(i) : 0.0);
         rises(i) = rise;
         if (!std::isfinite(rise)) return false;
         if (!recovery && !(rise <= std::max(-c(i), 0.0))) return false;

@@ -7,7 +7,6 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
-#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -199,28 +198,24 @@ void Trainer::build() {
 
 std::string Trainer::progress_header() const {
   std::ostringstream out;
-  out << "iteration,env_steps,episodes,episode_length,episode_return,episode_cost";
-  if (spec_.cost_count() > 1)
-    for (const std::string& c : spec_.cost_names) out << ",episode_cost_" << c;
-  if (config_.shaping) {
-    out << ",episode_cost_shaped";
+  // a quantity with one value per cost: its column, then with several costs one per cost
+  const auto per_cost = [&](const std::string& name) {
+    out << ',' << name;
     if (spec_.cost_count() > 1)
-      for (const std::string& c : spec_.cost_names) out << ",episode_cost_shaped_" << c;
-  }
-  out << ",kl,entropy,cpo_case,lambda,nu";
-  if (spec_.cost_count() > 1)
-    for (const std::string& c : spec_.cost_names) out << ",nu_" << c;
+      for (const std::string& c : spec_.cost_names) out << ',' << name << '_' << c;
+  };
+  out << "iteration,env_steps,episodes,episode_length,episode_return";
+  per_cost("episode_cost");
+  if (config_.shaping) per_cost("episode_cost_shaped");
+  out << ",kl,entropy,cpo_case,lambda";
+  per_cost("nu");
   out << ",line_search_steps,step_fraction,value_loss,cost_value_loss,policy_hash";
   for (const char* t : kTiming) out << "," << t;
-  out << ",cost_change_linear,cost_change_surrogate";
-  if (spec_.cost_count() > 1)
-    for (const char* kind : {"linear", "surrogate"})
-      for (const std::string& c : spec_.cost_names) out << ",cost_change_" << kind << "_" << c;
+  per_cost("cost_change_linear");
+  per_cost("cost_change_surrogate");
   if (config_.cost_noise != "ignore") {
-    out << ",cost_noise_share,cost_change_optimism";
-    if (spec_.cost_count() > 1)
-      for (const char* kind : {"cost_noise_share_", "cost_change_optimism_"})
-        for (const std::string& c : spec_.cost_names) out << "," << kind << c;
+    per_cost("cost_noise_share");
+    per_cost("cost_change_optimism");
   }
   return out.str();
 }
@@ -383,44 +378,33 @@ void Trainer::iterate(std::ostream* log) {
   const double ret = episodes > 0 ? sums(1) / episodes : std::nan("");
   const double time_update = timing_.update(), time_sample = timing_.sample;
   std::ostringstream row;
-  row << iteration_ << ',' << env_steps_ << ',' << static_cast<std::int64_t>(episodes) << ','
-      << format(episodes > 0 ? mean_length : std::nan("")) << ',' << format(ret) << ','
-      << format(episodes > 0 ? true_cost.sum() : std::nan(""));
-  if (m > 1)
-    for (int i = 0; i < m; ++i) row << ',' << format(true_cost(i));
-  if (config_.shaping) {
-    row << ',' << format(input.episode_costs.sum());
+  // the values of a progress_header() per_cost column: `main`, then with several costs each
+  // entry of `values`; a vector without m entries (not computed) leaves them empty
+  const auto per_cost = [&](double main, const Eigen::VectorXd& values) {
+    const bool known = values.size() == m;
+    row << ',' << format(known ? main : std::nan(""));
     if (m > 1)
-      for (int i = 0; i < m; ++i) row << ',' << format(input.episode_costs(i));
-  }
+      for (int i = 0; i < m; ++i) row << ',' << format(known ? values(i) : std::nan(""));
+  };
+  const auto sum = [](const Eigen::VectorXd& values) { return values.sum(); };
+  row << iteration_ << ',' << env_steps_ << ',' << static_cast<std::int64_t>(episodes) << ','
+      << format(episodes > 0 ? mean_length : std::nan("")) << ',' << format(ret);
+  per_cost(episodes > 0 ? true_cost.sum() : std::nan(""), true_cost);
+  if (config_.shaping) per_cost(input.episode_costs.sum(), input.episode_costs);
   const Eigen::VectorXd nu = stats.nu.size() == m ? stats.nu : Eigen::VectorXd::Zero(m);
-  row << ',' << format(stats.kl) << ',' << format(stats.entropy) << ',' << stats.cpo_case << ',' << format(stats.lambda)
-      << ',' << format(nu.sum());
-  if (m > 1)
-    for (int i = 0; i < m; ++i) row << ',' << format(nu(i));
+  row << ',' << format(stats.kl) << ',' << format(stats.entropy) << ',' << stats.cpo_case << ',' << format(stats.lambda);
+  per_cost(nu.sum(), nu);
   row << ',' << stats.line_search_steps << ',' << format(stats.step_fraction) << ',' << format(value_loss) << ','
       << format(cost_value_loss) << ',' << std::hex << parameter_hash(policy_->parameters()) << std::dec;
   row << ',' << format(time_sample) << ',' << format(time_update) << ','
       << format(static_cast<double>(total) / (time_sample + time_update)) << ',' << format(timing_.shaping) << ','
       << format(timing_.advantages) << ',' << format(timing_.policy) << ',' << format(timing_.value);
-  {
-    const double none = std::numeric_limits<double>::quiet_NaN();  // written as an empty field
-    const bool predicted = stats.cost_change_linear.size() == m;
-    row << ',' << format(predicted ? stats.cost_change_linear.sum() : none) << ','
-        << format(predicted ? stats.cost_change_surrogate.sum() : none);
-    if (m > 1)
-      for (const Eigen::VectorXd* change : {&stats.cost_change_linear, &stats.cost_change_surrogate})
-        for (int i = 0; i < m; ++i) row << ',' << format(predicted ? (*change)(i) : none);
-    if (config_.cost_noise != "ignore") {
-      const bool measured = stats.cost_noise_share.size() == m;
-      // the share of each constraint's own s_i; their sum is not a share, so the first column
-      // holds the first constraint's (the only one when m = 1)
-      row << ',' << format(measured ? stats.cost_noise_share(0) : none) << ','
-          << format(measured ? stats.cost_change_optimism.sum() : none);
-      if (m > 1)
-        for (const Eigen::VectorXd* values : {&stats.cost_noise_share, &stats.cost_change_optimism})
-          for (int i = 0; i < m; ++i) row << ',' << format(measured ? (*values)(i) : none);
-    }
+  per_cost(sum(stats.cost_change_linear), stats.cost_change_linear);
+  per_cost(sum(stats.cost_change_surrogate), stats.cost_change_surrogate);
+  if (config_.cost_noise != "ignore") {
+    // a share is per constraint (their sum is not one): the main column is the first constraint's
+    per_cost(stats.cost_noise_share.size() > 0 ? stats.cost_noise_share(0) : std::nan(""), stats.cost_noise_share);
+    per_cost(sum(stats.cost_change_optimism), stats.cost_change_optimism);
   }
   {
     std::ofstream out((fs::path(run_dir_) / "progress.csv").string(), std::ios::app);
