@@ -393,6 +393,45 @@ TEST(CpoDual, ModelStepSolvesTheProblemOfTheModel) {
                std::invalid_argument);
 }
 
+// Tests that with g parallel to b (g = k b exactly, and g = k b + 1e-15 noise) the closed form
+// and the general path both give the brute force's optimum without blowing the step up: when
+// A = q - r^2/s is rounding, 1/lambda_a = sqrt(B/A) must not multiply it into the step, so the
+// coefficient on H^-1 g stays of the size the trust region allows (|x| <= sqrt(2 delta)).
+TEST(CpoDual, GParallelToBGivesTheNearestPointOfThePlane) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  int blown_up_before = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    WhitenedProblem p;
+    const Eigen::Index n = 2 + trial % 20;
+    p.delta = 0.01;
+    p.B.resize(n, 1);
+    for (Eigen::Index i = 0; i < n; ++i) p.B(i, 0) = normal(rng) * std::exp(3.0 * uniform(rng));
+    const double k = (trial % 2 == 0 ? 1.0 : -1.0) * std::exp(2.0 * uniform(rng));
+    p.g = k * p.B.col(0);
+    if (trial % 4 >= 2)
+      for (Eigen::Index i = 0; i < n; ++i) p.g(i) += 1e-15 * normal(rng) * p.g.norm();
+    const double reach = std::sqrt(2.0 * p.delta) * p.B.col(0).norm();
+    p.c = Eigen::VectorXd::Constant(1, 0.9 * uniform(rng) * reach);  // the plane cuts the region
+    SCOPED_TRACE("trial " + std::to_string(trial) + " k=" + std::to_string(k));
+    const double q = p.q(), r = p.r()(0), s = p.S()(0, 0);
+    if (q - r * r / s > 0.0) ++blown_up_before;  // rounding left A > 0: the case that blew up
+    const BruteForce truth = brute_force(p);
+    ASSERT_TRUE(truth.feasible);
+    for (const CpoStep& step : {detail::solve_cpo_step_single(q, r, s, p.c(0), p.delta),
+                                detail::solve_cpo_step_general(q, p.r(), p.S(), p.c, p.delta)}) {
+      ASSERT_NE(step.kind, CpoCase::infeasible_recovery);
+      ASSERT_LE(std::abs(step.g_coefficient) * p.g.norm(), 2.0 * std::sqrt(2.0 * p.delta));
+      const Eigen::VectorXd y = step_of(p, step);
+      ASSERT_TRUE(p.feasible_point(y, 1e-9));
+      ASSERT_NEAR(p.g.dot(y), truth.objective, 1e-9 * std::sqrt(2.0 * p.delta * q));
+      ASSERT_NEAR(step.trust_region_value, 0.5 * y.squaredNorm(), 1e-9 * p.delta);
+    }
+  }
+  EXPECT_GT(blown_up_before, 20);  // the rounding case was exercised
+}
+
 // Tests that bad inputs are refused with a message naming the input, and that degenerate but
 // valid inputs never produce NaN.
 TEST(CpoDual, BadInputsGiveClearErrors) {

@@ -7,12 +7,13 @@
 //   q, r, S    eq. (12)'s coefficients; the dual is solved exactly (Theorem 2 for m = 1)
 //   x*         eq. (13) when feasible, the recovery step (eq. 14) otherwise
 //   theta_k+1  backtracking line search on the sample surrogates: KL <= delta, the reward
-//              surrogate improves, every cost surrogate rises by no more than its slack
-//              max(-c_i, 0); theta_k is kept when no fraction passes. In recovery the reward
-//              may fall, and the test is that the worst constraint, max_i (c_i + rise_i), does
-//              not rise above max_i c_i: for m = 1 that is the same rule (the cost must not
-//              rise); for m > 1 it lets the minimax step (see cpo_dual.hpp) trade a violated
-//              constraint that is not the worst against the worst one.
+//              surrogate improves (only where pi_k is feasible: cases 2 and 3), every cost
+//              surrogate rises by no more than its slack max(-c_i, 0); theta_k is kept when no
+//              fraction passes. In recovery the test is that the worst constraint,
+//              max_i (c_i + rise_i), does not rise above max_i c_i: for m = 1 that is the same
+//              rule (the cost must not rise); for m > 1 it lets the minimax step (see
+//              cpo_dual.hpp) trade a violated constraint that is not the worst against the
+//              worst one.
 // With cost_noise = estimate the update also measures how much of its linear cost model is
 // sampling noise (it does not change the step): d_i = b_i(first half) - b_i(second half) of the
 // batch has covariance 4 Cov(b_i), so tr(H^-1 Cov(b_i)) ~ d_i' H^-1 d_i / 4, and likewise for the
@@ -99,6 +100,10 @@ class Cpo final : public Algorithm {
     const double step_norm2 = full_step.squaredNorm();
 
     const bool recovery = step.kind == CpoCase::infeasible_recovery;
+    // Algorithm 1 asks the objective to improve only where pi_k is feasible (cases 2 and 3): in
+    // case 1 the exact optimum of (11) may lower the reward on the way back to feasibility, and
+    // the authors' code checks no objective in cases 0 and 1 either
+    const bool require_improvement = (c.array() < 0.0).all();
     const Eigen::VectorXd& theta_k = tr.theta_k();
     const double reward_before = tr.surrogate(theta_k, in.reward_advantages);
     Eigen::VectorXd cost_before(m);
@@ -109,7 +114,7 @@ class Cpo final : public Algorithm {
       kl = tr.kl(theta);
       if (!(kl <= options_.trust_region.target_kl)) return false;
       improvement = tr.surrogate(theta, in.reward_advantages) - reward_before;
-      if (!recovery && !(improvement > 0)) return false;
+      if (require_improvement && !(improvement > 0)) return false;
       double worst = -std::numeric_limits<double>::infinity();
       // the surrogate on the batch shares the sample's optimism: the model's share comes off
       // in proportion to the fraction of the step this candidate takes
@@ -130,6 +135,13 @@ class Cpo final : public Algorithm {
     stats.cpo_case = static_cast<int>(step.kind);
     stats.lambda = step.lambda;
     stats.nu = step.nu;
+    stats.q = q;
+    stats.r = r;
+    stats.s = S.diagonal();
+    stats.c = c;
+    stats.model_objective = step.objective;
+    stats.model_trust_region = step.trust_region_value;
+    stats.model_constraints = step.constraint_values;
     const Eigen::VectorXd linear =
         corrected ? Eigen::VectorXd(step.g_coefficient * r_model - S_model * step.b_coefficients)
                   : Eigen::VectorXd(B.transpose() * full_step);

@@ -219,13 +219,15 @@ CpoStep single(const Problem& p) {
   step.lambda = lambda;
 
   if (use_a && A <= kSpanTolerance * q) {
-    // g is parallel to b (in the H^-1 metric): the optimum is the plane's nearest point,
-    // x = -(c/s) H^-1 b; the dual has lambda = 0 (or the branch's lower end), nu = r/s there
-    step.nu(0) = std::max(0.0, (lambda * c + r) / s);
+    // g is parallel to b (in the H^-1 metric): A is rounding, and lambda_a = sqrt(A/B) with it;
+    // 1/lambda would multiply that rounding into the step. As in the general path, lambda sits at
+    // the interval's lower end: 0 gives the plane's nearest point x = -(c/s) H^-1 b (nu = r/s)
+    step.lambda = La.lo;
+    step.nu(0) = std::max(0.0, (La.lo * c + r) / s);
     step.b_coefficients(0) = c / s;
-    if (lambda > 0.0 && std::isfinite(lambda)) {
-      step.g_coefficient = 1.0 / lambda;
-      step.b_coefficients(0) = step.nu(0) / lambda;
+    if (La.lo > 0.0) {
+      step.g_coefficient = 1.0 / La.lo;
+      step.b_coefficients(0) = step.nu(0) / La.lo;
     }
   } else {
     step.nu(0) = std::max(0.0, (lambda * c + r) / s);

@@ -16,6 +16,10 @@ FailurePredictor::FailurePredictor(int observation_size, const FailurePredictorO
 }
 
 void FailurePredictor::predict(const Eigen::Ref<const Eigen::MatrixXd>& observations, Eigen::VectorXd& out) {
+  if (!fitted()) {
+    out.setZero(observations.cols());
+    return;
+  }
   out = net_.forward(observations, ws_).row(0).transpose();
 }
 

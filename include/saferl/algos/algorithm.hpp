@@ -69,6 +69,12 @@ struct UpdateStats {
   // linear model expect (its optimism: the expected difference between the prediction from the
   // sample's b_i and from the true b_i, for this step). Estimated from two half batches.
   Eigen::VectorXd cost_noise_share, cost_change_optimism;
+  // CPO: eq. (12)'s coefficients q = g'H^-1 g, r_i = b_i'H^-1 g, s_i = b_i'H^-1 b_i and c, and the
+  // model's predictions at the full step (g'x, (1/2) x'Hx, c + B'x), for reports such as the demo
+  double q = 0.0;
+  Eigen::VectorXd r, s, c;
+  double model_objective = 0.0, model_trust_region = 0.0;
+  Eigen::VectorXd model_constraints;
 };
 
 class Algorithm {

@@ -26,7 +26,8 @@ class FailurePredictor {
  public:
   FailurePredictor(int observation_size, const FailurePredictorOptions& options, std::mt19937_64& init_rng);
 
-  // P(s -> U) for each column
+  // P(s -> U) for each column; zeros until the first fit, as in the authors' code: an untrained
+  // network's outputs (about 0.5) would be a bonus for a cost that nothing has observed
   void predict(const Eigen::Ref<const Eigen::MatrixXd>& observations, Eigen::VectorXd& out);
   // labels: 1 when the cost row `cost` of the batch is positive within the next T steps of the
   // same episode (as far as the batch saw it), else 0
@@ -38,6 +39,8 @@ class FailurePredictor {
   double fit(const Eigen::Ref<const Eigen::MatrixXd>& observations, const Eigen::Ref<const Eigen::VectorXd>& labels,
              const Communicator& communicator, Eigen::Index total);
 
+  // whether a fit has taken an Adam step (restored with the optimizer's state from a checkpoint)
+  bool fitted() const { return adam_.step_count() > 0; }
   const FailurePredictorOptions& options() const { return options_; }
   Mlp& network() { return net_; }
   Adam& optimizer() { return adam_; }
