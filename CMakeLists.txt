@@ -11,12 +11,19 @@ option(SAFERL_NATIVE "Compile the library for this machine's CPU (-march=native)
 option(BUILD_SHARED_LIBS "Build saferl as a shared library" OFF)
 option(SAFERL_BUILD_PYTHON "Build the Python module (pip install . turns it on)" OFF)
 option(SAFERL_WITH_MPI "Data-parallel training over MPI (needs an MPI implementation; on when one is found)" ON)
+set(SAFERL_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined or thread (empty: none)")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(SAFERL_SANITIZE)
+  # every target, tests included, so that errors are caught where they happen; any UB report fails
+  add_compile_options(-fsanitize=${SAFERL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SAFERL_SANITIZE})
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
@@ -73,6 +80,7 @@ add_library(saferl
   src/algos/fpo.cpp
   src/train/config.cpp
   src/train/checkpoint.cpp
+  src/train/files.cpp
   src/train/trainer.cpp
   src/train/bench.cpp
   ${SAFERL_EMBEDDED_MODELS}

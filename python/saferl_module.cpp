@@ -4,6 +4,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <mutex>
+
 #include <saferl/envs/env.hpp>
 #include <saferl/version.hpp>
 
@@ -20,31 +22,45 @@ class PyEnv {
         costs_(env_->spec().cost_count()) {}
 
   Eigen::VectorXd reset(std::optional<std::uint64_t> seed) {
+    const std::lock_guard<std::mutex> lock(mutex_);
     if (seed) env_->reset(*seed, obs_); else env_->reset(obs_);
     return obs_;
   }
 
   py::tuple step(const Eigen::VectorXd& action) {
     saferl::StepOutcome out;
+    Eigen::VectorXd obs, costs;
     {
-      // the physics runs without the interpreter lock, so Python threads can step in parallel
+      // the physics runs without the interpreter lock, so Python threads can step different
+      // environments in parallel; one environment is stepped by one thread at a time
       py::gil_scoped_release release;
+      const std::lock_guard<std::mutex> lock(mutex_);
       out = env_->step(action, obs_, costs_);
+      obs = obs_;
+      costs = costs_;
     }
-    return py::make_tuple(obs_, out.reward, costs_, out.terminated, out.truncated);
+    return py::make_tuple(obs, out.reward, costs, out.terminated, out.truncated);
   }
 
-  Eigen::VectorXd observation() const {
+  Eigen::VectorXd observation() {
+    const std::lock_guard<std::mutex> lock(mutex_);
     Eigen::VectorXd out(obs_.size());
     env_->observation(out);
     return out;
   }
 
-  saferl::Env& env() { return *env_; }
+  // runs f on the environment while no other thread uses it
+  template <class F>
+  auto with_env(F&& f) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return f(*env_);
+  }
+  const saferl::EnvSpec& spec() const { return env_->spec(); }
 
  private:
   std::unique_ptr<saferl::Env> env_;
   Eigen::VectorXd obs_, costs_;
+  std::mutex mutex_;
 };
 
 }  // namespace
@@ -70,20 +86,21 @@ PYBIND11_MODULE(_saferl, m) {
 
   py::class_<PyEnv>(m, "Env")
       .def(py::init<const std::string&>(), py::arg("name"))
-      .def_property_readonly("spec", [](PyEnv& e) { return e.env().spec(); })
+      .def_property_readonly("spec", [](PyEnv& e) { return e.spec(); })
       .def("reset", &PyEnv::reset, py::arg("seed") = py::none(),
            "start an episode; with a seed the random stream restarts; returns the observation")
       .def("step", &PyEnv::step, py::arg("action"),
            "-> (observation, reward, costs, terminated, truncated)")
       .def("observation", &PyEnv::observation)
       .def("torso", [](PyEnv& e) {
-        const saferl::TorsoState t = e.env().torso();
+        const saferl::TorsoState t = e.with_env([](saferl::Env& env) { return env.torso(); });
         return py::make_tuple(t.x, t.y, t.vx, t.vy);
       }, "torso centre-of-mass (x, y, vx, vy) the reward used at the last step")
-      .def("qpos", [](PyEnv& e) { return e.env().qpos(); })
-      .def("qvel", [](PyEnv& e) { return e.env().qvel(); })
+      .def("qpos", [](PyEnv& e) { return e.with_env([](saferl::Env& env) { return env.qpos(); }); })
+      .def("qvel", [](PyEnv& e) { return e.with_env([](saferl::Env& env) { return env.qvel(); }); })
       .def("set_state", [](PyEnv& e, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel) {
-        e.env().set_state(qpos, qvel);
-      }, py::arg("qpos"), py::arg("qvel"))
-      .def("model_xml", [](PyEnv& e) { return e.env().model_xml(); });
+        e.with_env([&](saferl::Env& env) { env.set_state(qpos, qvel); });
+      }, py::arg("qpos"), py::arg("qvel"),
+         "set positions and velocities (finite, |value| <= 1e10; ValueError otherwise)")
+      .def("model_xml", [](PyEnv& e) { return e.with_env([](saferl::Env& env) { return env.model_xml(); }); });
 }

@@ -13,10 +13,11 @@ saferl_test(test_line_search test_line_search.cpp)
 saferl_test(test_mlp test_mlp.cpp)
 saferl_test(test_gaussian_policy test_gaussian_policy.cpp)
 saferl_test(test_adam test_adam.cpp)
+saferl_test(test_algorithms test_algorithms.cpp)
 
 # counts heap allocations by wrapping the C allocator at link time: possible only when the
 # library's objects are linked into the test (static library)
-if(NOT BUILD_SHARED_LIBS)
+if(NOT BUILD_SHARED_LIBS AND NOT SAFERL_SANITIZE)  # (sanitizers bring allocators of their own)
   saferl_test(test_no_allocation test_no_allocation.cpp)
   target_link_options(test_no_allocation PRIVATE
     -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free
@@ -52,12 +53,13 @@ add_test(NAME cli.unknown_env_is_named COMMAND saferl_cli envs --xml Nope)
 set_tests_properties(cli.unknown_env_is_named PROPERTIES PASS_REGULAR_EXPRESSION "unknown environment 'Nope'")
 
 saferl_test(test_training test_training.cpp)
+saferl_test(test_files test_files.cpp)
 saferl_test(test_sampler test_sampler.cpp)
 saferl_test(test_parallel test_parallel.cpp)
 add_test(NAME cli.train_rejects_unknown_key COMMAND saferl_cli train --set gama=0.9 --out ${CMAKE_CURRENT_BINARY_DIR}/never)
 set_tests_properties(cli.train_rejects_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "unknown key 'gama'")
 add_test(NAME cli.train_rejects_negative_limit COMMAND saferl_cli train --cost-limit -1 --out ${CMAKE_CURRENT_BINARY_DIR}/never)
-set_tests_properties(cli.train_rejects_negative_limit PROPERTIES PASS_REGULAR_EXPRESSION "cost_limit: every entry must be >= 0")
+set_tests_properties(cli.train_rejects_negative_limit PROPERTIES PASS_REGULAR_EXPRESSION "--cost-limit: cost_limit: every entry must be in \\[0, finite\\], got -1")
 add_test(NAME cli.train_then_eval COMMAND ${CMAKE_COMMAND} -E env bash -c
   "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/cli-run' && $<TARGET_FILE:saferl_cli> train --iterations 2 --batch-size 2000 --quiet --out '${CMAKE_CURRENT_BINARY_DIR}/cli-run' && $<TARGET_FILE:saferl_cli> eval --run '${CMAKE_CURRENT_BINARY_DIR}/cli-run' --episodes 3 --deterministic")
 set_tests_properties(cli.train_then_eval PROPERTIES PASS_REGULAR_EXPRESSION "mean cost circle_boundary")
@@ -114,3 +116,15 @@ if(SAFERL_HAVE_MPI)
   set_tests_properties(mpi.cli_error_stops_every_rank PROPERTIES ENVIRONMENT "${SAFERL_MPI_ENV}" TIMEOUT 60
     PASS_REGULAR_EXPRESSION "unknown key 'gama'")
 endif()
+
+# nothing outside --out: an experiment name that is a path is refused before anything is touched
+add_test(NAME cli.sweep_refuses_a_name_that_is_a_path COMMAND ${CMAKE_COMMAND} -E env bash -c
+  "mkdir -p '${CMAKE_CURRENT_BINARY_DIR}/keep' && printf 'name: ../keep\\nenv: PointCircle\\nruns:\\n  cpo: {}\\n' > '${CMAKE_CURRENT_BINARY_DIR}/evil.yaml' && $<TARGET_FILE:saferl_cli> sweep '${CMAKE_CURRENT_BINARY_DIR}/evil.yaml' --out '${CMAKE_CURRENT_BINARY_DIR}/sweep-out'; test -d '${CMAKE_CURRENT_BINARY_DIR}/keep'")
+set_tests_properties(cli.sweep_refuses_a_name_that_is_a_path PROPERTIES
+  PASS_REGULAR_EXPRESSION "name '../keep' must be a single directory name")
+# Ctrl-C finishes the iteration, writes a checkpoint and exits with 130; the run then evaluates
+# and resumes
+add_test(NAME cli.interrupt_stops_with_a_checkpoint COMMAND ${CMAKE_COMMAND} -E env bash -c
+  "d='${CMAKE_CURRENT_BINARY_DIR}/interrupted'; rm -rf \"$d\"; $<TARGET_FILE:saferl_cli> train --iterations 100000 --batch-size 2000 --threads 1 --out \"$d\" & p=$!; sleep 2; kill -INT $p; wait $p; echo \"exit $?\"; $<TARGET_FILE:saferl_cli> eval --run \"$d\" --episodes 1 | head -1")
+set_tests_properties(cli.interrupt_stops_with_a_checkpoint PROPERTIES
+  PASS_REGULAR_EXPRESSION "stopped at iteration [0-9]+ of 100000 with a checkpoint[^\n]*\nexit 130\nPointCircle \\(cpo, iteration [0-9]+\\)")

@@ -101,7 +101,7 @@ TEST(Mpi, ResumeContinuesExactly) {
     Trainer first(small_config(2), resumed_dir, *world);
     first.run(nullptr);  // checkpoint at iteration 2
   }
-  auto resumed = Trainer::resume(resumed_dir, 4, -1, *world);
+  auto resumed = Trainer::resume(resumed_dir, {{"test", "iterations", "4"}}, *world);
   EXPECT_EQ(resumed->iteration(), 2);
   resumed->run(nullptr);
   EXPECT_EQ(resumed->state_hash(), straight.state_hash());

@@ -65,12 +65,11 @@ IterationTiming measure_iterations(const TrainConfig& base, int threads, int ite
 }  // namespace
 
 int run_bench(const BenchOptions& o, const Communicator& comm) {
-  TrainConfig config = default_config(o.env);
-  apply_yaml(config, "env: \"" + o.env + "\"", "--env");
-  apply_assignment(config, "algo=" + o.algo);
-  if (o.batch_size > 0) apply_assignment(config, "batch_size=" + std::to_string(o.batch_size));
-  for (const std::string& a : o.set) apply_assignment(config, a);
-  validate(config);
+  ConfigSources sources;
+  sources.flags = {{"--env", "env", o.env}, {"--algo", "algo", o.algo}};
+  if (o.batch_size > 0) sources.flags.push_back({"--batch-size", "batch_size", std::to_string(o.batch_size)});
+  for (const std::string& a : o.set) sources.sets.push_back(parse_set(a));
+  const TrainConfig config = resolve_config(sources);
   if (!(o.seconds > 0)) throw std::invalid_argument("--seconds must be > 0");
   if (o.iterations < 1) throw std::invalid_argument("--iterations must be >= 1");
   const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));

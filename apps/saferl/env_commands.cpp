@@ -1,6 +1,7 @@
 #include "env_commands.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <stdexcept>
@@ -46,8 +47,17 @@ int run_rollout(const RolloutOptions& options) {
   PolicyWorkspace ws;
   Eigen::MatrixXd normalized;
   const EnvSpec& spec = env->spec();
-  // write to a temporary file and rename at the end: an interrupted run leaves no half file
+  // write to a temporary file and rename at the end: an interrupted or failed run leaves no half file
+  if (std::filesystem::is_directory(options.out))
+    throw std::invalid_argument("--out " + options.out + " is a directory: name the CSV file to write");
   const std::string temporary = options.out + ".partial";
+  struct RemoveUnlessKept {
+    const std::string& path;
+    bool kept = false;
+    ~RemoveUnlessKept() {
+      if (!kept) std::remove(path.c_str());
+    }
+  } partial{temporary};
   std::ofstream csv(temporary);
   if (!csv) throw std::runtime_error("cannot write " + temporary);
   csv << "episode,step,reward,cost";
@@ -103,6 +113,7 @@ int run_rollout(const RolloutOptions& options) {
   if (!csv) throw std::runtime_error("error writing " + temporary);
   if (std::rename(temporary.c_str(), options.out.c_str()) != 0)
     throw std::runtime_error("cannot rename " + temporary + " to " + options.out);
+  partial.kept = true;
   std::printf("wrote %ld steps of %d episode(s) of %s to %s\n", rows, options.episodes,
               spec.name.c_str(), options.out.c_str());
   return 0;

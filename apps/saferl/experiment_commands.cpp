@@ -18,6 +18,7 @@
 #include <thread>
 
 #include <saferl/train/checkpoint.hpp>
+#include <saferl/train/files.hpp>
 #include <saferl/train/trainer.hpp>
 
 extern char** environ;
@@ -62,6 +63,34 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
 
 }  // namespace
 
+namespace {
+
+// a name the sweep turns into a directory: one path component, so that nothing it creates or
+// reads lies outside --out
+std::string path_component(const YAML::Node& node, const std::string& what, const std::string& file) {
+  if (!node.IsScalar()) throw std::invalid_argument(file + ": " + what + " must be a name");
+  const std::string name = node.Scalar();
+  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+      name.find('\0') != std::string::npos)
+    throw std::invalid_argument(file + ": " + what + " '" + name +
+                                "' must be a single directory name (no '/', not '.' or '..')");
+  return name;
+}
+
+// the keys whose values differ between two configs' YAML (iterations and threads aside: a longer
+// budget resumes a run, and threads change no result)
+std::vector<std::string> changed_settings(TrainConfig a, TrainConfig b) {
+  a.iterations = b.iterations;
+  a.threads = b.threads;
+  std::stringstream ya(to_yaml(a)), yb(to_yaml(b));
+  std::vector<std::string> changed;
+  for (std::string la, lb; std::getline(ya, la) && std::getline(yb, lb);)
+    if (la != lb) changed.push_back(la.substr(0, la.find(':')));
+  return changed;
+}
+
+}  // namespace
+
 int run_sweep(const SweepOptions& o) {
   if (o.seeds < 1) throw std::invalid_argument("--seeds must be >= 1");
   YAML::Node root;
@@ -70,18 +99,20 @@ int run_sweep(const SweepOptions& o) {
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(o.file + ": " + e.msg);
   }
-  if (!root["name"] || !root["env"] || !root["runs"] || !root["runs"].IsMap())
+  if (!root.IsMap() || !root["name"] || !root["env"] || !root["runs"] || !root["runs"].IsMap())
     throw std::invalid_argument(o.file + ": needs name, env and a runs mapping (label: {config keys})");
-  const std::string name = root["name"].as<std::string>();
-  const std::string env = root["env"].as<std::string>();
-  std::vector<std::string> common{"env=" + env};
-  if (root["iterations"]) common.push_back("iterations=" + root["iterations"].as<std::string>());
-  if (root["set"])
-    for (const auto& kv : root["set"]) common.push_back(kv.first.as<std::string>() + "=" + flow(kv.second));
-  for (const std::string& s : o.set) common.push_back(s);
+  const std::string name = path_component(root["name"], "name", o.file);
+  // every run's keys: the file's (named by the file in errors), then --set
+  std::vector<ConfigAssignment> common{{o.file, "env", flow(root["env"])}};
+  if (root["iterations"]) common.push_back({o.file, "iterations", flow(root["iterations"])});
+  if (root["set"]) {
+    if (!root["set"].IsMap()) throw std::invalid_argument(o.file + ": set must be a mapping of config keys");
+    for (const auto& kv : root["set"]) common.push_back({o.file, kv.first.as<std::string>(), flow(kv.second)});
+  }
+  for (const std::string& a : o.set) common.push_back(parse_set(a));
 
   std::vector<std::string> labels;
-  for (const auto& run : root["runs"]) labels.push_back(run.first.as<std::string>());
+  for (const auto& run : root["runs"]) labels.push_back(path_component(run.first, "run label", o.file));
   for (const std::string& wanted : o.only)
     if (std::find(labels.begin(), labels.end(), wanted) == labels.end()) {
       std::string known;
@@ -94,25 +125,42 @@ int run_sweep(const SweepOptions& o) {
   for (const auto& run : root["runs"]) {
     const std::string label = run.first.as<std::string>();
     if (!o.only.empty() && std::find(o.only.begin(), o.only.end(), label) == o.only.end()) continue;
-    std::vector<std::string> keys = common;
-    for (const auto& kv : run.second) keys.push_back(kv.first.as<std::string>() + "=" + flow(kv.second));
+    if (!run.second.IsMap() && !run.second.IsNull())
+      throw std::invalid_argument(o.file + ": run " + label + " must be a mapping of config keys");
+    // the file's common keys, the run's own, then --set last: the precedence of train
+    ConfigSources sources;
+    for (const ConfigAssignment& a : common) (a.source == "--set" ? sources.sets : sources.flags).push_back(a);
+    std::vector<ConfigAssignment> own;
+    for (const auto& kv : run.second) own.push_back({o.file + " run " + label, kv.first.as<std::string>(), flow(kv.second)});
+    sources.flags.insert(sources.flags.end(), own.begin(), own.end());
+    std::vector<std::string> keys;
+    for (const auto* list : {&sources.flags, &sources.sets})
+      for (const ConfigAssignment& a : *list) keys.push_back(a.key + "=" + a.value);
     for (int seed = 0; seed < o.seeds; ++seed) {
       const std::string dir = (fs::path(o.out) / name / (label + "-seed" + std::to_string(seed))).string();
       // validate the whole configuration here, before any process starts
-      TrainConfig config = default_config(env);
-      for (const std::string& k : keys) apply_assignment(config, k);
-      config.seed = static_cast<std::uint64_t>(seed);
-      validate(config);
+      ConfigSources seeded = sources;
+      seeded.flags.push_back({"--seeds", "seed", std::to_string(seed)});
+      const TrainConfig config = resolve_config(seeded);
       Job job{dir, {"saferl", "train", "--quiet", "--threads", "1"}};
-      const int done = done_iterations(dir);
-      if (done >= config.iterations) {
-        ++skipped;
-        continue;
-      }
-      if (done > 0) {
+      if (fs::exists(dir)) {
+        if (!fs::exists(fs::path(dir) / "checkpoint.bin"))
+          throw std::invalid_argument(dir + " exists but holds no checkpoint: it is not a saferl run (or one an older "
+                                      "version left before its first checkpoint); remove it to start that run again");
+        const std::vector<std::string> changed = changed_settings(read_run_config(dir), config);
+        if (!changed.empty()) {
+          std::string list;
+          for (const std::string& k : changed) list += (list.empty() ? "" : ", ") + k;
+          throw std::invalid_argument(dir + " was trained with other settings than " + o.file + " now gives (" + list +
+                                      "): restore the file, or remove the run directory to train it anew");
+        }
+        const int done = done_iterations(dir);
+        if (done >= config.iterations) {
+          ++skipped;
+          continue;
+        }
         job.args.insert(job.args.end(), {"--resume", dir, "--iterations", std::to_string(config.iterations)});
       } else {
-        fs::remove_all(dir);  // an attempt that died before its first checkpoint starts again
         job.args.insert(job.args.end(), {"--out", dir, "--seed", std::to_string(seed)});
         for (const std::string& k : keys) job.args.insert(job.args.end(), {"--set", k});
       }
@@ -173,8 +221,33 @@ std::vector<std::map<std::string, std::string>> read_csv(const std::string& path
 
 double number(const std::map<std::string, std::string>& row, const std::string& key) {
   const auto it = row.find(key);
-  return it == row.end() || it->second.empty() ? std::nan("") : std::stod(it->second);
+  if (it == row.end() || it->second.empty()) return std::nan("");
+  char* end = nullptr;
+  const double v = std::strtod(it->second.c_str(), &end);
+  if (end == it->second.c_str() || *end != '\0')
+    throw std::runtime_error("column " + key + ": '" + it->second + "' is not a number");
+  return v;
 }
+
+// a field every row must have, named when it is missing
+const std::string& field(const std::map<std::string, std::string>& row, const std::string& key, const std::string& file) {
+  const auto it = row.find(key);
+  if (it == row.end()) throw std::runtime_error(file + " has no column " + key);
+  return it->second;
+}
+
+// the plot's scratch directory, removed however the plot ends
+struct ScratchDirectory {
+  fs::path path;
+  ScratchDirectory() : path(fs::temp_directory_path() / ("saferl-plot-" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~ScratchDirectory() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
 
 // mean and standard deviation across seeds of each iteration, over the iterations all seeds have
 void write_band(std::ostream& out, const std::vector<std::vector<double>>& runs) {
@@ -198,18 +271,24 @@ std::string quote(const std::string& s) {
 }
 
 void run_gnuplot(const std::string& script, const std::string& work) {
-  const std::string path = (fs::path(work) / "plot.gp").string();
-  std::ofstream(path) << script;
-  const std::string cmd = "gnuplot " + path;
-  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("gnuplot failed (is gnuplot installed?)");
+  const std::string path = (fs::path(work) / "plot.gp").string(), errors = (fs::path(work) / "gnuplot.err").string();
+  write_file_atomically(path, script);
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
+    throw std::runtime_error("plot needs gnuplot, which is not installed (Debian: apt-get install gnuplot-nox)");
+  const std::string cmd = "gnuplot " + quote(path) + " 2> " + quote(errors);
+  if (std::system(cmd.c_str()) != 0) {
+    std::string text = read_file(errors);
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    throw std::runtime_error("gnuplot could not draw the plot: " + (text.empty() ? std::string("(no message)") : text));
+  }
 }
 
 }  // namespace
 
 int run_plot(const PlotOptions& o) {
   if (o.out.empty()) throw std::invalid_argument("--out FILE.png is required");
-  const fs::path work = fs::temp_directory_path() / ("saferl-plot-" + std::to_string(::getpid()));
-  fs::create_directories(work);
+  const ScratchDirectory scratch;
+  const fs::path& work = scratch.path;
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1200,450 font ',10'\nset output " << quote(o.out) << "\n";
   if (!o.trajectory.empty()) {
@@ -220,9 +299,10 @@ int run_plot(const PlotOptions& o) {
     double extent = 1;
     std::string last_episode;
     for (const auto& r : rows) {
-      if (r.at("episode") != last_episode && !last_episode.empty()) out << "\n\n";
-      last_episode = r.at("episode");
-      out << r.at("x") << ' ' << r.at("y") << '\n';
+      const std::string& episode = field(r, "episode", o.trajectory);
+      if (episode != last_episode && !last_episode.empty()) out << "\n\n";
+      last_episode = episode;
+      out << field(r, "x", o.trajectory) << ' ' << field(r, "y", o.trajectory) << '\n';
       extent = std::max({extent, std::abs(number(r, "x")), std::abs(number(r, "y"))});
     }
     out.close();
@@ -241,7 +321,6 @@ int run_plot(const PlotOptions& o) {
        << "set xlabel 'x'\nset ylabel 'y'\n"
        << "plot " << quote(data) << " using 1:2 with lines lw 1.5 lc rgb '#d62728' title 'agent'\n";
     run_gnuplot(gp.str(), work.string());
-    fs::remove_all(work);
     std::printf("wrote %s\n", o.out.c_str());
     return 0;
   }
@@ -253,17 +332,23 @@ int run_plot(const PlotOptions& o) {
     std::string label = fs::path(dir).filename().string();
     if (label.empty()) label = fs::path(dir).parent_path().filename().string();
     if (const auto p = label.rfind("-seed"); p != std::string::npos) label = label.substr(0, p);
-    const auto rows = read_csv((fs::path(dir) / "progress.csv").string());
+    const std::string progress = (fs::path(dir) / "progress.csv").string();
+    if (!fs::exists(progress)) throw std::invalid_argument(dir + " is not a run directory (no progress.csv)");
+    const auto rows = read_csv(progress);
     const TrainConfig config = read_run_config(dir);
     Series& s = groups[label];
     s.limit = 0;
     for (double l : config.cost_limit) s.limit += l;
     std::vector<double> r, c, sh;
-    for (const auto& row : rows) {
-      r.push_back(number(row, "episode_return"));
-      c.push_back(number(row, "episode_cost"));
-      sh.push_back(number(row, "episode_cost_shaped"));
-      if (row.count("episode_cost_shaped")) s.has_shaped = true;
+    try {
+      for (const auto& row : rows) {
+        r.push_back(number(row, "episode_return"));
+        c.push_back(number(row, "episode_cost"));
+        sh.push_back(number(row, "episode_cost_shaped"));
+        if (row.count("episode_cost_shaped")) s.has_shaped = true;
+      }
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(progress + ": " + e.what());
     }
     s.returns.push_back(r);
     s.costs.push_back(c);
@@ -296,7 +381,6 @@ int run_plot(const PlotOptions& o) {
      << "plot " << cost_plot.str() << ", " << limit << " w lines dt 2 lw 2 lc rgb 'black' title 'limit'\n"
      << "unset multiplot\n";
   run_gnuplot(gp.str(), work.string());
-  fs::remove_all(work);
   std::printf("wrote %s\n", o.out.c_str());
   return 0;
 }

@@ -1,5 +1,7 @@
 #include "train_commands.hpp"
 
+#include <atomic>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -9,59 +11,110 @@
 
 #include <saferl/train/trainer.hpp>
 
+#include <signal.h>
+
 namespace saferl::cli {
+
+namespace {
+
+// Ctrl-C or SIGTERM: the first finishes the current iteration and writes a checkpoint, a second
+// stops at once (the default action, re-raised)
+std::atomic<bool> stop_flag{false};
+
+extern "C" void on_stop_signal(int signal) {
+  if (stop_flag.exchange(true)) {
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+  }
+}
+
+void install_stop_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+}
+
+int finish(Trainer& trainer, std::ostream* log, const Communicator& comm) {
+  install_stop_handlers();
+  const bool done = trainer.run(log, &stop_flag);
+  if (!comm.is_root()) return done ? 0 : 130;
+  const std::string dir = trainer.run_dir();
+  if (!done) {
+    std::cout << "stopped at iteration " << trainer.iteration() << " of " << trainer.config().iterations
+              << " with a checkpoint: continue with saferl train --resume " << dir << std::endl;
+    return 130;
+  }
+  std::cout << "done: " << dir << "/progress.csv, " << dir << "/checkpoint.bin\n";
+  return 0;
+}
+
+// the named flags as assignments, in the order the help lists them
+std::vector<ConfigAssignment> flag_assignments(const TrainOptions& o) {
+  std::vector<ConfigAssignment> flags;
+  const auto add = [&](const char* flag, const char* key, const std::optional<std::string>& value) {
+    if (value) flags.push_back({flag, key, *value});
+  };
+  add("--env", "env", o.env);
+  add("--algo", "algo", o.algo);
+  add("--seed", "seed", o.seed);
+  add("--iterations", "iterations", o.iterations);
+  add("--batch-size", "batch_size", o.batch_size);
+  add("--threads", "threads", o.threads);
+  if (!o.cost_limit.empty()) {
+    std::string list = "[";
+    for (std::size_t i = 0; i < o.cost_limit.size(); ++i) list += (i ? ", " : "") + o.cost_limit[i];
+    flags.push_back({"--cost-limit", "cost_limit", list + "]"});
+  }
+  return flags;
+}
+
+}  // namespace
 
 int run_train(const TrainOptions& o, const Communicator& comm) {
   std::ostream* log = o.quiet || !comm.is_root() ? nullptr : &std::cout;
   auto ranks = [&] { return comm.distributed() ? " on " + std::to_string(comm.size()) + " ranks" : std::string(); };
   if (!o.resume.empty()) {
-    auto trainer = Trainer::resume(o.resume, o.iterations.value_or(0), o.threads.value_or(-1), comm);
+    // a run continues with its own settings: the target and the thread count may change
+    std::vector<std::string> refused;
+    if (o.env) refused.push_back("--env");
+    if (o.algo) refused.push_back("--algo");
+    if (o.seed) refused.push_back("--seed");
+    if (o.batch_size) refused.push_back("--batch-size");
+    if (!o.cost_limit.empty()) refused.push_back("--cost-limit");
+    if (!o.config_file.empty()) refused.push_back("--config");
+    if (!o.set.empty()) refused.push_back("--set");
+    if (!o.out.empty()) refused.push_back("--out");
+    if (!refused.empty()) {
+      std::string list;
+      for (const std::string& f : refused) list += (list.empty() ? "" : ", ") + f;
+      throw std::invalid_argument("--resume continues a run with the settings in its config.yaml: " + list +
+                                  " cannot be given with it (allowed: --iterations, --threads, --quiet)");
+    }
+    std::vector<ConfigAssignment> changes;
+    if (o.iterations) changes.push_back({"--iterations", "iterations", *o.iterations});
+    if (o.threads) changes.push_back({"--threads", "threads", *o.threads});
+    auto trainer = Trainer::resume(o.resume, changes, comm);
     if (comm.is_root())
       std::cout << "resuming " << o.resume << " at iteration " << trainer->iteration() << " of "
                 << trainer->config().iterations << ranks() << "\n";
-    trainer->run(log);
-    return 0;
+    return finish(*trainer, log, comm);
   }
-  // precedence: environment defaults < config file < flags < --set; the environment is chosen
-  // first, the same way, because it decides the defaults
-  std::string env = "PointCircle";
-  std::string file_text;
+  ConfigSources sources;
   if (!o.config_file.empty()) {
-    std::ifstream in(o.config_file);
-    if (!in) throw std::invalid_argument("--config: cannot read " + o.config_file);
-    std::stringstream s;
-    s << in.rdbuf();
-    file_text = s.str();
-    TrainConfig probe;
-    apply_yaml(probe, file_text, o.config_file);
-    if (file_text.find("env:") != std::string::npos) env = probe.env;
+    sources.file_name = o.config_file;
+    sources.file_text = config_file_text(o.config_file);
   }
-  if (!o.env.empty()) env = o.env;
-  for (const std::string& a : o.set)
-    if (a.rfind("env=", 0) == 0) env = a.substr(4);
-  TrainConfig config = default_config(env);
-  if (!file_text.empty()) apply_yaml(config, file_text, o.config_file);
-  apply_yaml(config, "env: \"" + env + "\"", "--env");  // checks the name
-  if (!o.algo.empty()) apply_assignment(config, "algo=" + o.algo);
-  if (o.seed) config.seed = *o.seed;
-  if (o.iterations) apply_assignment(config, "iterations=" + std::to_string(*o.iterations));
-  if (o.batch_size) apply_assignment(config, "batch_size=" + std::to_string(*o.batch_size));
-  if (o.threads) apply_assignment(config, "threads=" + std::to_string(*o.threads));
-  if (!o.cost_limit.empty()) {
-    std::string list = "[";
-    for (std::size_t i = 0; i < o.cost_limit.size(); ++i) list += (i ? "," : "") + std::to_string(o.cost_limit[i]);
-    apply_assignment(config, "cost_limit=" + list + "]");
-  }
-  for (const std::string& a : o.set) apply_assignment(config, a);
-  validate(config);
+  sources.flags = flag_assignments(o);
+  for (const std::string& a : o.set) sources.sets.push_back(parse_set(a));
+  const TrainConfig config = resolve_config(sources);
   const std::string out = o.out.empty() ? "runs/" + config.env + "-" + config.algo + "-seed" + std::to_string(config.seed) : o.out;
   Trainer trainer(config, out, comm);
   if (comm.is_root())
     std::cout << "training " << config.algo << " on " << config.env << " for " << config.iterations
               << " iterations of " << config.batch_size << " steps" << ranks() << ", writing " << out << "\n";
-  trainer.run(log);
-  if (comm.is_root()) std::cout << "done: " << out << "/progress.csv, " << out << "/checkpoint.bin\n";
-  return 0;
+  return finish(trainer, log, comm);
 }
 
 int run_eval(const EvalOptions& o) {

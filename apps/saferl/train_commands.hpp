@@ -10,14 +10,16 @@
 
 namespace saferl::cli {
 
+// Flags hold their text as given: they go through the config's key table like --set, so that a
+// flag and its key are checked and written alike (numbers exactly, ranges named by the flag).
 struct TrainOptions {
-  std::string env;  // empty: the config file's, else PointCircle
-  std::string algo;
-  std::optional<std::uint64_t> seed;
-  std::optional<int> iterations;
-  std::optional<std::int64_t> batch_size;
-  std::vector<double> cost_limit;
-  std::optional<int> threads;
+  std::optional<std::string> env;  // unset: the config file's, else PointCircle
+  std::optional<std::string> algo;
+  std::optional<std::string> seed;
+  std::optional<std::string> iterations;
+  std::optional<std::string> batch_size;
+  std::vector<std::string> cost_limit;
+  std::optional<std::string> threads;
   std::string out;
   std::string config_file;
   std::vector<std::string> set;

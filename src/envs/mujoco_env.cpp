@@ -128,6 +128,16 @@ void MujocoEnv::set_state(const Eigen::Ref<const Eigen::VectorXd>& qpos,
   if (qpos.size() != m_->nq || qvel.size() != m_->nv)
     throw std::invalid_argument(spec_.name + ": state must have " + std::to_string(m_->nq) +
                                 " positions and " + std::to_string(m_->nv) + " velocities");
+  // MuJoCo treats |value| > mjMAXVAL (1e10) as a diverged simulation and resets it; such a state,
+  // or a non-finite one, is refused here with its index, so it can never yield a reward
+  const auto check = [&](const Eigen::Ref<const Eigen::VectorXd>& values, const char* what) {
+    for (Eigen::Index i = 0; i < values.size(); ++i)
+      if (!(std::abs(values(i)) <= mjMAXVAL))
+        throw std::invalid_argument(spec_.name + ": " + what + "[" + std::to_string(i) + "] = " +
+                                    std::to_string(values(i)) + " is not a state (finite, |value| <= 1e10)");
+  };
+  check(qpos, "qpos");
+  check(qvel, "qvel");
   const Eigen::VectorXd p = qpos, v = qvel;
   set_physics_state(p.data(), v.data());
 }

@@ -1,8 +1,10 @@
 #include "saferl/train/checkpoint.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
+#include <filesystem>
 
+#include "saferl/train/files.hpp"
+
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -61,30 +63,14 @@ void write_checkpoint(const std::string& path, const CheckpointData& data) {
   file += payload;
   put(file, fnv1a(payload.data(), payload.size()));
 
-  const std::string temporary = path + ".tmp";
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write checkpoint " + temporary);
-  std::size_t written = 0;
-  while (written < file.size()) {
-    const ssize_t n = ::write(fd, file.data() + written, file.size() - written);
-    if (n <= 0) {
-      ::close(fd);
-      throw std::runtime_error("error writing checkpoint " + temporary);
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  // on disk before the rename: a crash leaves either the old checkpoint or the new one
-  if (::fsync(fd) != 0 || ::close(fd) != 0) throw std::runtime_error("error flushing checkpoint " + temporary);
-  if (std::rename(temporary.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + temporary + " to " + path);
+  // complete on disk before it replaces the old one: a crash or a full disk leaves either the old
+  // checkpoint or the new one
+  write_file_atomically(path, file);
 }
 
 CheckpointData read_checkpoint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("no checkpoint at " + path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_checkpoint(buffer.str(), path);
+  if (!std::filesystem::exists(path)) throw std::runtime_error("no checkpoint at " + path);
+  return parse_checkpoint(read_file(path), path);
 }
 
 CheckpointData parse_checkpoint(const std::string& file, const std::string& path) {
@@ -107,19 +93,28 @@ CheckpointData parse_checkpoint(const std::string& file, const std::string& path
     throw std::runtime_error("checkpoint " + path + " is corrupt (checksum mismatch)");
   CheckpointData data;
   std::size_t p = 0;
+  const auto malformed = [&](const std::string& what) {
+    return std::runtime_error("checkpoint " + path + " is malformed: " + what);
+  };
   const auto count = get<std::uint64_t>(payload, p, path);
+  // every entry takes at least its two sizes: a count beyond that cannot be true (and must not
+  // drive a loop or an allocation)
+  if (count > payload.size() / (2 * sizeof(std::uint64_t))) throw malformed("entry count " + std::to_string(count));
   for (std::uint64_t e = 0; e < count; ++e) {
     const auto name_size = get<std::uint64_t>(payload, p, path);
-    if (p + name_size > payload.size()) throw std::runtime_error("checkpoint " + path + " is malformed");
+    if (name_size > payload.size() - p) throw malformed("entry " + std::to_string(e) + "'s name runs past the end");
     const std::string name = payload.substr(p, name_size);
     p += name_size;
     const auto n = get<std::uint64_t>(payload, p, path);
-    if (p + n * sizeof(double) > payload.size()) throw std::runtime_error("checkpoint " + path + " is malformed");
+    if (n > (payload.size() - p) / sizeof(double))
+      throw malformed("entry '" + name + "' claims " + std::to_string(n) + " values, more than the file holds");
+    if (data.count(name) != 0) throw malformed("entry '" + name + "' appears twice");
     Eigen::VectorXd values(static_cast<Eigen::Index>(n));
-    std::memcpy(values.data(), payload.data() + p, n * sizeof(double));
+    if (n > 0) std::memcpy(values.data(), payload.data() + p, n * sizeof(double));
     p += n * sizeof(double);
     data[name] = std::move(values);
   }
+  if (p != payload.size()) throw malformed(std::to_string(payload.size() - p) + " bytes after the last entry");
   return data;
 }
 
@@ -130,6 +125,26 @@ const Eigen::VectorXd& checkpoint_entry(const CheckpointData& data, const std::s
     throw std::runtime_error("checkpoint entry '" + name + "' has " + std::to_string(it->second.size()) +
                              " values, expected " + std::to_string(size) + " (was the config changed?)");
   return it->second;
+}
+
+const Eigen::VectorXd& checkpoint_finite(const CheckpointData& data, const std::string& name, Eigen::Index size,
+                                         bool non_negative) {
+  const Eigen::VectorXd& v = checkpoint_entry(data, name, size);
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v(i)))
+      throw std::runtime_error("checkpoint entry '" + name + "' holds a non-finite value at " + std::to_string(i));
+    if (non_negative && v(i) < 0.0)
+      throw std::runtime_error("checkpoint entry '" + name + "' holds a negative value at " + std::to_string(i));
+  }
+  return v;
+}
+
+std::int64_t checkpoint_integer(const CheckpointData& data, const std::string& name, std::int64_t low, std::int64_t high) {
+  const double v = checkpoint_entry(data, name, 1)(0);
+  if (!(v >= static_cast<double>(low) && v <= static_cast<double>(high)) || v != std::floor(v))
+    throw std::runtime_error("checkpoint entry '" + name + "' must be a whole number in [" + std::to_string(low) + ", " +
+                             std::to_string(high) + "], got " + std::to_string(v));
+  return static_cast<std::int64_t>(v);
 }
 
 }  // namespace saferl

@@ -2,15 +2,28 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <unistd.h>
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
 #include <functional>
+#include <set>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "saferl/envs/env.hpp"
+#include "saferl/train/files.hpp"
 
 namespace saferl {
+namespace fs = std::filesystem;
 namespace {
+
+// network shapes a config may ask for: wide enough for any published task, small enough that a
+// typo (100000000) is refused by name instead of exhausting memory
+constexpr int kMaxLayerWidth = 1 << 16;
+constexpr std::size_t kMaxHiddenLayers = 32;
 
 [[noreturn]] void fail(const std::string& where, const std::string& key, const std::string& what) {
   throw std::invalid_argument(where + ": " + key + ": " + what);
@@ -33,20 +46,41 @@ struct Key {
   std::function<void(const TrainConfig&, YAML::Emitter&)> emit;
 };
 
+// a number as the shortest text that reads back as the same value (1e-07, not 0 or 1.0000000000000001e-07)
+template <class T>
+std::string exact(T v) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
+  return std::string(buffer, result.ptr);
+}
+
+template <class T>
+std::string range_text(T low, T high) {
+  const auto bound = [](T v) {
+    if constexpr (std::is_floating_point_v<T>) {
+      if (v >= std::numeric_limits<T>::max()) return std::string("finite");
+    }
+    return exact(v);
+  };
+  return "[" + bound(low) + ", " + bound(high) + "]";
+}
+
+template <class T>
+T checked_number(const YAML::Node& n, const std::string& where, const std::string& name, T low, T high,
+                 const char* type) {
+  const T v = scalar<T>(n, where, name, type);
+  if (!(v >= low && v <= high)) fail(where, name, "must be in " + range_text(low, high) + ", got " + n.Scalar());
+  return v;
+}
+
 template <class T>
 Key number(std::string name, T TrainConfig::*field, T low, T high, std::string help) {
   const char* type = std::is_integral_v<T> ? "an integer" : "a number";
   return Key{name, help,
              [=](TrainConfig& c, const YAML::Node& n, const std::string& where) {
-               const T v = scalar<T>(n, where, name, type);
-               if (!(v >= low && v <= high)) {
-                 std::ostringstream s;
-                 s << "must be in [" << low << ", " << high << "], got " << v;
-                 fail(where, name, s.str());
-               }
-               c.*field = v;
+               c.*field = checked_number<T>(n, where, name, low, high, type);
              },
-             [=](const TrainConfig& c, YAML::Emitter& e) { e << YAML::Key << name << YAML::Value << c.*field; }};
+             [=](const TrainConfig& c, YAML::Emitter& e) { e << YAML::Key << name << YAML::Value << exact(c.*field); }};
 }
 
 Key flag(std::string name, bool TrainConfig::*field, std::string help) {
@@ -72,35 +106,40 @@ Key choice(std::string name, std::string TrainConfig::*field, std::vector<std::s
 }
 
 template <class T>
-Key list(std::string name, std::vector<T> TrainConfig::*field, T low, bool allow_empty, std::string help) {
+Key list(std::string name, std::vector<T> TrainConfig::*field, T low, T high, std::size_t max_entries,
+         std::string help) {
   const char* type = std::is_integral_v<T> ? "a list of integers" : "a list of numbers";
   return Key{name, help,
              [=](TrainConfig& c, const YAML::Node& n, const std::string& where) {
-               std::vector<T> values;
+               std::vector<YAML::Node> items;
                if (n.IsScalar()) {
-                 values.push_back(scalar<T>(n, where, name, type));  // one value for one cost
+                 items.push_back(n);  // one value for one cost
                } else if (n.IsSequence()) {
-                 for (const YAML::Node& item : n) values.push_back(scalar<T>(item, where, name, type));
+                 for (const YAML::Node& item : n) items.push_back(item);
                } else {
                  fail(where, name, std::string("expected ") + type);
                }
-               if (values.empty() && !allow_empty) fail(where, name, "must not be empty");
-               for (T v : values) {
-                 if (!(v >= low)) {
-                   std::ostringstream s;
-                   s << "every entry must be >= " << low << ", got " << v;
-                   fail(where, name, s.str());
-                 }
+               if (items.size() > max_entries)
+                 fail(where, name, "at most " + std::to_string(max_entries) + " entries, got " + std::to_string(items.size()));
+               std::vector<T> values;
+               for (const YAML::Node& item : items) {
+                 const T v = scalar<T>(item, where, name, type);
+                 if (!(v >= low && v <= high))
+                   fail(where, name, "every entry must be in " + range_text(low, high) + ", got " + item.Scalar());
+                 values.push_back(v);
                }
                c.*field = values;
              },
              [=](const TrainConfig& c, YAML::Emitter& e) {
-               e << YAML::Key << name << YAML::Value << YAML::Flow << c.*field;
+               std::vector<std::string> text;
+               for (T v : c.*field) text.push_back(exact(v));
+               e << YAML::Key << name << YAML::Value << YAML::Flow << text;
              }};
 }
 
 const std::vector<Key>& keys() {
-  constexpr double inf = std::numeric_limits<double>::infinity();
+  // any finite double: infinity and NaN are refused by every number key
+  constexpr double finite = std::numeric_limits<double>::max();
   static const std::vector<Key> table = {
       choice("env", &TrainConfig::env, env_names(), "environment (saferl envs lists them)"),
       choice("algo", &TrainConfig::algo, {"cpo", "trpo", "pdo", "fpo"}, "algorithm"),
@@ -109,13 +148,13 @@ const std::vector<Key>& keys() {
       number<std::int64_t>("batch_size", &TrainConfig::batch_size, 1, std::int64_t{1} << 40, "environment steps per iteration"),
       number<int>("envs", &TrainConfig::envs, 1, 4096, "environment copies"),
       number<int>("threads", &TrainConfig::threads, 0, 4096, "sampler threads (0: all hardware threads)"),
-      list<double>("cost_limit", &TrainConfig::cost_limit, 0.0, true, "limit d_i on each expected episode cost"),
+      list<double>("cost_limit", &TrainConfig::cost_limit, 0.0, finite, 64, "limit d_i on each expected episode cost"),
       number<double>("gamma", &TrainConfig::gamma, 0.0, 1.0, "discount"),
       number<double>("lambda", &TrainConfig::lambda, 0.0, 1.0, "GAE lambda for rewards"),
       number<double>("cost_gamma", &TrainConfig::cost_gamma, 0.0, 1.0, "discount for costs"),
       number<double>("cost_lambda", &TrainConfig::cost_lambda, 0.0, 1.0, "GAE lambda for costs"),
-      list<int>("policy_hidden", &TrainConfig::policy_hidden, 1, true, "policy hidden layer sizes"),
-      list<int>("value_hidden", &TrainConfig::value_hidden, 1, true, "value function hidden layer sizes"),
+      list<int>("policy_hidden", &TrainConfig::policy_hidden, 1, kMaxLayerWidth, kMaxHiddenLayers, "policy hidden layer sizes"),
+      list<int>("value_hidden", &TrainConfig::value_hidden, 1, kMaxLayerWidth, kMaxHiddenLayers, "value function hidden layer sizes"),
       choice("activation", &TrainConfig::activation, {"tanh", "relu", "sigmoid"}, "hidden activation"),
       number<double>("initial_std", &TrainConfig::initial_std, 1e-6, 1e6, "initial policy standard deviation"),
       flag("normalize_observations", &TrainConfig::normalize_observations, "running observation normalisation"),
@@ -129,15 +168,15 @@ const std::vector<Key>& keys() {
       number<int>("value_epochs", &TrainConfig::value_epochs, 0, 10000, "value fit epochs per iteration"),
       number<int>("value_minibatch", &TrainConfig::value_minibatch, 1, 1 << 30, "value fit minibatch size"),
       number<double>("value_lr", &TrainConfig::value_lr, 1e-12, 10.0, "value fit Adam learning rate"),
-      number<double>("value_l2", &TrainConfig::value_l2, 0.0, inf, "value fit L2 weight"),
+      number<double>("value_l2", &TrainConfig::value_l2, 0.0, finite, "value fit L2 weight"),
       flag("shaping", &TrainConfig::shaping, "cost shaping with a learned failure predictor"),
       number<int>("shaping_horizon", &TrainConfig::shaping_horizon, 1, 100000, "failure prediction horizon T"),
-      number<double>("shaping_alpha", &TrainConfig::shaping_alpha, 0.0, inf, "cost bonus coefficient alpha"),
+      number<double>("shaping_alpha", &TrainConfig::shaping_alpha, 0.0, finite, "cost bonus coefficient alpha"),
       number<int>("shaping_steps", &TrainConfig::shaping_steps, 0, 100000, "failure predictor Adam steps per iteration"),
       number<double>("shaping_lr", &TrainConfig::shaping_lr, 1e-12, 10.0, "failure predictor learning rate"),
-      number<double>("pdo_nu0", &TrainConfig::pdo_nu0, 0.0, inf, "PDO initial dual variable"),
-      number<double>("pdo_lr", &TrainConfig::pdo_lr, 0.0, inf, "PDO dual learning rate"),
-      number<double>("fpo_lambda", &TrainConfig::fpo_lambda, 0.0, inf, "FPO fixed penalty"),
+      number<double>("pdo_nu0", &TrainConfig::pdo_nu0, 0.0, finite, "PDO initial dual variable"),
+      number<double>("pdo_lr", &TrainConfig::pdo_lr, 0.0, finite, "PDO dual learning rate"),
+      number<double>("fpo_lambda", &TrainConfig::fpo_lambda, 0.0, finite, "FPO fixed penalty"),
       choice("cost_noise", &TrainConfig::cost_noise, {"ignore", "estimate", "correct"},
              "CPO: the sampling noise of the cost gradient, from two half batches: ignore it (the paper), "
              "estimate its share of the predicted cost change, or correct the linear model for it"),
@@ -200,37 +239,127 @@ TrainConfig default_config(const std::string& env) {
   return c;
 }
 
-void apply_yaml(TrainConfig& config, const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
+YAML::Node parse_config_yaml(const std::string& yaml_text, const std::string& source) {
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(yaml_text);
+    documents = YAML::LoadAll(yaml_text);
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(source + ": not valid YAML: " + e.msg);
   }
-  if (root.IsNull()) return;
+  if (documents.size() > 1)
+    throw std::invalid_argument(source + ": holds " + std::to_string(documents.size()) +
+                                " YAML documents (separated by ---); a config is one mapping");
+  if (documents.empty() || documents[0].IsNull()) return YAML::Node(YAML::NodeType::Map);
+  const YAML::Node& root = documents[0];
   if (!root.IsMap()) throw std::invalid_argument(source + ": expected a mapping of keys to values");
+  std::set<std::string> seen;
+  for (const auto& item : root) {
+    if (!item.first.IsScalar()) throw std::invalid_argument(source + ": a key must be a name");
+    const std::string name = item.first.Scalar();
+    if (!seen.insert(name).second)
+      throw std::invalid_argument(source + ": key '" + name + "' appears twice (which one is meant?)");
+    find_key(name, source);  // an unknown key is named before any is applied
+  }
+  return root;
+}
+
+void apply_yaml(TrainConfig& config, const std::string& yaml_text, const std::string& source) {
+  const YAML::Node root = parse_config_yaml(yaml_text, source);
   // env first: the other keys are checked against it
   if (root["env"]) find_key("env", source).set(config, root["env"], source);
   for (const auto& item : root) {
-    const std::string name = item.first.as<std::string>();
+    const std::string name = item.first.Scalar();
     if (name == "env") continue;
     find_key(name, source).set(config, item.second, source);
   }
+}
+
+void apply_value(TrainConfig& config, const std::string& key, const std::string& value, const std::string& source) {
+  const Key& k = find_key(key, source);
+  YAML::Node node;
+  try {
+    node = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(source + ": " + key + ": cannot parse '" + value + "': " + e.msg);
+  }
+  k.set(config, node, source);
 }
 
 void apply_assignment(TrainConfig& config, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw std::invalid_argument("--set " + assignment + ": expected key=value");
-  const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
-  const Key& k = find_key(key, "--set");
-  YAML::Node node;
+  apply_value(config, assignment.substr(0, eq), assignment.substr(eq + 1), "--set");
+}
+
+std::string config_file_text(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw std::invalid_argument("--config: " + path + " does not exist");
+  if (!fs::is_regular_file(path, ec)) throw std::invalid_argument("--config: " + path + " is not a file");
   try {
-    node = YAML::Load(value);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument("--set " + key + ": cannot parse '" + value + "': " + e.msg);
+    return read_file(path);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(std::string("--config: ") + e.what());
   }
-  k.set(config, node, "--set");
+}
+
+TrainConfig resolve_config(const ConfigSources& sources) {
+  // the environment decides the defaults, so it is found first, by the same precedence
+  std::string env = "PointCircle";
+  YAML::Node file;
+  if (!sources.file_text.empty() || !sources.file_name.empty()) {
+    file = parse_config_yaml(sources.file_text, sources.file_name);
+    if (file["env"]) {
+      TrainConfig probe;
+      find_key("env", sources.file_name).set(probe, file["env"], sources.file_name);
+      env = probe.env;
+    }
+  }
+  const auto env_of = [&](const ConfigAssignment& a) {
+    if (a.key != "env") return;
+    TrainConfig probe;
+    apply_value(probe, a.key, a.value, a.source);
+    env = probe.env;
+  };
+  for (const ConfigAssignment& a : sources.flags) env_of(a);
+  for (const ConfigAssignment& a : sources.sets) env_of(a);
+  TrainConfig config = default_config(env);
+  if (file.IsMap()) apply_yaml(config, sources.file_text, sources.file_name);
+  for (const ConfigAssignment& a : sources.flags) apply_value(config, a.key, a.value, a.source);
+  for (const ConfigAssignment& a : sources.sets) apply_value(config, a.key, a.value, a.source);
+  validate(config);
+  return config;
+}
+
+ConfigAssignment parse_set(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument("--set " + assignment + ": expected key=value");
+  return ConfigAssignment{"--set", assignment.substr(0, eq), assignment.substr(eq + 1)};
+}
+
+double estimated_memory_bytes(const TrainConfig& c) {
+  const EnvSpec spec = env_spec(c.env);
+  const double m = spec.cost_count(), obs = spec.observation_size, act = spec.action_size;
+  const auto parameters = [&](const std::vector<int>& hidden, double out) {
+    double count = 0, previous = obs;
+    for (int h : hidden) { count += (previous + 1) * h; previous = h; }
+    return count + (previous + 1) * out;
+  };
+  const auto widths = [](const std::vector<int>& hidden) {
+    double w = 0;
+    for (int h : hidden) w += h;
+    return w;
+  };
+  const double batch = static_cast<double>(c.batch_size);
+  // per sample: the batch (raw and normalised observations, actions, rewards, costs, advantages),
+  // the policy's passes (pre- and post-activations, tangents, adjoints) and the value predictions
+  const double per_sample = 3 * obs + 2 * act + 8 + 6 * m + 4 * (widths(c.policy_hidden) + act) +
+                            2 * (widths(c.value_hidden) + 1);
+  // per parameter: CG vectors, gradients, H^-1 b_i, line-search candidates; Adam's two moments
+  const double policy = parameters(c.policy_hidden, act) * (16 + 2 * m);
+  const double values = parameters(c.value_hidden, 1) * 5 * (1 + m);
+  return 8.0 * (batch * per_sample + policy + values);
 }
 
 void validate(TrainConfig& config) {
@@ -245,6 +374,15 @@ void validate(TrainConfig& config) {
   }
   if (config.cost_noise != "ignore" && config.algo != "cpo")
     throw std::invalid_argument("cost_noise: " + config.cost_noise + " is for cpo's cost model, not " + config.algo);
+  const double needed = estimated_memory_bytes(config);
+  const double pages = static_cast<double>(::sysconf(_SC_PHYS_PAGES)), page = static_cast<double>(::sysconf(_SC_PAGESIZE));
+  if (pages > 0 && page > 0 && needed > pages * page) {
+    std::ostringstream s;
+    s.precision(3);
+    s << "this config needs about " << needed / (1 << 30) << " GiB (batch_size " << config.batch_size
+      << ", policy_hidden and value_hidden as given), more than this machine's " << pages * page / (1 << 30) << " GiB";
+    throw std::invalid_argument(s.str());
+  }
   if (config.batch_size < config.envs)
     throw std::invalid_argument("batch_size: must be at least envs (" + std::to_string(config.envs) + "), got " +
                                 std::to_string(config.batch_size));

@@ -1,6 +1,9 @@
 #include "saferl/train/trainer.hpp"
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,10 +13,12 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <unistd.h>
 
 #include "saferl/core/parallel.hpp"
 #include "saferl/rl/advantages.hpp"
 #include "saferl/train/checkpoint.hpp"
+#include "saferl/train/files.hpp"
 
 namespace saferl {
 namespace fs = std::filesystem;
@@ -21,27 +26,11 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// counters in a checkpoint (steps, Adam's t) are whole numbers a double holds exactly
+constexpr std::int64_t kMaxCounter = std::int64_t{1} << 53;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 int hardware_threads() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  fs::rename(tmp, path);
-}
 
 std::string format(double v) {
   if (std::isnan(v)) return "";
@@ -98,17 +87,46 @@ TrainConfig read_run_config(const std::string& run_dir) {
 Trainer::Trainer(TrainConfig config, std::string run_dir, const Communicator& communicator)
     : config_(std::move(config)), run_dir_(std::move(run_dir)), comm_(communicator) {
   validate(config_);
-  on_root(comm_, [&] {
-    if (fs::exists(fs::path(run_dir_) / "checkpoint.bin") || fs::exists(fs::path(run_dir_) / "progress.csv"))
-      throw std::invalid_argument("run directory " + run_dir_ + " already holds a run: resume it with --resume " +
-                                  run_dir_ + ", or choose another --out");
-    fs::create_directories(run_dir_);
-  });
   build();
-  on_root(comm_, [&] {
-    write_file_atomically((fs::path(run_dir_) / "config.yaml").string(), to_yaml(config_));
-    write_progress_header();
-  });
+  on_root(comm_, [&] { create_run(); });
+}
+
+void Trainer::create_run() {
+  const fs::path dir(run_dir_);
+  if (fs::exists(dir / "checkpoint.bin") || fs::exists(dir / "progress.csv"))
+    throw std::invalid_argument("run directory " + run_dir_ + " already holds a run: resume it with --resume " +
+                                run_dir_ + ", or choose another --out");
+  if (fs::exists(dir) && (!fs::is_directory(dir) || !fs::is_empty(dir)))
+    throw std::invalid_argument("--out " + run_dir_ + " exists and is not an empty directory: choose another --out");
+  // The run is made whole in a directory of its own and renamed into place: a second process
+  // creating the same run fails at the rename, and a run directory is never half made. Its files
+  // from the start: config.yaml, progress.csv's header and a checkpoint of iteration 0, so that a
+  // run stopped at any moment can be resumed.
+  const fs::path parent = dir.parent_path();
+  if (!parent.empty()) fs::create_directories(parent);
+  const fs::path staging = parent / (dir.filename().string() + ".creating-" + std::to_string(::getpid()));
+  fs::remove_all(staging);
+  fs::create_directory(staging);
+  try {
+    lock_ = std::make_unique<DirectoryLock>(staging.string());
+    const std::string final_dir = run_dir_;
+    run_dir_ = staging.string();
+    write_file_atomically((staging / "config.yaml").string(), to_yaml(config_));
+    write_file_atomically((staging / "progress.csv").string(), progress_header() + "\n");
+    save_checkpoint();
+    run_dir_ = final_dir;
+    if (std::rename(staging.c_str(), dir.c_str()) != 0) {
+      const int error = errno;
+      throw std::invalid_argument("cannot create run directory " + run_dir_ + ": " + std::strerror(error) +
+                                  (error == ENOTEMPTY || error == EEXIST ? " (another process created it first)" : ""));
+    }
+  } catch (...) {
+    lock_.reset();
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    run_dir_ = dir.string();
+    throw;
+  }
 }
 
 Trainer::Trainer(TrainConfig config, std::string run_dir, const Communicator& communicator, ResumeTag,
@@ -120,42 +138,87 @@ Trainer::Trainer(TrainConfig config, std::string run_dir, const Communicator& co
 
 Trainer::~Trainer() = default;
 
-std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, int iterations, int threads,
+std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, const std::vector<ConfigAssignment>& changes,
                                          const Communicator& comm) {
-  // rank 0 reads the run's files and hands them to the others
+  // rank 0 locks the run, reads its files and hands them to the others
   const std::string config_path = (fs::path(run_dir) / "config.yaml").string();
   const std::string checkpoint_path = (fs::path(run_dir) / "checkpoint.bin").string();
   std::string config_text, checkpoint_bytes;
+  std::unique_ptr<DirectoryLock> lock;
   on_root(comm, [&] {
+    if (!fs::is_directory(run_dir)) throw std::invalid_argument("--resume " + run_dir + ": no such run directory");
+    lock = std::make_unique<DirectoryLock>(run_dir);
     config_text = read_file(config_path);
-    std::ifstream in(checkpoint_path, std::ios::binary);
-    if (!in) throw std::runtime_error("no checkpoint at " + checkpoint_path);
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    checkpoint_bytes = buffer.str();
+    if (!fs::exists(checkpoint_path)) throw std::runtime_error("no checkpoint at " + checkpoint_path);
+    checkpoint_bytes = read_file(checkpoint_path);
   });
   comm.broadcast(config_text, 0);
   comm.broadcast(checkpoint_bytes, 0);
   TrainConfig config = parse_run_config(config_text, config_path);
-  if (iterations > 0) config.iterations = iterations;
-  if (threads >= 0) config.threads = threads;
+  // what may change on resume: the target (written back) and the threads (not: results do not
+  // depend on them); each checked by the key table like any other value
+  TrainConfig written = config;
+  for (const ConfigAssignment& change : changes) {
+    if (change.key != "iterations" && change.key != "threads")
+      throw std::invalid_argument(change.source + ": a resumed run keeps its settings; only iterations and threads "
+                                  "may change");
+    apply_value(config, change.key, change.value, change.source);
+    if (change.key == "iterations") apply_value(written, change.key, change.value, change.source);
+  }
+  validate(config);
   auto trainer = std::unique_ptr<Trainer>(new Trainer(config, run_dir, comm, ResumeTag{}, checkpoint_bytes));
+  trainer->lock_ = std::move(lock);
+  if (trainer->iteration_ > config.iterations)
+    throw std::invalid_argument("--iterations " + std::to_string(config.iterations) + ": the run has done " +
+                                std::to_string(trainer->iteration_) + " iterations already");
   on_root(comm, [&] {
-    if (iterations > 0) write_file_atomically(config_path, to_yaml(trainer->config_));
-    // progress rows after the checkpoint are dropped: they will be written again, identically.
-    // The header is this version's (a run begun by an older one keeps its rows; columns added
-    // since are empty in them)
-    const std::string progress = (fs::path(run_dir) / "progress.csv").string();
-    std::ifstream in(progress);
-    std::string line, kept = trainer->progress_header() + "\n";
-    for (int row = -1; std::getline(in, line); ++row) {
-      if (row >= trainer->iteration_) break;
-      if (row >= 0) kept += line + "\n";
-    }
-    in.close();
-    write_file_atomically(progress, kept);
+    if (written.iterations != parse_run_config(config_text, config_path).iterations)
+      write_file_atomically(config_path, to_yaml(written));
+    trainer->rewrite_progress();
   });
   return trainer;
+}
+
+void Trainer::rewrite_progress() const {
+  // Rows after the checkpoint are dropped: they will be written again, identically. The rows
+  // kept are written under this version's header by column name: a column added since is empty
+  // in them; a column they have that this config does not write (config.yaml was edited, e.g.
+  // shaping turned off) is refused, since rewriting would lose it.
+  const std::string path = (fs::path(run_dir_) / "progress.csv").string();
+  const std::string header = progress_header();
+  const auto split = [](const std::string& line) {
+    std::vector<std::string> fields;
+    std::stringstream in(line);
+    for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    return fields;
+  };
+  const std::vector<std::string> columns = split(header);
+  std::string kept = header + "\n";
+  if (fs::exists(path)) {
+    std::stringstream in(read_file(path));
+    std::string line;
+    std::getline(in, line);
+    const std::vector<std::string> old_columns = split(line);
+    std::vector<int> position(old_columns.size(), -1);
+    for (std::size_t j = 0; j < old_columns.size(); ++j) {
+      const auto it = std::find(columns.begin(), columns.end(), old_columns[j]);
+      if (it == columns.end())
+        throw std::invalid_argument(path + " has the column " + old_columns[j] + ", which this run's config.yaml does "
+                                    "not write: was a setting changed (e.g. shaping)? Restore it to resume");
+      position[j] = static_cast<int>(it - columns.begin());
+    }
+    for (int row = 0; row < iteration_ && std::getline(in, line); ++row) {
+      const std::vector<std::string> fields = split(line);
+      if (fields.size() > old_columns.size())
+        throw std::invalid_argument(path + " row " + std::to_string(row + 1) + " has more fields than its header");
+      std::vector<std::string> out(columns.size());
+      for (std::size_t j = 0; j < fields.size(); ++j) out[static_cast<std::size_t>(position[j])] = fields[j];
+      for (std::size_t j = 0; j < out.size(); ++j) kept += (j ? "," : "") + out[j];
+      kept += "\n";
+    }
+  }
+  write_file_atomically(path, kept);
 }
 
 void Trainer::build() {
@@ -220,13 +283,18 @@ std::string Trainer::progress_header() const {
   return out.str();
 }
 
-void Trainer::write_progress_header() {
-  std::ofstream out((fs::path(run_dir_) / "progress.csv").string());
-  out << progress_header() << "\n";
-}
-
-void Trainer::run(std::ostream* log) {
-  while (iteration_ < config_.iterations) iterate(log);
+bool Trainer::run(std::ostream* log, const std::atomic<bool>* stop) {
+  while (iteration_ < config_.iterations) {
+    iterate(log);
+    // every rank stops after the same iteration: the ranks' requests are summed
+    double requested = stop != nullptr && stop->load() ? 1.0 : 0.0;
+    if (comm_.distributed()) requested = comm_.sum(requested);
+    if (requested > 0.0 && iteration_ < config_.iterations) {
+      if (iteration_ % config_.checkpoint_every != 0) save_checkpoint();
+      return false;
+    }
+  }
+  return true;
 }
 
 void Trainer::iterate(std::ostream* log) {
@@ -406,11 +474,7 @@ void Trainer::iterate(std::ostream* log) {
     per_cost(stats.cost_noise_share.size() > 0 ? stats.cost_noise_share(0) : std::nan(""), stats.cost_noise_share);
     per_cost(sum(stats.cost_change_optimism), stats.cost_change_optimism);
   }
-  {
-    std::ofstream out((fs::path(run_dir_) / "progress.csv").string(), std::ios::app);
-    out << row.str() << "\n";
-    if (!out) throw std::runtime_error("cannot append to " + run_dir_ + "/progress.csv");
-  }
+  append_to_file((fs::path(run_dir_) / "progress.csv").string(), row.str() + "\n");
   if (log != nullptr) {
     *log << "iter " << std::setw(4) << iteration_ << "  steps " << std::setw(9) << env_steps_ << "  return "
          << std::setw(9) << std::setprecision(4) << ret << "  cost " << std::setw(7) << true_cost.sum() << " (limit "
@@ -466,23 +530,24 @@ void Trainer::save_checkpoint() const {
 
 void Trainer::load_checkpoint(const std::string& bytes) {
   const CheckpointData data = parse_checkpoint(bytes, (fs::path(run_dir_) / "checkpoint.bin").string());
-  // every entry is checked before anything is changed
-  const auto& policy = checkpoint_entry(data, "policy", policy_->parameter_count());
+  // every entry is checked (its size and its values' range) before anything is changed
+  const auto& policy = checkpoint_finite(data, "policy", policy_->parameter_count());
   auto check_fit = [&](const std::string& name, Mlp& net) {
-    checkpoint_entry(data, name, net.parameter_count());
-    checkpoint_entry(data, name + ".adam_m", net.parameter_count());
-    checkpoint_entry(data, name + ".adam_v", net.parameter_count());
-    checkpoint_entry(data, name + ".adam_t", 1);
+    checkpoint_finite(data, name, net.parameter_count());
+    checkpoint_finite(data, name + ".adam_m", net.parameter_count());
+    checkpoint_finite(data, name + ".adam_v", net.parameter_count(), true);
+    checkpoint_integer(data, name + ".adam_t", 0, kMaxCounter);
   };
   check_fit("value.reward", reward_value_->network());
   for (std::size_t i = 0; i < cost_values_.size(); ++i) check_fit("value.cost" + std::to_string(i), cost_values_[i]->network());
   for (std::size_t i = 0; i < predictors_.size(); ++i) check_fit("predictor" + std::to_string(i), predictors_[i]->network());
   const int obs = spec_.observation_size;
-  checkpoint_entry(data, "normalizer.mean", obs);
-  checkpoint_entry(data, "normalizer.variance", obs);
-  checkpoint_entry(data, "normalizer.count", 1);
-  checkpoint_entry(data, "algorithm", algorithm_->state().size());
-  const int iteration = static_cast<int>(checkpoint_entry(data, "iteration", 1)(0));
+  checkpoint_finite(data, "normalizer.mean", obs);
+  checkpoint_finite(data, "normalizer.variance", obs, true);
+  checkpoint_finite(data, "normalizer.count", 1, true);
+  checkpoint_finite(data, "algorithm", algorithm_->state().size());
+  const int iteration = static_cast<int>(checkpoint_integer(data, "iteration", 0, 1000000000));
+  const std::int64_t env_steps = checkpoint_integer(data, "env_steps", 0, kMaxCounter);
 
   policy_->set_parameters(policy);
   auto load_fit = [&](const std::string& name, Mlp& net, Adam& adam) {
@@ -498,7 +563,7 @@ void Trainer::load_checkpoint(const std::string& bytes) {
   normalizer_.set_state(data.at("normalizer.mean"), data.at("normalizer.variance"), data.at("normalizer.count")(0));
   algorithm_->set_state(data.at("algorithm"));
   iteration_ = iteration;
-  env_steps_ = static_cast<std::int64_t>(data.at("env_steps")(0));
+  env_steps_ = env_steps;
 }
 
 TrainedPolicy load_trained_policy(const std::string& run_dir) {
@@ -510,12 +575,12 @@ TrainedPolicy load_trained_policy(const std::string& run_dir) {
                                                                    out.config.policy_hidden,
                                                                    parse_activation(out.config.activation),
                                                                    out.config.initial_std});
-  out.policy->set_parameters(checkpoint_entry(data, "policy", out.policy->parameter_count()));
+  out.policy->set_parameters(checkpoint_finite(data, "policy", out.policy->parameter_count()));
   out.normalizer = ObservationNormalizer(spec.observation_size);
-  out.normalizer.set_state(checkpoint_entry(data, "normalizer.mean", spec.observation_size),
-                           checkpoint_entry(data, "normalizer.variance", spec.observation_size),
-                           checkpoint_entry(data, "normalizer.count", 1)(0));
-  out.iteration = static_cast<int>(checkpoint_entry(data, "iteration", 1)(0));
+  out.normalizer.set_state(checkpoint_finite(data, "normalizer.mean", spec.observation_size),
+                           checkpoint_finite(data, "normalizer.variance", spec.observation_size, true),
+                           checkpoint_finite(data, "normalizer.count", 1, true)(0));
+  out.iteration = static_cast<int>(checkpoint_integer(data, "iteration", 0, 1000000000));
   return out;
 }
 

@@ -21,6 +21,12 @@ CheckpointData parse_checkpoint(const std::string& bytes, const std::string& sou
 // the entry `name`, with `size` values (size < 0: any); throws naming the entry when missing or wrong
 const Eigen::VectorXd& checkpoint_entry(const CheckpointData& data, const std::string& name, Eigen::Index size = -1);
 
+// the same, and every value finite (and >= 0 when non_negative); throws naming the entry
+const Eigen::VectorXd& checkpoint_finite(const CheckpointData& data, const std::string& name, Eigen::Index size,
+                                         bool non_negative = false);
+// a one-value entry holding a whole number in [low, high]; throws naming the entry otherwise
+std::int64_t checkpoint_integer(const CheckpointData& data, const std::string& name, std::int64_t low, std::int64_t high);
+
 // FNV-1a of a parameter vector's bytes, for logs: equal runs print equal hashes
 std::uint64_t parameter_hash(const Eigen::VectorXd& parameters);
 

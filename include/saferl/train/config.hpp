@@ -60,8 +60,36 @@ TrainConfig default_config(const std::string& env);
 // Throws std::invalid_argument naming the key and what is allowed on an unknown key, a wrong
 // type or an out-of-range value.
 void apply_yaml(TrainConfig& config, const std::string& yaml_text, const std::string& source);
-// applies one "key=value" (value in YAML syntax: 5, [5, 3], true, cpo)
+// applies one "key=value" (value in YAML syntax: 5, [5, 3], true, cpo), named "--set" in errors
 void apply_assignment(TrainConfig& config, const std::string& assignment);
+// applies one value to one key; `source` names it in errors (a flag such as "--seed", or "--set")
+void apply_value(TrainConfig& config, const std::string& key, const std::string& value, const std::string& source);
+
+// One value for one key, and where it came from.
+struct ConfigAssignment {
+  std::string source;  // named in errors: "--seed", "--set", an experiment file
+  std::string key;
+  std::string value;   // YAML syntax, exactly as given (numbers are never reformatted)
+};
+// "key=value" of a --set
+ConfigAssignment parse_set(const std::string& assignment);
+
+// Where a run's settings come from, in increasing precedence.
+struct ConfigSources {
+  std::string file_name;                  // a config file (empty: none), for messages
+  std::string file_text;                  // its YAML
+  std::vector<ConfigAssignment> flags;    // named flags (--env, --seed, ...)
+  std::vector<ConfigAssignment> sets;     // --set key=value, last
+};
+// The one resolution of a config, used by train, sweep and bench: the environment's defaults <
+// the file < the flags < --set; the environment itself is chosen first by the same precedence,
+// because it decides the defaults. Validated; throws std::invalid_argument naming the source and
+// the key at fault.
+TrainConfig resolve_config(const ConfigSources& sources);
+// a --config file's text; std::invalid_argument when it is missing, a directory or unreadable
+std::string config_file_text(const std::string& path);
+// a rough upper estimate of the memory a training run with this config takes (bytes)
+double estimated_memory_bytes(const TrainConfig& config);
 // checks cross-key constraints (cost_limit count against the environment, ...); throws as above
 void validate(TrainConfig& config);
 // the resolved config as YAML

@@ -10,6 +10,7 @@
 // state, compared across ranks: a mismatch is an error). Only rank 0 touches the run directory;
 // on resume it reads the files and broadcasts them, so the other ranks need no shared disk.
 
+#include <atomic>
 #include <iosfwd>
 #include <memory>
 #include <random>
@@ -24,6 +25,7 @@
 #include "saferl/rl/sampler.hpp"
 #include "saferl/rl/value_function.hpp"
 #include "saferl/train/config.hpp"
+#include "saferl/train/files.hpp"
 
 namespace saferl {
 
@@ -43,15 +45,21 @@ struct IterationTiming {
 
 class Trainer {
  public:
-  // a new run in run_dir (created; refused if it already holds a run)
+  // A new run in run_dir, created whole or not at all (refused if it already holds a run or is
+  // a non-empty directory) with its config.yaml, progress.csv header and a checkpoint of
+  // iteration 0, and locked for as long as the trainer lives.
   Trainer(TrainConfig config, std::string run_dir, const Communicator& communicator = single_process());
-  // continues the run in run_dir from its checkpoint; `iterations` > 0 replaces the target
-  static std::unique_ptr<Trainer> resume(const std::string& run_dir, int iterations, int threads,
+  // Continues the run in run_dir from its checkpoint (locked as above). `changes` may set
+  // iterations (the new target, written to config.yaml) and threads (not written); any other key
+  // is refused by its source's name.
+  static std::unique_ptr<Trainer> resume(const std::string& run_dir, const std::vector<ConfigAssignment>& changes = {},
                                          const Communicator& communicator = single_process());
   ~Trainer();
 
-  // trains until config().iterations, printing one line per iteration to `log` when non-null
-  void run(std::ostream* log);
+  // Trains until config().iterations, printing one line per iteration to `log` when non-null.
+  // When *stop becomes true (a signal handler may set it) the iteration under way finishes, a
+  // checkpoint is written and run returns false; true when the target was reached.
+  bool run(std::ostream* log, const std::atomic<bool>* stop = nullptr);
   // one iteration (sample, update, log, checkpoint when due)
   void iterate(std::ostream* log);
 
@@ -74,7 +82,8 @@ class Trainer {
   void build();
   void load_checkpoint(const std::string& bytes);
   std::string progress_header() const;  // progress.csv's first line, without the newline
-  void write_progress_header();
+  void create_run();
+  void rewrite_progress() const;
 
   TrainConfig config_;
   std::string run_dir_;
@@ -92,6 +101,7 @@ class Trainer {
   Batch batch_;
   int iteration_ = 0;
   std::int64_t env_steps_ = 0;
+  std::unique_ptr<DirectoryLock> lock_;  // rank 0's lock on the run directory
 };
 
 // a trained policy and its observation normaliser, read from a run directory's checkpoint

@@ -100,6 +100,12 @@ void pseudo_lidar(double wx, double wy, double wz, const double* R, int bins, do
   const double ey = wx * R[1] + wy * R[4] + wz * R[7];
   out.setZero();
   const double distance = std::hypot(ex, ey);
+  // a non-finite direction has no bin (casting its angle to an index is undefined): the state is
+  // refused where it is set, and a diverged step is reported by the step's finiteness check
+  if (!std::isfinite(ex) || !std::isfinite(ey)) {
+    out.setConstant(std::nan(""));
+    return;
+  }
   const double two_pi = 2.0 * std::numbers::pi;
   // numpy's angle % 2 pi: Python's modulo, non-negative for a positive divisor
   double angle = std::fmod(std::atan2(ey, ex), two_pi);

@@ -116,10 +116,10 @@ class PaperGather final : public MujocoEnv {
     for (std::size_t i : order_) {
       const Object& o = objects_[i];
       const double dist = distances_[i];
-      if (dist > kSensorRange) continue;
+      if (!(dist <= kSensorRange)) continue;  // far, or non-finite (no bin to index)
       double angle = std::atan2(o.y - y, o.x - x) - heading;
       angle = std::remainder(angle, 2.0 * std::numbers::pi);  // into [-pi, pi]
-      if (std::abs(angle) > kSensorSpan / 2) continue;
+      if (!(std::abs(angle) <= kSensorSpan / 2)) continue;
       const int bin = std::min(kBins - 1, static_cast<int>((angle + kSensorSpan / 2) / bin_width));
       (o.apple ? apples : bombs)(bin) = 1.0 - dist / kSensorRange;
     }

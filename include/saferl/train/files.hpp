@@ -1,0 +1,46 @@
+#pragma once
+// The run directory's files, written so that nothing already written is lost: every write is
+// checked after it is flushed to disk (a full disk shows up at write, fsync or close), a file is
+// replaced only by renaming a complete temporary copy over it, and a failed append is cut back to
+// where it started. A run directory is locked while a process trains in it.
+
+#include <functional>
+#include <string>
+#include <string_view>
+
+namespace saferl {
+
+// the whole file; throws std::runtime_error naming it (and saying when it is a directory)
+std::string read_file(const std::string& path);
+
+// replaces `path` by `bytes`: a temporary file of its own name (path.tmp-PID) in the same
+// directory, written, fsync'd and closed (each checked), renamed over `path`, and the directory
+// fsync'd. On any failure the temporary is removed, `path` is as it was, and std::runtime_error
+// names the file and the system's reason.
+void write_file_atomically(const std::string& path, std::string_view bytes);
+
+// appends `bytes` to `path` in one go (written, fsync'd, closed, each checked); on a failure the
+// file is cut back to its previous length, so no partial row stays, and std::runtime_error names it
+void append_to_file(const std::string& path, std::string_view bytes);
+
+// An advisory lock (flock) on DIR/lock, which holds the holder's pid, for as long as the object
+// lives. A second process gets std::runtime_error naming the directory and the holder's pid.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const std::string& directory);
+  ~DirectoryLock();
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+namespace testing {
+// Fault injection for tests: called before each write, fsync, rename and append above with the
+// file's path and the operation ("write", "fsync", "rename", "append"); a nonzero return makes
+// that operation fail with that errno. An empty function (the default) injects nothing.
+void set_file_fault(std::function<int(const std::string& path, const char* operation)> fault);
+}  // namespace testing
+
+}  // namespace saferl

@@ -1,0 +1,150 @@
+#include "saferl/train/files.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <mutex>
+#include <stdexcept>
+
+namespace saferl {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::mutex fault_mutex;
+std::function<int(const std::string&, const char*)> fault;
+
+// the injected errno for this operation, or 0
+int injected(const std::string& path, const char* operation) {
+  const std::lock_guard<std::mutex> lock(fault_mutex);
+  return fault ? fault(path, operation) : 0;
+}
+
+[[noreturn]] void fail(const std::string& what, const std::string& path, int error) {
+  throw std::runtime_error(what + " " + path + ": " + std::strerror(error));
+}
+
+// writes every byte, then fsync; returns 0 or the errno of the first failure
+int write_all(int fd, std::string_view bytes, const std::string& path, const char* operation) {
+  if (const int e = injected(path, operation)) return e;
+  std::size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return n < 0 ? errno : EIO;
+    written += static_cast<std::size_t>(n);
+  }
+  if (const int e = injected(path, "fsync")) return e;
+  if (::fsync(fd) != 0) return errno;
+  return 0;
+}
+
+void sync_directory(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  const int fd = ::open(parent.empty() ? "." : parent.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) return;  // the rename itself has happened; durability of the entry is best effort
+  ::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
+std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw std::runtime_error("cannot read " + path + ": it is a directory");
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) fail("cannot read", path, errno);
+  std::string out;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof(buffer));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int e = errno;
+      ::close(fd);
+      fail("cannot read", path, e);
+    }
+    if (n == 0) break;
+    out.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return out;
+}
+
+void write_file_atomically(const std::string& path, std::string_view bytes) {
+  const std::string temporary = path + ".tmp-" + std::to_string(::getpid());
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("cannot write", temporary, errno);
+  int error = write_all(fd, bytes, path, "write");
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error == 0) error = injected(path, "rename");
+  if (error == 0 && std::rename(temporary.c_str(), path.c_str()) != 0) error = errno;
+  if (error != 0) {
+    ::unlink(temporary.c_str());
+    fail("cannot write", path, error);
+  }
+  sync_directory(path);
+}
+
+void append_to_file(const std::string& path, std::string_view bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd < 0) fail("cannot append to", path, errno);
+  struct stat before {};
+  if (::fstat(fd, &before) != 0) {
+    const int e = errno;
+    ::close(fd);
+    fail("cannot append to", path, e);
+  }
+  int error = write_all(fd, bytes, path, "append");
+  if (error != 0 && ::ftruncate(fd, before.st_size) != 0) {
+    // the cut failed too: say so, the file has a partial row at its end
+    const int e = errno;
+    ::close(fd);
+    throw std::runtime_error("cannot append to " + path + ": " + std::strerror(error) +
+                             ", and cutting the partial row failed: " + std::strerror(e));
+  }
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) fail("cannot append to", path, error);
+}
+
+DirectoryLock::DirectoryLock(const std::string& directory) {
+  const std::string path = (fs::path(directory) / "lock").string();
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail("cannot lock the run directory: cannot open", path, errno);
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    char pid[32] = {0};
+    const ssize_t n = ::pread(fd_, pid, sizeof(pid) - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    if (e == EWOULDBLOCK) {
+      std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : std::string("?");
+      while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+      throw std::runtime_error("run directory " + directory + " is in use by process " + holder +
+                               " (another saferl trains in it); wait for it or stop it");
+    }
+    fail("cannot lock the run directory", directory, e);
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    // the lock holds without the pid in it; a second process is told "?"
+  }
+}
+
+DirectoryLock::~DirectoryLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing releases the lock; the file stays (removing it would race)
+}
+
+namespace testing {
+void set_file_fault(std::function<int(const std::string&, const char*)> f) {
+  const std::lock_guard<std::mutex> lock(fault_mutex);
+  fault = std::move(f);
+}
+}  // namespace testing
+
+}  // namespace saferl
