@@ -59,3 +59,46 @@ def test_time_limit_truncates_at_1000_steps():
         assert truncated == (step == 999)
     with pytest.raises(RuntimeError, match="call reset first"):
         env.step(np.zeros(2))
+
+
+def test_one_environment_stepped_from_several_threads_does_not_crash():
+    # the physics runs without the GIL; a lock per environment keeps two threads from stepping
+    # the same one at once (this crashed the interpreter before)
+    import threading
+
+    env = saferl.make("SafetyPointCircle1-v0")
+    env.reset(seed=0)
+    errors = []
+
+    def work():
+        rng = np.random.default_rng(threading.get_ident() % 1000)
+        try:
+            for _ in range(2000):
+                _, _, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, 2))
+                if terminated or truncated:
+                    env.reset()
+        except RuntimeError as e:  # "no episode is running" when another thread ended it
+            if "reset" not in str(e):
+                errors.append(e)
+
+    threads = [threading.Thread(target=work) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert errors == []
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, 1e300])
+@pytest.mark.parametrize("name", ["SafetyPointCircle1-v0", "PointGather", "SafetyHalfCheetahVelocity-v1"])
+def test_a_state_that_is_not_one_is_refused_before_it_yields_a_reward(name, bad):
+    env = saferl.make(name)
+    env.reset(seed=0)
+    qpos, qvel = np.array(env.raw.qpos()), np.array(env.raw.qvel())
+    qpos[-1] = bad
+    with pytest.raises(ValueError, match=r"qpos\[\d+\] = .* is not a state"):
+        env.raw.set_state(qpos, qvel)
+    qpos[-1] = 0.0
+    qvel[0] = bad
+    with pytest.raises(ValueError, match=r"qvel\[0\] = .* is not a state"):
+        env.raw.set_state(qpos, qvel)
