@@ -14,6 +14,7 @@ saferl_test(test_mlp test_mlp.cpp)
 saferl_test(test_gaussian_policy test_gaussian_policy.cpp)
 saferl_test(test_adam test_adam.cpp)
 saferl_test(test_algorithms test_algorithms.cpp)
+saferl_test(test_rl test_rl.cpp)
 
 # counts heap allocations by wrapping the C allocator at link time: possible only when the
 # library's objects are linked into the test (static library)

@@ -130,7 +130,7 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
   if (root) {
     gemm = matmul_rate(512, o.seconds);
     GaussianPolicy policy(GaussianPolicySpec{spec.observation_size, spec.action_size, config.policy_hidden,
-                                             parse_activation(config.activation), config.initial_std});
+                                             parse_activation(config.activation), config.initial_std, config.policy_output_scale});
     std::mt19937_64 rng(config.seed);
     policy.initialize(rng);
     // observations of a real batch, normalised by its own statistics

@@ -26,6 +26,20 @@ UpdateStats trpo_step(GaussianPolicy& policy, const UpdateInput& in, const Eigen
   return line_search_stats(ls, kl, improvement, policy);
 }
 
+UpdateStats lagrangian_trpo_step(GaussianPolicy& policy, const UpdateInput& in, const Eigen::VectorXd& penalties,
+                                 const TrustRegionOptions& options) {
+  // the advantage of r - sum_i nu_i C_i per step is the raw reward advantage less the nu-weighted
+  // raw cost advantages (GAE is linear in the rewards; each channel keeps its own gamma and
+  // lambda), normalised afterwards as TRPO's reward advantages are
+  Eigen::VectorXd lagrangian = in.raw_reward_advantages - in.raw_cost_advantages * penalties;
+  lagrangian.array() -= in.batch_mean(lagrangian);
+  const double sd = std::sqrt(in.batch_mean(lagrangian.array().square().matrix()));
+  lagrangian /= sd + 1e-8;
+  UpdateStats stats = trpo_step(policy, in, lagrangian, options);
+  stats.nu = penalties;
+  return stats;
+}
+
 namespace {
 
 class Trpo final : public Algorithm {

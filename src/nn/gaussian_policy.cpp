@@ -13,6 +13,8 @@ MlpSpec mean_network_spec(const GaussianPolicySpec& spec) {
     throw std::invalid_argument("GaussianPolicy: observation_size and action_size must be >= 1");
   if (!(spec.initial_std > 0.0) || !std::isfinite(spec.initial_std))
     throw std::invalid_argument("GaussianPolicy: initial_std must be finite and > 0");
+  if (!(spec.output_scale > 0.0) || !std::isfinite(spec.output_scale))
+    throw std::invalid_argument("GaussianPolicy: output_scale must be finite and > 0");
   MlpSpec net;
   net.layer_sizes.push_back(spec.observation_size);
   for (int h : spec.hidden_sizes) net.layer_sizes.push_back(h);
@@ -38,10 +40,19 @@ const double kHalfLogTwoPi = 0.5 * std::log(2.0 * std::numbers::pi);
 GaussianPolicy::GaussianPolicy(const GaussianPolicySpec& spec)
     : mean_network_(mean_network_spec(spec)),
       log_std_(Eigen::VectorXd::Constant(spec.action_size, std::log(spec.initial_std))),
-      initial_std_(spec.initial_std) {}
+      initial_std_(spec.initial_std),
+      output_scale_(spec.output_scale) {}
 
 void GaussianPolicy::initialize(std::mt19937_64& rng) {
   mean_network_.initialize_glorot(rng);
+  if (output_scale_ != 1.0) {
+    Eigen::VectorXd theta = mean_network_.parameters();
+    const int last = mean_network_.layer_count() - 1;
+    const Eigen::Index size = mean_network_.weight(last).size();
+    const Eigen::Index offset = mean_network_.weight(last).data() - mean_network_.parameters().data();
+    theta.segment(offset, size) *= output_scale_;
+    mean_network_.set_parameters(theta);
+  }
   log_std_.setConstant(std::log(initial_std_));
 }
 

@@ -7,7 +7,7 @@ namespace saferl {
 Advantages generalized_advantages(const Batch& batch, const Eigen::Ref<const Eigen::VectorXd>& signal,
                                   const Eigen::Ref<const Eigen::VectorXd>& values,
                                   const Eigen::Ref<const Eigen::VectorXd>& bootstrap_values,
-                                  double gamma, double lambda) {
+                                  double gamma, double lambda, bool time_limit_is_terminal) {
   const Eigen::Index n = batch.size();
   if (signal.size() != n || values.size() != n ||
       bootstrap_values.size() != batch.bootstrap_observations.cols())
@@ -19,7 +19,7 @@ Advantages generalized_advantages(const Batch& batch, const Eigen::Ref<const Eig
     const auto i = static_cast<std::size_t>(t);
     double next_value;
     bool episode_ends = true;
-    if (batch.terminal[i]) {
+    if (batch.terminal[i] || (time_limit_is_terminal && batch.ended[i])) {
       next_value = 0.0;
     } else if (batch.cut[i]) {
       next_value = bootstrap_values(batch.bootstrap_index[i]);

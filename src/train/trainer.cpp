@@ -230,7 +230,8 @@ void Trainer::build() {
   std::mt19937_64 init(mix_seed(config_.seed, 0x1417));
   const Activation act = parse_activation(config_.activation);
   policy_ = std::make_unique<GaussianPolicy>(
-      GaussianPolicySpec{spec_.observation_size, spec_.action_size, config_.policy_hidden, act, config_.initial_std});
+      GaussianPolicySpec{spec_.observation_size, spec_.action_size, config_.policy_hidden, act, config_.initial_std,
+                         config_.policy_output_scale});
   policy_->initialize(init);
   const ValueFitOptions vf{config_.value_epochs, config_.value_minibatch, config_.value_lr, config_.value_l2};
   reward_value_ = std::make_unique<ValueFunction>(spec_.observation_size, config_.value_hidden, act, vf, init);
@@ -376,7 +377,7 @@ void Trainer::iterate(std::ostream* log) {
     cost_values_[static_cast<std::size_t>(i)]->predict(obs, cv);
     cost_values_[static_cast<std::size_t>(i)]->predict(boot, cv_boot);
     const Advantages ca = generalized_advantages(batch_, shaped.row(i).transpose(), cv, cv_boot, config_.cost_gamma,
-                                                 config_.cost_lambda);
+                                                 config_.cost_lambda, config_.cost_time_limit == "terminal");
     input.raw_cost_advantages.col(i) = ca.advantages;
     input.cost_advantages.col(i) = ca.advantages.array() - input.batch_mean(ca.advantages);
     cost_returns.push_back(ca.returns);

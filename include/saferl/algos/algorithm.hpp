@@ -103,6 +103,16 @@ struct AlgorithmOptions {
 // "cpo", "trpo", "pdo", "fpo"; throws std::invalid_argument naming the allowed values
 std::unique_ptr<Algorithm> make_algorithm(const std::string& name, const AlgorithmOptions& options);
 
+// TRPO's step (natural gradient, then the line search: KL <= delta, surrogate improves) on the
+// given advantages; the engine of TRPO, PDO and FPO
+UpdateStats trpo_step(GaussianPolicy& policy, const UpdateInput& input, const Eigen::VectorXd& advantages,
+                      const TrustRegionOptions& options);
+// TRPO on the Lagrangian reward r - sum_i penalties_i C_i (C+ with shaping), its advantages
+// normalised after they are formed: the step of PDO (penalties = its dual variables) and FPO
+// (fixed penalties), so that nu means the same in both (reward per unit of cost, per step)
+UpdateStats lagrangian_trpo_step(GaussianPolicy& policy, const UpdateInput& input, const Eigen::VectorXd& penalties,
+                                 const TrustRegionOptions& options);
+
 // the stats every trust-region update reports, from its line search and the last candidate's
 // KL and surrogate improvement (zero when theta_k was kept)
 UpdateStats line_search_stats(const LineSearchResult& result, double kl, double improvement,

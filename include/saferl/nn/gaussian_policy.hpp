@@ -16,6 +16,10 @@ struct GaussianPolicySpec {
   std::vector<int> hidden_sizes{64, 32};  // the paper's (64, 32)
   Activation hidden_activation = Activation::tanh;
   double initial_std = 1.0;
+  // the mean's output layer starts at this scale times its Glorot draw: small, so that the first
+  // policy's mean is near 0 in every state (OpenAI Baselines' Gaussian head and CleanRL's PPO
+  // initialise that layer with scale 0.01); 1 is plain Glorot
+  double output_scale = 1.0;
 };
 
 // Scratch space for the policy's passes over one batch.
@@ -99,6 +103,7 @@ class GaussianPolicy {
   Mlp mean_network_;
   Eigen::VectorXd log_std_;
   double initial_std_;
+  double output_scale_;
 };
 
 // H v + damping v, where H is the Hessian at theta_k of the mean KL(pi_k || pi_theta) over a

@@ -22,10 +22,14 @@ struct TrainConfig {
   double lambda = 0.95;               // GAE lambda for rewards
   double cost_gamma = 0.995;
   double cost_lambda = 1.0;           // GAE lambda_C for costs
+  // the cost channel at a time-limit cut: "bootstrap" from V_C (the discounted cost that runs past
+  // the episode) or "terminal" (the finite episode's cost, the authors' form; with cost_gamma 1)
+  std::string cost_time_limit = "bootstrap";
   std::vector<int> policy_hidden{64, 32};
   std::vector<int> value_hidden{64, 32};
   std::string activation = "tanh";
   double initial_std = 1.0;
+  double policy_output_scale = 0.01;  // the mean's last layer at 0.01 of Glorot: a centred first policy
   bool normalize_observations = true;
   double target_kl = 0.01;
   double damping = 1e-5;

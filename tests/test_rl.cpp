@@ -1,0 +1,134 @@
+// The pieces between the sampler and the update, each against a hand computation: GAE with
+// terminations, time-limit cuts and copy ends; the failure predictor's labels and its bonus before
+// the first fit; the observation normaliser; the policy's initial output scale.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <saferl/nn/gaussian_policy.hpp>
+#include <saferl/rl/advantages.hpp>
+#include <saferl/rl/failure_predictor.hpp>
+#include <saferl/rl/normalizer.hpp>
+
+namespace saferl {
+namespace {
+
+// Seven steps of one copy: an episode of 3 steps ending in a terminal state, one of 2 steps cut by
+// the time limit, then 2 steps of an episode the copy's share ends in the middle of.
+Batch hand_batch() {
+  Batch b;
+  const int n = 7;
+  b.rewards.resize(n);
+  b.rewards << 1, 2, 3, 4, 5, 6, 7;
+  b.costs = Eigen::MatrixXd::Zero(1, n);
+  b.observations = Eigen::MatrixXd::Zero(1, n);
+  b.terminal = {0, 0, 1, 0, 0, 0, 0};
+  b.cut = {0, 0, 0, 0, 1, 0, 1};
+  b.ended = {0, 0, 1, 0, 1, 0, 0};
+  b.bootstrap_index = {0, 0, 0, 0, 0, 0, 1};
+  b.bootstrap_observations = Eigen::MatrixXd::Zero(1, 2);
+  return b;
+}
+
+// Tests GAE against the recursion written out by hand: A_t = delta_t + gamma lambda A_t+1 within an
+// episode, delta_t = r_t + gamma V(s_t+1) - V(s_t), V(s_T) = 0 at a terminal state, the bootstrap
+// value after a cut; and with time_limit_is_terminal, 0 after the time limit but still the
+// bootstrap at the copy's end.
+TEST(Gae, MatchesTheHandComputation) {
+  const Batch b = hand_batch();
+  Eigen::VectorXd v(7), boot(2);
+  v << 0.5, 0.4, 0.3, 0.2, 0.1, 0.6, 0.7;
+  boot << 10.0, 20.0;
+  const double g = 0.9, l = 0.8;
+  const auto expected = [&](double after_limit) {
+    Eigen::VectorXd a(7);
+    // episode 1: terminal at t = 2
+    a(2) = 3 - v(2);
+    a(1) = (2 + g * v(2) - v(1)) + g * l * a(2);
+    a(0) = (1 + g * v(1) - v(0)) + g * l * a(1);
+    // episode 2: cut by the time limit at t = 4
+    a(4) = 5 + g * after_limit - v(4);
+    a(3) = (4 + g * v(4) - v(3)) + g * l * a(4);
+    // episode 3: the share ends at t = 6, bootstrapped from its second bootstrap observation
+    a(6) = 7 + g * boot(1) - v(6);
+    a(5) = (6 + g * v(6) - v(5)) + g * l * a(6);
+    return a;
+  };
+  const Advantages out = generalized_advantages(b, b.rewards, v, boot, g, l);
+  EXPECT_LT((out.advantages - expected(boot(0))).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((out.returns - (out.advantages + v)).cwiseAbs().maxCoeff(), 1e-12);
+  const Advantages finite = generalized_advantages(b, b.rewards, v, boot, g, l, true);
+  EXPECT_LT((finite.advantages - expected(0.0)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_THROW(generalized_advantages(b, b.rewards.head(3), v, boot, g, l), std::invalid_argument);
+}
+
+// Tests the failure predictor's labels (1 when a cost occurs within the next T steps of the same
+// episode, the current one included) by hand, and that it predicts no bonus before its first fit.
+TEST(FailurePredictor, LabelsByHandAndNoBonusBeforeTheFirstFit) {
+  Batch b = hand_batch();
+  b.costs << 0, 0, 1, 0, 1, 0, 0;
+  std::mt19937_64 rng(1);
+  FailurePredictor predictor(1, FailurePredictorOptions{2, 1.0, 5, 1e-2}, rng);
+  Eigen::VectorXd expected(7);
+  // T = 2: steps 1 and 2 see the cost at 2; step 3 and 4 see the cost at 4; the last episode none
+  expected << 0, 1, 1, 1, 1, 0, 0;
+  EXPECT_EQ(predictor.labels(b, 0), expected);
+  Eigen::MatrixXd obs = Eigen::MatrixXd::Random(1, 7);
+  Eigen::VectorXd p;
+  predictor.predict(obs, p);
+  EXPECT_EQ(p, Eigen::VectorXd::Zero(7)) << "an untrained predictor gives no bonus";
+  EXPECT_FALSE(predictor.fitted());
+  predictor.fit(obs, expected);
+  EXPECT_TRUE(predictor.fitted());
+  predictor.predict(obs, p);
+  EXPECT_GT(p.minCoeff(), 0.0);  // a sigmoid's output once fitted
+  EXPECT_LT(p.maxCoeff(), 1.0);
+}
+
+// Tests the normaliser: identity before any data, then (x - mean) / sqrt(var + 1e-8) clipped at
+// +-clip, with the mean and (population) variance of everything folded in, batch after batch.
+TEST(Normalizer, RunningMomentsAndClipping) {
+  ObservationNormalizer norm(2, 3.0);
+  Eigen::MatrixXd x(2, 4), out(2, 4);
+  x << 1, 2, 3, 4, 10, 10, 10, 10;
+  norm.apply(x, out);
+  EXPECT_EQ(out, x);
+  norm.update(x.leftCols(1));
+  norm.update(x.rightCols(3));
+  EXPECT_NEAR(norm.mean()(0), 2.5, 1e-12);
+  EXPECT_NEAR(norm.variance()(0), 1.25, 1e-12);
+  EXPECT_NEAR(norm.variance()(1), 0.0, 1e-12);
+  Eigen::MatrixXd probe(2, 1), normed(2, 1);
+  probe << 4, 10.001;
+  norm.apply(probe, normed);
+  EXPECT_NEAR(normed(0), 1.5 / std::sqrt(1.25 + 1e-8), 1e-9);
+  EXPECT_EQ(normed(1), 3.0) << "clipped";
+}
+
+// Tests the policy's initial output scale: the mean's last layer is that share of its Glorot draw
+// (the other layers and the log-std untouched), so the first policy's mean is near zero.
+TEST(GaussianPolicyInit, OutputScaleShrinksTheLastLayerOnly) {
+  GaussianPolicySpec spec{9, 2, {64, 32}, Activation::tanh, 1.0};
+  GaussianPolicy plain(spec);
+  spec.output_scale = 0.01;
+  GaussianPolicy small(spec);
+  std::mt19937_64 a(5), b(5);
+  plain.initialize(a);
+  small.initialize(b);
+  const Mlp& p = plain.mean_network();
+  const Mlp& s = small.mean_network();
+  for (int layer = 0; layer + 1 < p.layer_count(); ++layer) EXPECT_EQ(p.weight(layer), s.weight(layer));
+  const int last = p.layer_count() - 1;
+  EXPECT_LT((s.weight(last) - 0.01 * p.weight(last)).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_EQ(plain.log_std(), small.log_std());
+  Eigen::MatrixXd obs = Eigen::MatrixXd::Random(9, 500);
+  PolicyWorkspace ws;
+  EXPECT_LT(small.mean(obs, ws).cwiseAbs().maxCoeff(), 0.05);
+  spec.output_scale = 0.0;
+  EXPECT_THROW(GaussianPolicy{spec}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace saferl
