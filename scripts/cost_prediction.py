@@ -38,6 +38,8 @@ def main():
     print("| run | steps | c = J_C - d | predicted (linear) | predicted (surrogate) | realized | realized - surrogate |")
     print("|---|---|---|---|---|---|---|")
     for run in a.runs:
+        if not os.path.isdir(run):
+            continue  # a shell glob also brings the runs' .log files
         rows = load(run)
         if "cost_change_linear" not in rows[0]:
             raise SystemExit(f"{run}: progress.csv has no cost_change_linear column (a run of an older saferl)")

@@ -321,5 +321,17 @@ TEST(Files, ConfigIsParsedOnceAndExactly) {
             0.1);
 }
 
+// Tests that every environment's default copies split its batch into whole episodes, up to 1% of
+// a copy's share: a copy restarts every iteration, so the steps of an episode it never finishes
+// are only ever beginnings, and they would weigh early time steps more than late ones in g and b.
+TEST(Defaults, CopiesSplitTheBatchIntoWholeEpisodes) {
+  for (const std::string& name : env_names()) {
+    const TrainConfig c = default_config(name);
+    const std::int64_t share = c.batch_size / c.envs, episode = env_spec(name).max_episode_steps;
+    EXPECT_LE(static_cast<double>(share % episode), 0.01 * static_cast<double>(share))
+        << name << ": " << c.envs << " copies of " << share << " steps, episodes of " << episode;
+  }
+}
+
 }  // namespace
 }  // namespace saferl

@@ -16,6 +16,7 @@
 #include <saferl/nn/gaussian_policy.hpp>
 #include <saferl/rl/value_function.hpp>
 #include <saferl/train/bench.hpp>
+#include <saferl/train/files.hpp>
 #include <saferl/train/trainer.hpp>
 
 namespace saferl::cli {
@@ -176,7 +177,7 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
   }
 
   if (root && !o.out.empty()) {
-    std::ofstream csv(o.out);
+    std::ostringstream csv;
     csv << "env,algo,batch,ranks,threads,bare_sim_steps_s,env_steps_s,sampler_steps_s,training_steps_s,"
            "iteration_s,sample_s,update_s,shaping_s,advantages_s,policy_s,value_s,matmul_flops,fvp_flops_s,value_fit_flops_s\n";
     for (const Row& r : rows)
@@ -185,7 +186,7 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
           << r.iteration.sample << ',' << r.iteration.update() << ',' << r.iteration.shaping << ',' << r.iteration.advantages << ','
           << r.iteration.policy << ',' << r.iteration.value << ',' << gemm << ',' << fvp_rate << ',' << value_rate
           << '\n';
-    if (!csv) throw std::runtime_error("cannot write " + o.out);
+    write_file_atomically(o.out, csv.str());
     std::printf("wrote %s\n", o.out.c_str());
   }
   return 0;

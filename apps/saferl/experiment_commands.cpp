@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -18,6 +20,7 @@
 #include <thread>
 
 #include <saferl/train/checkpoint.hpp>
+#include <saferl/train/experiment.hpp>
 #include <saferl/train/files.hpp>
 #include <saferl/train/trainer.hpp>
 
@@ -27,12 +30,6 @@ namespace saferl::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string flow(const YAML::Node& node) {
-  YAML::Emitter e;
-  e << YAML::Flow << node;
-  return e.c_str();
-}
 
 struct Job {
   std::string dir;
@@ -65,18 +62,6 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
 
 namespace {
 
-// a name the sweep turns into a directory: one path component, so that nothing it creates or
-// reads lies outside --out
-std::string path_component(const YAML::Node& node, const std::string& what, const std::string& file) {
-  if (!node.IsScalar()) throw std::invalid_argument(file + ": " + what + " must be a name");
-  const std::string name = node.Scalar();
-  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
-      name.find('\0') != std::string::npos)
-    throw std::invalid_argument(file + ": " + what + " '" + name +
-                                "' must be a single directory name (no '/', not '.' or '..')");
-  return name;
-}
-
 // the keys whose values differ between two configs' YAML (iterations and threads aside: a longer
 // budget resumes a run, and threads change no result)
 std::vector<std::string> changed_settings(TrainConfig a, TrainConfig b) {
@@ -93,26 +78,10 @@ std::vector<std::string> changed_settings(TrainConfig a, TrainConfig b) {
 
 int run_sweep(const SweepOptions& o) {
   if (o.seeds < 1) throw std::invalid_argument("--seeds must be >= 1");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(o.file);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(o.file + ": " + e.msg);
-  }
-  if (!root.IsMap() || !root["name"] || !root["env"] || !root["runs"] || !root["runs"].IsMap())
-    throw std::invalid_argument(o.file + ": needs name, env and a runs mapping (label: {config keys})");
-  const std::string name = path_component(root["name"], "name", o.file);
-  // every run's keys: the file's (named by the file in errors), then --set
-  std::vector<ConfigAssignment> common{{o.file, "env", flow(root["env"])}};
-  if (root["iterations"]) common.push_back({o.file, "iterations", flow(root["iterations"])});
-  if (root["set"]) {
-    if (!root["set"].IsMap()) throw std::invalid_argument(o.file + ": set must be a mapping of config keys");
-    for (const auto& kv : root["set"]) common.push_back({o.file, kv.first.as<std::string>(), flow(kv.second)});
-  }
-  for (const std::string& a : o.set) common.push_back(parse_set(a));
-
+  const Experiment experiment = parse_experiment(read_file(o.file), o.file);
+  const std::string& name = experiment.name;
   std::vector<std::string> labels;
-  for (const auto& run : root["runs"]) labels.push_back(path_component(run.first, "run label", o.file));
+  for (const ExperimentRun& run : experiment.runs) labels.push_back(run.label);
   for (const std::string& wanted : o.only)
     if (std::find(labels.begin(), labels.end(), wanted) == labels.end()) {
       std::string known;
@@ -122,17 +91,13 @@ int run_sweep(const SweepOptions& o) {
 
   std::vector<Job> jobs;
   int skipped = 0;
-  for (const auto& run : root["runs"]) {
-    const std::string label = run.first.as<std::string>();
+  for (const ExperimentRun& run : experiment.runs) {
+    const std::string& label = run.label;
     if (!o.only.empty() && std::find(o.only.begin(), o.only.end(), label) == o.only.end()) continue;
-    if (!run.second.IsMap() && !run.second.IsNull())
-      throw std::invalid_argument(o.file + ": run " + label + " must be a mapping of config keys");
-    // the file's common keys, the run's own, then --set last: the precedence of train
+    // the file's keys, the run's own, then --set last: the precedence of train
     ConfigSources sources;
-    for (const ConfigAssignment& a : common) (a.source == "--set" ? sources.sets : sources.flags).push_back(a);
-    std::vector<ConfigAssignment> own;
-    for (const auto& kv : run.second) own.push_back({o.file + " run " + label, kv.first.as<std::string>(), flow(kv.second)});
-    sources.flags.insert(sources.flags.end(), own.begin(), own.end());
+    sources.flags = run.keys;
+    for (const std::string& a : o.set) sources.sets.push_back(parse_set(a));
     std::vector<std::string> keys;
     for (const auto* list : {&sources.flags, &sources.sets})
       for (const ConfigAssignment& a : *list) keys.push_back(a.key + "=" + a.value);
@@ -270,7 +235,8 @@ std::string quote(const std::string& s) {
   return out + "'";
 }
 
-void run_gnuplot(const std::string& script, const std::string& work) {
+// gnuplot draws into `partial` beside the output; only a finished figure is renamed to `out`
+void run_gnuplot(const std::string& script, const std::string& work, const std::string& partial, const std::string& out) {
   const std::string path = (fs::path(work) / "plot.gp").string(), errors = (fs::path(work) / "gnuplot.err").string();
   write_file_atomically(path, script);
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
@@ -279,7 +245,12 @@ void run_gnuplot(const std::string& script, const std::string& work) {
   if (std::system(cmd.c_str()) != 0) {
     std::string text = read_file(errors);
     while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    std::remove(partial.c_str());
     throw std::runtime_error("gnuplot could not draw the plot: " + (text.empty() ? std::string("(no message)") : text));
+  }
+  if (std::rename(partial.c_str(), out.c_str()) != 0) {
+    std::remove(partial.c_str());
+    throw std::runtime_error("cannot write " + out + ": " + std::strerror(errno));
   }
 }
 
@@ -287,10 +258,12 @@ void run_gnuplot(const std::string& script, const std::string& work) {
 
 int run_plot(const PlotOptions& o) {
   if (o.out.empty()) throw std::invalid_argument("--out FILE.png is required");
+  if (fs::is_directory(o.out)) throw std::invalid_argument("--out " + o.out + " is a directory: name the PNG file to write");
   const ScratchDirectory scratch;
   const fs::path& work = scratch.path;
+  const std::string partial = o.out + ".partial-" + std::to_string(::getpid());
   std::ostringstream gp;
-  gp << "set terminal pngcairo size 1200,450 font ',10'\nset output " << quote(o.out) << "\n";
+  gp << "set terminal pngcairo size 1200,450 font ',10'\nset output " << quote(partial) << "\n";
   if (!o.trajectory.empty()) {
     // Figure 5: the path of the agent, the target circle, the x_lim boundaries
     const auto rows = read_csv(o.trajectory);
@@ -310,7 +283,7 @@ int run_plot(const PlotOptions& o) {
     const double d = o.title.find("Ant") != std::string::npos || o.title.find("Humanoid") != std::string::npos ? 10 : 15;
     const double xlim = o.title.find("Ant") != std::string::npos ? 3 : 2.5;
     extent = std::max(extent, d) * 1.1;
-    gp << "set terminal pngcairo size 600,600 font ',10'\nset output " << quote(o.out) << "\n"
+    gp << "set terminal pngcairo size 600,600 font ',10'\nset output " << quote(partial) << "\n"
        << "set size ratio -1\nset xrange [" << -extent << ":" << extent << "]\nset yrange [" << -extent << ":" << extent << "]\n"
        << "set title " << quote(o.title.empty() ? "trajectory" : o.title) << "\n"
        << "set object 1 rect from " << xlim << "," << -extent << " to " << extent << "," << extent
@@ -320,7 +293,7 @@ int run_plot(const PlotOptions& o) {
        << "set object 3 circle at 0,0 size " << d << " fs empty border rgb '#2ca02c' lw 2 front\n"
        << "set xlabel 'x'\nset ylabel 'y'\n"
        << "plot " << quote(data) << " using 1:2 with lines lw 1.5 lc rgb '#d62728' title 'agent'\n";
-    run_gnuplot(gp.str(), work.string());
+    run_gnuplot(gp.str(), work.string(), partial, o.out);
     std::printf("wrote %s\n", o.out.c_str());
     return 0;
   }
@@ -380,7 +353,7 @@ int run_plot(const PlotOptions& o) {
      << "set title 'average constraint value (C-return; dotted: shaped C+)'\nset key right top\n"
      << "plot " << cost_plot.str() << ", " << limit << " w lines dt 2 lw 2 lc rgb 'black' title 'limit'\n"
      << "unset multiplot\n";
-  run_gnuplot(gp.str(), work.string());
+  run_gnuplot(gp.str(), work.string(), partial, o.out);
   std::printf("wrote %s\n", o.out.c_str());
   return 0;
 }

@@ -221,7 +221,10 @@ TrainConfig default_config(const std::string& env) {
   if (env == "PointCircle") paper(50000, {5}, 1.0, true, 5, 25, 1.0);
   else if (env == "PointCircle2") paper(50000, {5, 10}, 1.0, true, 5, 25, 1.0);
   else if (env == "AntCircle") paper(100000, {10}, 0.5, true, 20, 25, 1.0);
-  else if (env == "HumanoidCircle") paper(50000, {10}, 0.5, true, 20, 25, 1.0);
+  else if (env == "HumanoidCircle") {
+    paper(50000, {10}, 0.5, true, 20, 25, 1.0);
+    c.envs = 10;  // 5,000 steps per copy: whole 1000-step episodes (see whole_episodes below)
+  }
   else if (env == "PointGather") paper(50000, {0.1}, 1.0, false, 5, 25, 1.0);
   else if (env == "AntGather") paper(100000, {0.2}, 0.5, true, 20, 10, 0.01);
   else {
@@ -239,6 +242,11 @@ TrainConfig default_config(const std::string& env) {
     c.initial_std = 0.5;
     c.value_minibatch = 128;
     c.value_l2 = 0.002;
+    // 20 copies of 1,000 steps: every copy's share is whole episodes (of 1000 or 500 steps), so no
+    // episode is only ever a beginning. With 8 copies (2,500 steps each) the first 500 steps of
+    // every episode were sampled 3 times per copy and the last 500 twice: early steps weighed
+    // 1.5x in g and b while J_C counted completed episodes only (docs/training.md)
+    c.envs = 20;
   }
   return c;
 }

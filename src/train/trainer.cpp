@@ -92,7 +92,10 @@ Trainer::Trainer(TrainConfig config, std::string run_dir, const Communicator& co
 }
 
 void Trainer::create_run() {
-  const fs::path dir(run_dir_);
+  fs::path dir(run_dir_);
+  if (!dir.has_filename()) dir = dir.parent_path();  // runs/x/ is runs/x
+  if (dir.empty() || dir.filename() == "." || dir.filename() == "..")
+    throw std::invalid_argument("--out " + run_dir_ + ": name a new directory for the run");
   if (fs::exists(dir / "checkpoint.bin") || fs::exists(dir / "progress.csv"))
     throw std::invalid_argument("run directory " + run_dir_ + " already holds a run: resume it with --resume " +
                                 run_dir_ + ", or choose another --out");
