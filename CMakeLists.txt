@@ -11,6 +11,7 @@ option(SAFERL_NATIVE "Compile the library for this machine's CPU (-march=native)
 option(BUILD_SHARED_LIBS "Build saferl as a shared library" OFF)
 option(SAFERL_BUILD_PYTHON "Build the Python module (pip install . turns it on)" OFF)
 option(SAFERL_WITH_MPI "Data-parallel training over MPI (needs an MPI implementation; on when one is found)" ON)
+option(SAFERL_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 set(SAFERL_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined or thread (empty: none)")
 
 set(CMAKE_CXX_STANDARD 20)
@@ -23,6 +24,13 @@ if(SAFERL_SANITIZE)
   # every target, tests included, so that errors are caught where they happen; any UB report fails
   add_compile_options(-fsanitize=${SAFERL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${SAFERL_SANITIZE})
+endif()
+
+if(SAFERL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SAFERL_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_program(CCACHE_PROGRAM ccache)
@@ -81,6 +89,7 @@ add_library(saferl
   src/train/config.cpp
   src/train/checkpoint.cpp
   src/train/files.cpp
+  src/train/experiment.cpp
   src/train/trainer.cpp
   src/train/bench.cpp
   ${SAFERL_EMBEDDED_MODELS}
@@ -155,6 +164,9 @@ if(SAFERL_BUILD_TESTS)
 endif()
 if(SAFERL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(SAFERL_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # installation: headers, library, CLI and a relocatable CMake package
