@@ -129,3 +129,8 @@ add_test(NAME cli.interrupt_stops_with_a_checkpoint COMMAND ${CMAKE_COMMAND} -E 
   "d='${CMAKE_CURRENT_BINARY_DIR}/interrupted'; rm -rf \"$d\"; $<TARGET_FILE:saferl_cli> train --iterations 100000 --batch-size 2000 --threads 1 --out \"$d\" & p=$!; sleep 2; kill -INT $p; wait $p; echo \"exit $?\"; $<TARGET_FILE:saferl_cli> eval --run \"$d\" --episodes 1 | head -1")
 set_tests_properties(cli.interrupt_stops_with_a_checkpoint PROPERTIES
   PASS_REGULAR_EXPRESSION "stopped at iteration [0-9]+ of 100000 with a checkpoint[^\n]*\nexit 130\nPointCircle \\(cpo, iteration [0-9]+\\)")
+# a finished run whose settings the experiment file (here: --set) no longer gives is not skipped
+add_test(NAME experiments.sweep_refuses_changed_settings COMMAND ${CMAKE_COMMAND} -E env bash -c
+  "d='${CMAKE_CURRENT_BINARY_DIR}/changed'; rm -rf \"$d\"; $<TARGET_FILE:saferl_cli> sweep '${PROJECT_SOURCE_DIR}/experiments/figure1-point-circle.yaml' --seeds 1 --jobs 1 --only trpo --out \"$d\" --set iterations=1 --set batch_size=1000 > /dev/null && $<TARGET_FILE:saferl_cli> sweep '${PROJECT_SOURCE_DIR}/experiments/figure1-point-circle.yaml' --seeds 1 --jobs 1 --only trpo --out \"$d\" --set iterations=1 --set batch_size=1200")
+set_tests_properties(experiments.sweep_refuses_changed_settings PROPERTIES
+  PASS_REGULAR_EXPRESSION "trpo-seed0 was trained with other settings than .* now gives \\(batch_size\\)")

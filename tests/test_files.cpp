@@ -160,6 +160,11 @@ TEST(Files, ASecondProcessOnARunIsRefusedByName) {
   }
   EXPECT_NO_THROW(Trainer::resume(dir)->run(nullptr));
   fs::remove_all(dir);
+  // a trailing slash names the same directory (the run is not made inside it)
+  { Trainer slash(small_run(1), dir + "/"); }
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "checkpoint.bin"));
+  EXPECT_NE(message([&] { Trainer(small_run(1), "."); }).find("name a new directory"), std::string::npos);
+  fs::remove_all(dir);
 }
 
 // Tests that a run is resumable from its first moment (a checkpoint of iteration 0 is written
