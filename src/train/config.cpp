@@ -232,6 +232,7 @@ TrainConfig default_config(const std::string& env) {
     c.batch_size = 20000;
     c.cost_limit = {25};
     c.gamma = c.cost_gamma = 0.99;
+    c.cost_time_limit = "bootstrap";  // the peer's form (its cost critic bootstraps at the cut)
     c.lambda = c.cost_lambda = 0.95;
     c.policy_hidden = c.value_hidden = {64, 64};
     c.damping = 0.1;
