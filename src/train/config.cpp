@@ -217,6 +217,18 @@ TrainConfig default_config(const std::string& env) {
     c.shaping_horizon = horizon;
     c.shaping_steps = steps;
     c.shaping_alpha = alpha;
+    // The cost channel: with lambda_C = 1 the cost advantages are Monte Carlo returns less a
+    // baseline, so ending the channel at the time limit with cost_gamma 1 makes b the unbiased
+    // gradient of the finite episode cost that c measures (measured on PointCircle: C-return 5.85
+    // -> 5.18 for limit 5, predicted cost change -0.90 -> -0.15 per step against -0.02 and -0.003
+    // realised). With lambda_C < 1 the advantages lean on V_C, which sees no time-to-go in the
+    // observation and cannot fit an undiscounted finite-horizon cost: on the 1000-step
+    // SafetyHalfCheetahVelocity-v1 that form drove the cost from 47 to 955 (limit 25) in 200
+    // iterations. There the discounted, bootstrapped channel stays.
+    if (cost_lambda < 1.0) {
+      c.cost_time_limit = "bootstrap";
+      c.cost_gamma = 0.995;
+    }
   };
   if (env == "PointCircle") paper(50000, {5}, 1.0, true, 5, 25, 1.0);
   else if (env == "PointCircle2") paper(50000, {5, 10}, 1.0, true, 5, 25, 1.0);
@@ -232,7 +244,7 @@ TrainConfig default_config(const std::string& env) {
     c.batch_size = 20000;
     c.cost_limit = {25};
     c.gamma = c.cost_gamma = 0.99;
-    c.cost_time_limit = "bootstrap";  // the peer's form (its cost critic bootstraps at the cut)
+    c.cost_time_limit = "bootstrap";  // the peer's form; see paper() above for why
     c.lambda = c.cost_lambda = 0.95;
     c.policy_hidden = c.value_hidden = {64, 64};
     c.damping = 0.1;

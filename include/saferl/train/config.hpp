@@ -21,10 +21,11 @@ struct TrainConfig {
   double gamma = 0.995;
   double lambda = 0.95;               // GAE lambda for rewards
   double cost_gamma = 1.0;            // J_C is the undiscounted episode cost: b is its gradient
+                                      // (0.995 where lambda_C < 1, 0.99 on Safety-Gymnasium)
   double cost_lambda = 1.0;           // GAE lambda_C for costs
   // the cost channel at a time-limit cut: "bootstrap" from V_C (the discounted cost that runs past
   // the episode) or "terminal" (the finite episode's cost, the authors' form; with cost_gamma 1)
-  // (measured: with bootstrap CPO's predicted cost decrease was 6x what happened; docs/training.md)
+  // (the default where lambda_C = 1; the tasks with lambda_C < 1 bootstrap: docs/training.md)
   std::string cost_time_limit = "terminal";
   std::vector<int> policy_hidden{64, 32};
   std::vector<int> value_hidden{64, 32};
