@@ -7,10 +7,12 @@
 #include <cmath>
 #include <random>
 
+#include <saferl/algos/algorithm.hpp>
 #include <saferl/nn/gaussian_policy.hpp>
 #include <saferl/rl/advantages.hpp>
 #include <saferl/rl/failure_predictor.hpp>
 #include <saferl/rl/normalizer.hpp>
+#include <saferl/rl/value_function.hpp>
 
 namespace saferl {
 namespace {
@@ -128,6 +130,57 @@ TEST(GaussianPolicyInit, OutputScaleShrinksTheLastLayerOnly) {
   EXPECT_LT(small.mean(obs, ws).cwiseAbs().maxCoeff(), 0.05);
   spec.output_scale = 0.0;
   EXPECT_THROW(GaussianPolicy{spec}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace saferl
+
+namespace saferl {
+namespace {
+
+// Tests the Fisher-vector product's subsample by hand: k = round(fraction * total) columns at
+// j * total / k, and shares of the batch (as MPI ranks hold it) that together return exactly the
+// whole batch's subsample, in order.
+TEST(FisherSubsample, EvenlySpreadAndTheSameOverShares) {
+  Eigen::MatrixXd obs(1, 10);
+  for (int i = 0; i < 10; ++i) obs(0, i) = i;
+  Eigen::Index k = 0;
+  const Eigen::MatrixXd whole = fisher_subsample(obs, 0.3, 0, 10, k);
+  EXPECT_EQ(k, 3);
+  ASSERT_EQ(whole.cols(), 3);
+  EXPECT_EQ(whole(0, 0), 0);  // 0 * 10 / 3
+  EXPECT_EQ(whole(0, 1), 3);  // 1 * 10 / 3
+  EXPECT_EQ(whole(0, 2), 6);  // 2 * 10 / 3
+  for (const Eigen::Index split : {1, 3, 4, 7, 9}) {
+    const Eigen::MatrixXd a = fisher_subsample(obs.leftCols(split), 0.3, 0, 10, k);
+    const Eigen::MatrixXd b = fisher_subsample(obs.rightCols(10 - split), 0.3, split, 10, k);
+    Eigen::MatrixXd joined(1, a.cols() + b.cols());
+    joined << a, b;
+    EXPECT_EQ(joined, whole) << "split at " << split;
+  }
+  EXPECT_EQ(fisher_subsample(obs, 1e-6, 0, 10, k).cols(), 1);  // at least one column
+  EXPECT_EQ(fisher_subsample(obs, 1.0, 0, 10, k).cols(), 10);
+}
+
+// Tests the value fit: it lowers the squared error to its targets (here a smooth function of the
+// observation), reports the error before fitting, and repeats exactly for the same shuffle seed.
+TEST(ValueFunction, FitLowersTheErrorAndRepeatsExactly) {
+  std::mt19937_64 rng(3);
+  Eigen::MatrixXd obs = Eigen::MatrixXd::Random(4, 2000);
+  const Eigen::VectorXd targets = (obs.row(0).array() + 0.5 * obs.row(1).array().square()).matrix().transpose();
+  std::mt19937_64 init_a(8), init_b(8);
+  ValueFunction a(4, {32, 32}, Activation::tanh, ValueFitOptions{5, 64, 1e-2, 0.0}, init_a);
+  ValueFunction b(4, {32, 32}, Activation::tanh, ValueFitOptions{5, 64, 1e-2, 0.0}, init_b);
+  Eigen::VectorXd before;
+  a.predict(obs, before);
+  const double first = a.fit(obs, targets, 11);
+  EXPECT_NEAR(first, (before - targets).squaredNorm() / 2000.0, 1e-12);
+  double loss = first;
+  for (int round = 0; round < 5; ++round) loss = a.fit(obs, targets, 12 + round);
+  EXPECT_LT(loss, 0.1 * first);
+  b.fit(obs, targets, 11);
+  for (int round = 0; round < 5; ++round) b.fit(obs, targets, 12 + round);
+  EXPECT_EQ(a.network().parameters(), b.network().parameters());
 }
 
 }  // namespace
