@@ -2,10 +2,16 @@
 # Installs what is needed, builds, runs every test:
 #  1. the C++ suites (ctest),
 #  2. a separate consumer project built against the installed package (find_package(saferl)),
-#  3. the Python module installed with `pip install .` into a virtual environment, and its tests,
-#     the alignment of our environments with Safety-Gymnasium among them.
+#  3. the C++ tests under AddressSanitizer and UndefinedBehaviorSanitizer, the threaded parts under
+#     ThreadSanitizer (scripts/sanitize.sh),
+#  4. the fuzzers of the config parser, the checkpoint reader and the experiment-file reader, for a
+#     bounded time each (scripts/fuzz.sh),
+#  5. the Python module installed with `pip install .` into a virtual environment, and its tests,
+#     the alignment of our environments with Safety-Gymnasium among them (last: its closing line
+#     is the run's).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure --parallel "$(nproc)"
 
@@ -16,6 +22,9 @@ cmake -S tests/consumer -B "$prefix/consumer-build" -G Ninja -DCMAKE_PREFIX_PATH
 cmake --build "$prefix/consumer-build"
 "$prefix/consumer-build/saferl_consumer"
 "$prefix/bin/saferl" --version
+
+bash scripts/sanitize.sh
+bash scripts/fuzz.sh
 
 venv=build/pyenv
 if [[ ! -x $venv/bin/python ]]; then

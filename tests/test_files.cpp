@@ -294,6 +294,10 @@ TEST(Files, ConfigIsParsedOnceAndExactly) {
   const auto refused = [](const std::string& text) { return message([&] { resolve_config({"c.yaml", text, {}, {}}); }); };
   EXPECT_NE(refused("gamma: 0.9\ngamma: 0.8\n").find("c.yaml: key 'gamma' appears twice"), std::string::npos);
   EXPECT_NE(refused("gamma: 0.9\n---\ngamma: 0.8\n").find("2 YAML documents"), std::string::npos);
+  EXPECT_NE(refused("gamma: 0.9\n...\ngamma: 0.8\n").find("2 YAML documents"), std::string::npos);
+  EXPECT_EQ(resolve_config({"c.yaml", "# a comment\n---\ngamma: 0.9\n...\n", {}, {}}).gamma, 0.9);
+  // found by the fuzzer: a text yaml-cpp's LoadAll never returned from
+  EXPECT_NE(refused(", a\n").find("c.yaml"), std::string::npos);
   for (const std::string key : {"cost_limit", "shaping_alpha", "pdo_nu0", "pdo_lr", "fpo_lambda", "value_l2"})
     for (const std::string inf : {".inf", ".nan", "-.inf"})
       EXPECT_NE(refused(key + ": " + inf + "\n").find("c.yaml: " + key + ":"), std::string::npos) << key << inf;

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -264,18 +265,40 @@ TrainConfig default_config(const std::string& env) {
   return c;
 }
 
+int yaml_documents(const std::string& text) {
+  int documents = 0;
+  bool open = false;  // the current document has content
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    const bool marker = (line.rfind("---", 0) == 0 || line.rfind("...", 0) == 0) &&
+                        (line.size() == 3 || std::isspace(static_cast<unsigned char>(line[3])));
+    std::string rest = marker ? line.substr(3) : line;
+    const auto first = rest.find_first_not_of(" \t\r");
+    const bool content = first != std::string::npos && rest[first] != '#';
+    if (marker) {
+      if (open) ++documents;
+      open = line[0] == '-' && content;  // "--- value" starts a document with content
+    } else if (content) {
+      open = true;
+    }
+  }
+  return documents + (open ? 1 : 0);
+}
+
 YAML::Node parse_config_yaml(const std::string& yaml_text, const std::string& source) {
-  std::vector<YAML::Node> documents;
+  const int documents = yaml_documents(yaml_text);
+  if (documents > 1)
+    throw std::invalid_argument(source + ": holds " + std::to_string(documents) +
+                                " YAML documents (separated by --- or ...); a config is one mapping");
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(yaml_text);
+    root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(source + ": not valid YAML: " + e.msg);
   }
-  if (documents.size() > 1)
-    throw std::invalid_argument(source + ": holds " + std::to_string(documents.size()) +
-                                " YAML documents (separated by ---); a config is one mapping");
-  if (documents.empty() || documents[0].IsNull()) return YAML::Node(YAML::NodeType::Map);
-  const YAML::Node& root = documents[0];
+  if (documents == 0) return YAML::Node(YAML::NodeType::Map);  // empty, or comments only
+  if (!root.IsDefined() || root.IsNull())
+    throw std::invalid_argument(source + ": expected a mapping of keys to values, and YAML reads no value in it");
   if (!root.IsMap()) throw std::invalid_argument(source + ": expected a mapping of keys to values");
   std::set<std::string> seen;
   for (const auto& item : root) {

@@ -38,6 +38,8 @@ void add_keys(const YAML::Node& map, const std::string& where, std::vector<Confi
 }  // namespace
 
 Experiment parse_experiment(const std::string& text, const std::string& file) {
+  if (const int documents = yaml_documents(text); documents > 1)
+    throw std::invalid_argument(file + ": holds " + std::to_string(documents) + " YAML documents; an experiment is one");
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -94,6 +94,10 @@ struct ConfigSources {
 TrainConfig resolve_config(const ConfigSources& sources);
 // a --config file's text; std::invalid_argument when it is missing, a directory or unreadable
 std::string config_file_text(const std::string& path);
+// The YAML documents a text holds, counted from their markers (a line "---" or "..."): yaml-cpp
+// 0.7's LoadAll never returns on some malformed texts (the fuzzer found ", a"), and Load reads
+// the first document only, so readers count them here and refuse more than one.
+int yaml_documents(const std::string& text);
 // a rough upper estimate of the memory a training run with this config takes (bytes)
 double estimated_memory_bytes(const TrainConfig& config);
 // checks cross-key constraints (cost_limit count against the environment, ...); throws as above
