@@ -285,7 +285,7 @@ int yaml_documents(const std::string& text) {
   return documents + (open ? 1 : 0);
 }
 
-YAML::Node parse_config_yaml(const std::string& yaml_text, const std::string& source) {
+static YAML::Node parse_config_yaml(const std::string& yaml_text, const std::string& source) {
   const int documents = yaml_documents(yaml_text);
   if (documents > 1)
     throw std::invalid_argument(source + ": holds " + std::to_string(documents) +
