@@ -15,15 +15,13 @@
 #include <saferl/train/files.hpp>
 #include <saferl/train/trainer.hpp>
 
+#include "temp_dir.hpp"
+
 namespace saferl {
 namespace {
 namespace fs = std::filesystem;
 
-std::string temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("saferl-files-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p.string();
-}
+using testing::temp_dir;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

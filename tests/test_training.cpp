@@ -12,15 +12,13 @@
 #include <saferl/train/checkpoint.hpp>
 #include <saferl/train/trainer.hpp>
 
+#include "temp_dir.hpp"
+
 namespace saferl {
 namespace {
 namespace fs = std::filesystem;
 
-std::string temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("saferl-test-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p.string();
-}
+using testing::temp_dir;
 
 struct Row {
   std::map<std::string, std::string> fields;
