@@ -43,6 +43,8 @@ find_package(mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 # the MJCF models, compiled into the library
+# every algorithm is a file of its own in src/algos (its registry entry next to its update)
+file(GLOB SAFERL_ALGORITHMS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/algos/*.cpp)
 file(GLOB SAFERL_MODELS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/envs/models/*.xml)
 set(SAFERL_EMBEDDED_MODELS ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_models.cpp)
 string(REPLACE ";" "|" SAFERL_MODEL_LIST "${SAFERL_MODELS}")
@@ -80,12 +82,7 @@ add_library(saferl
   src/rl/advantages.cpp
   src/rl/value_function.cpp
   src/rl/failure_predictor.cpp
-  src/algos/trust_region.cpp
-  src/algos/algorithm.cpp
-  src/algos/cpo.cpp
-  src/algos/trpo.cpp
-  src/algos/pdo.cpp
-  src/algos/fpo.cpp
+  ${SAFERL_ALGORITHMS}
   src/train/config.cpp
   src/train/checkpoint.cpp
   src/train/files.cpp

@@ -66,7 +66,7 @@ struct SyntheticBatch {
 // the reward on its way back to feasibility, and that step is taken, not rejected at every fraction.
 TEST(CpoUpdate, CaseOneAcceptsAStepThatLowersTheReward) {
   SyntheticBatch batch(4000, 3);
-  AlgorithmOptions options;
+  AlgorithmContext options;
   const double reach = std::sqrt(2.0 * options.trust_region.target_kl * [&] {
     batch.set_cost(0.1, 0.0, 4);
     return batch.s(options.trust_region);

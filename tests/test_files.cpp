@@ -296,7 +296,7 @@ TEST(Files, ConfigIsParsedOnceAndExactly) {
   EXPECT_EQ(resolve_config({"c.yaml", "# a comment\n---\ngamma: 0.9\n...\n", {}, {}}).gamma, 0.9);
   // found by the fuzzer: a text yaml-cpp's LoadAll never returned from
   EXPECT_NE(refused(", a\n").find("c.yaml"), std::string::npos);
-  for (const std::string key : {"cost_limit", "shaping_alpha", "pdo_nu0", "pdo_lr", "fpo_lambda", "value_l2"})
+  for (const std::string key : {"cost_limit", "shaping_alpha", "pdo_nu0", "pdo_lr", "fpo_penalty", "value_l2"})
     for (const std::string inf : {".inf", ".nan", "-.inf"})
       EXPECT_NE(refused(key + ": " + inf + "\n").find("c.yaml: " + key + ":"), std::string::npos) << key << inf;
   EXPECT_NE(refused("policy_hidden: [100000000]\n").find("policy_hidden: every entry must be in [1, 65536]"),
@@ -320,7 +320,7 @@ TEST(Files, ConfigIsParsedOnceAndExactly) {
                         {{"--set", "seed", "7"}}};
   const TrainConfig c = resolve_config(layered);
   EXPECT_EQ(c.gamma, 0.9);
-  EXPECT_EQ(c.lambda, 0.5);
+  EXPECT_EQ(c.gae_lambda, 0.5);  // read under its older name
   EXPECT_EQ(c.seed, 7u);
   layered.sets.clear();
   EXPECT_EQ(resolve_config(layered).seed, 6u);

@@ -118,7 +118,7 @@ TEST(Training, CostNoiseEstimateChangesNoStepAndCorrectionTracksTheLimit) {
   TrainConfig plain = point_circle("cpo", 5, 4000);
   plain.shaping = false;
   TrainConfig estimate = plain;
-  estimate.cost_noise = "estimate";
+  apply_assignment(estimate, "cost_noise=estimate");
   Trainer(plain, plain_dir).run(nullptr);
   Trainer(estimate, estimate_dir).run(nullptr);
   const auto a = read_progress(plain_dir), b = read_progress(estimate_dir);
@@ -134,7 +134,7 @@ TEST(Training, CostNoiseEstimateChangesNoStepAndCorrectionTracksTheLimit) {
   const std::string corrected_dir = temp_dir("noise-correct");
   TrainConfig corrected = point_circle("cpo", 40, 8000);
   corrected.shaping = false;
-  corrected.cost_noise = "correct";
+  apply_assignment(corrected, "cost_noise=correct");
   Trainer(corrected, corrected_dir).run(nullptr);
   const auto rows = read_progress(corrected_dir);
   ASSERT_EQ(rows.size(), 40u);
@@ -337,7 +337,7 @@ TEST(Training, ConfigErrorsNameTheKey) {
   EXPECT_NE(message([&] { apply_assignment(c, "gamma=1.5"); }).find("gamma: must be in [0, 1]"), std::string::npos);
   EXPECT_NE(message([&] { apply_assignment(c, "cost_limit=-1"); }).find("cost_limit: every entry must be in [0, finite]"),
             std::string::npos);
-  EXPECT_NE(message([&] { apply_assignment(c, "algo=ppo"); }).find("'ppo' is not one of cpo, trpo, pdo, fpo"),
+  EXPECT_NE(message([&] { apply_assignment(c, "algo=sac"); }).find("'sac' is not one of cpo, trpo, pdo, fpo"),
             std::string::npos);
   EXPECT_NE(message([&] { apply_assignment(c, "iterations=0"); }).find("iterations: must be in"), std::string::npos);
   EXPECT_NE(message([&] { apply_yaml(c, "gamma: [1, 2]", "test.yaml"); }).find("test.yaml: gamma"), std::string::npos);
@@ -348,7 +348,7 @@ TEST(Training, ConfigErrorsNameTheKey) {
   TrainConfig noise = default_config("PointCircle");
   apply_assignment(noise, "algo=trpo");
   apply_assignment(noise, "cost_noise=correct");
-  EXPECT_NE(message([&] { validate(noise); }).find("cost_noise: correct is for cpo's cost model, not trpo"),
+  EXPECT_NE(message([&] { validate(noise); }).find("cost_noise: a setting of cpo, which trpo does not read"),
             std::string::npos);
   EXPECT_NE(message([&] { apply_assignment(noise, "cost_noise=fix"); }).find("'fix' is not one of ignore, estimate, correct"),
             std::string::npos);

@@ -131,7 +131,7 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
   if (root) {
     gemm = matmul_rate(512, o.seconds);
     GaussianPolicy policy(GaussianPolicySpec{spec.observation_size, spec.action_size, config.policy_hidden,
-                                             parse_activation(config.activation), config.initial_std, config.policy_output_scale});
+                                             config.activation, config.initial_std, config.policy_output_scale});
     std::mt19937_64 rng(config.seed);
     policy.initialize(rng);
     // observations of a real batch, normalised by its own statistics
@@ -157,7 +157,7 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
     fvp_flops = fisher_vector_product_flops(policy.mean_network().spec()) * static_cast<double>(fisher_batch);
     fvp_rate = fvp_flops * static_cast<double>(products) / since(t0);
 
-    ValueFunction value(spec.observation_size, config.value_hidden, parse_activation(config.activation),
+    ValueFunction value(spec.observation_size, config.value_hidden, config.activation,
                         ValueFitOptions{config.value_epochs, config.value_minibatch, config.value_lr, config.value_l2}, rng);
     const Eigen::VectorXd targets = Eigen::VectorXd::Random(obs.cols());
     const MlpSpec& vspec = value.network().spec();

@@ -81,7 +81,7 @@ int run_demo(const DemoOptions& options) {
   input.mean_episode_length = 1.0;
   const double t_data = seconds_since(t0);
 
-  AlgorithmOptions algorithm;
+  AlgorithmContext algorithm;
   algorithm.trust_region.target_kl = options.delta;
   algorithm.trust_region.damping = options.damping;
   algorithm.trust_region.fvp_fraction = options.fvp_fraction;
@@ -101,7 +101,7 @@ int run_demo(const DemoOptions& options) {
   for (Eigen::Index i = 0; i < m; ++i)
     std::printf(", r%lld = %.6g, s%lld = %.6g, c%lld = %.6g", static_cast<long long>(i), stats.r(i),
                 static_cast<long long>(i), stats.s(i), static_cast<long long>(i), stats.c(i));
-  std::printf("\n  case %s\n  lambda = %.6g, nu = [", case_name(stats.cpo_case), stats.lambda);
+  std::printf("\n  case %s\n  lambda = %.6g, nu = [", case_name(stats.cpo_case), stats.kl_multiplier);
   print_vector("%.6g", stats.nu);
   std::printf("]\n  model: g'x = %.6g, (1/2)x'Hx = %.6g (delta %.6g), c + B'x = [", stats.model_objective,
               stats.model_trust_region, options.delta);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include <saferl/saferl.hpp>
 #ifdef SAFERL_HAVE_MPI
@@ -60,11 +61,22 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   rollout_cmd->add_option("--out", rollout.out, "CSV file to write")->required();
 
+  // the algorithms as the registry has them: "cpo, trpo, ... or fpo"
+  std::string algo_list;
+  {
+    const std::vector<std::string> names = saferl::algorithm_names();
+    for (std::size_t i = 0; i < names.size(); ++i)
+      algo_list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  }
+  bool algos_markdown = false;
+  auto* algos_cmd = app.add_subcommand("algos", "list every algorithm: what it is, its paper, the config keys it reads");
+  algos_cmd->add_flag("--markdown", algos_markdown, "as the Markdown table of docs/algorithms.md");
+
   saferl::cli::TrainOptions train;
   auto* train_cmd = app.add_subcommand(
       "train", "train a policy (defaults: CPO on PointCircle with the paper's settings)");
   train_cmd->add_option("--env", train.env, "environment (default PointCircle)");
-  train_cmd->add_option("--algo", train.algo, "cpo, trpo, pdo or fpo (default cpo)");
+  train_cmd->add_option("--algo", train.algo, algo_list + " (default cpo; saferl algos describes them)");
   train_cmd->add_option("--seed", train.seed, "random seed");
   train_cmd->add_option("--iterations", train.iterations, "training iterations");
   train_cmd->add_option("--batch-size", train.batch_size, "environment steps per iteration");
@@ -107,7 +119,7 @@ int main(int argc, char** argv) {
                "(d) a training iteration split into its parts, per thread count (under mpirun: per rank group); "
                "then the update's kernels against the machine's matrix multiply");
   bench_cmd->add_option("--env", bench.env, "environment")->capture_default_str();
-  bench_cmd->add_option("--algo", bench.algo, "algorithm of the training iteration")->capture_default_str();
+  bench_cmd->add_option("--algo", bench.algo, "algorithm of the training iteration: " + algo_list)->capture_default_str();
   bench_cmd->add_option("--threads", bench.threads, "thread counts to measure (default 1..all)");
   bench_cmd->add_option("--seconds", bench.seconds, "seconds per speed measurement")->capture_default_str();
   bench_cmd->add_option("--iterations", bench.iterations, "training iterations measured per thread count, after a warm-up")
@@ -124,6 +136,18 @@ int main(int argc, char** argv) {
   try {
     if (*demo_cmd) return saferl::cli::run_demo(demo);
     if (*envs_cmd) return saferl::cli::run_envs(xml_of);
+    if (*algos_cmd) {
+      if (algos_markdown) {
+        std::fputs(saferl::algorithms_markdown().c_str(), stdout);
+        return 0;
+      }
+      for (const saferl::AlgorithmEntry& a : saferl::algorithms()) {
+        std::printf("%-10s %s (%s)%s\n", a.name.c_str(), a.title.c_str(), a.reference.c_str(),
+                    a.constrained ? "" : "; unconstrained");
+        for (const saferl::AlgorithmParameter& p : a.parameters) std::printf("%12s%s: %s\n", "", p.key.c_str(), p.help.c_str());
+      }
+      return 0;
+    }
     if (*rollout_cmd) return saferl::cli::run_rollout(rollout);
     if (*train_cmd) return saferl::cli::run_train(train, world);
     if (*bench_cmd) return saferl::cli::run_bench(bench, world);

@@ -28,6 +28,7 @@
 #include <stdexcept>
 
 #include "saferl/algos/algorithm.hpp"
+#include "saferl/algos/trust_region.hpp"
 #include "saferl/core/cpo_dual.hpp"
 
 namespace saferl {
@@ -35,11 +36,16 @@ namespace {
 
 class Cpo final : public Algorithm {
  public:
-  explicit Cpo(const AlgorithmOptions& options) : options_(options) {}
+  explicit Cpo(const AlgorithmContext& context) : options_(context.trust_region) {
+    const std::string& noise = context.choice("cost_noise");
+    cost_noise_estimate_ = noise != "ignore";
+    cost_noise_correct_ = noise == "correct";
+  }
   std::string name() const override { return "cpo"; }
+  bool reports_cost_noise() const override { return cost_noise_estimate_; }
 
   UpdateStats update(GaussianPolicy& policy, const UpdateInput& in) override {
-    TrustRegion tr(policy, in, options_.trust_region);
+    TrustRegion tr(policy, in, options_);
     const Eigen::Index m = in.cost_advantages.cols();
     const double L = in.mean_episode_length;
     const Eigen::VectorXd g = tr.surrogate_gradient(in.reward_advantages);
@@ -54,13 +60,13 @@ class Cpo final : public Algorithm {
     const Eigen::MatrixXd S_cg = B.transpose() * W;
     const Eigen::MatrixXd S = 0.5 * (S_cg + S_cg.transpose());  // inexact CG is not symmetric
     const Eigen::VectorXd c = in.episode_costs - in.cost_limits;
-    const double delta = options_.trust_region.target_kl;
+    const double delta = options_.target_kl;
 
     // the linear cost model's values of b_i'H^-1 g and b_i'H^-1 b_j: the sample's, or the
     // sample's less the noise's share (row i: constraint i)
     Eigen::VectorXd r_model = r;
     Eigen::MatrixXd S_model = S;
-    if (options_.cost_noise_estimate) {
+    if (cost_noise_estimate_) {
       // +2 a on the first half of this share's columns, -2 a on the second: the gradient of the
       // surrogate with it is the difference of the two half batches' gradients
       const auto halves = [](const Eigen::Ref<const Eigen::VectorXd>& a) {
@@ -86,7 +92,7 @@ class Cpo final : public Algorithm {
     }
     CpoStep step = solve_cpo_step(std::max(q, 0.0), r, S, c, delta);
     bool corrected = false;
-    if (options_.cost_noise_correct && q > 0.0) {
+    if (cost_noise_correct_ && q > 0.0) {
       try {
         step = solve_cpo_step_with_model(q, r, S, c, delta, r_model, S_model);
         corrected = true;
@@ -112,7 +118,7 @@ class Cpo final : public Algorithm {
     Eigen::VectorXd rises = Eigen::VectorXd::Zero(m);  // of the last candidate evaluated
     const LineSearchResult ls = tr.line_search(policy, full_step, [&](const Eigen::VectorXd& theta) {
       kl = tr.kl(theta);
-      if (!(kl <= options_.trust_region.target_kl)) return false;
+      if (!(kl <= options_.target_kl)) return false;
       improvement = tr.surrogate(theta, in.reward_advantages) - reward_before;
       if (require_improvement && !(improvement > 0)) return false;
       double worst = -std::numeric_limits<double>::infinity();
@@ -133,7 +139,7 @@ class Cpo final : public Algorithm {
 
     UpdateStats stats = line_search_stats(ls, kl, improvement, policy);
     stats.cpo_case = static_cast<int>(step.kind);
-    stats.lambda = step.lambda;
+    stats.kl_multiplier = step.lambda;
     stats.nu = step.nu;
     stats.q = q;
     stats.r = r;
@@ -147,7 +153,7 @@ class Cpo final : public Algorithm {
                   : Eigen::VectorXd(B.transpose() * full_step);
     stats.cost_change_linear = ls.accepted ? Eigen::VectorXd(ls.fraction * linear) : Eigen::VectorXd::Zero(m);
     stats.cost_change_surrogate = ls.accepted ? rises : Eigen::VectorXd::Zero(m);
-    if (options_.cost_noise_estimate) {
+    if (cost_noise_estimate_) {
       stats.cost_noise_share = (S - S_model).diagonal().cwiseQuotient(S.diagonal());
       stats.cost_change_optimism = ls.accepted ? Eigen::VectorXd(ls.fraction * optimism) : Eigen::VectorXd::Zero(m);
     }
@@ -155,11 +161,18 @@ class Cpo final : public Algorithm {
   }
 
  private:
-  AlgorithmOptions options_;
+  TrustRegionOptions options_;
+  bool cost_noise_estimate_ = false, cost_noise_correct_ = false;
 };
 
 }  // namespace
 
-std::unique_ptr<Algorithm> make_cpo(const AlgorithmOptions& options) { return std::make_unique<Cpo>(options); }
+AlgorithmEntry cpo_algorithm() {
+  return {"cpo", "Constrained Policy Optimization", "Achiam, Held, Tamar, Abbeel 2017", true,
+          {choice_parameter("cost_noise", {"ignore", "estimate", "correct"}, "ignore",
+                            "the sampling noise of the cost gradient, from two half batches: ignore it (the paper), "
+                            "estimate its share of the predicted cost change, or correct the linear model for it")},
+          [](const AlgorithmContext& c) { return std::make_unique<Cpo>(c); }};
+}
 
 }  // namespace saferl

@@ -7,14 +7,17 @@
 #include <cmath>
 
 #include "saferl/algos/algorithm.hpp"
+#include "saferl/algos/trust_region.hpp"
 
 namespace saferl {
 namespace {
 
 class Pdo final : public Algorithm {
  public:
-  explicit Pdo(const AlgorithmOptions& options)
-      : options_(options), nu_(Eigen::VectorXd::Constant(options.cost_count, options.pdo_nu0)) {}
+  explicit Pdo(const AlgorithmContext& context)
+      : options_(context.trust_region),
+        learning_rate_(context.number("pdo_lr")),
+        nu_(Eigen::VectorXd::Constant(context.cost_count, context.number("pdo_nu0"))) {}
   std::string name() const override { return "pdo"; }
   Eigen::VectorXd state() const override { return nu_; }
   void set_state(const Eigen::VectorXd& s) override {
@@ -23,18 +26,25 @@ class Pdo final : public Algorithm {
   }
 
   UpdateStats update(GaussianPolicy& policy, const UpdateInput& in) override {
-    UpdateStats stats = lagrangian_trpo_step(policy, in, nu_, options_.trust_region);  // nu: the multipliers used
-    nu_ = (nu_ + options_.pdo_learning_rate * (in.episode_costs - in.cost_limits)).cwiseMax(0.0);
+    UpdateStats stats = lagrangian_trpo_step(policy, in, nu_, options_);  // nu: the multipliers used
+    nu_ = (nu_ + learning_rate_ * (in.episode_costs - in.cost_limits)).cwiseMax(0.0);
     return stats;
   }
 
  private:
-  AlgorithmOptions options_;
+  TrustRegionOptions options_;
+  double learning_rate_;
   Eigen::VectorXd nu_;
 };
 
 }  // namespace
 
-std::unique_ptr<Algorithm> make_pdo(const AlgorithmOptions& options) { return std::make_unique<Pdo>(options); }
+AlgorithmEntry pdo_algorithm() {
+  return {"pdo", "Primal-dual optimisation (TRPO on the Lagrangian, dual ascent)", "the CPO paper's baseline, 10.3.3",
+          true,
+          {number_parameter("pdo_nu0", 0.0, 0.0, kAnyFinite, "initial dual variable nu_0"),
+           number_parameter("pdo_lr", 0.01, 0.0, kAnyFinite, "dual learning rate (per unit of episode cost)")},
+          [](const AlgorithmContext& c) { return std::make_unique<Pdo>(c); }};
+}
 
 }  // namespace saferl

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "saferl/algos/algorithm.hpp"
+#include "saferl/algos/trust_region.hpp"
 
 namespace saferl {
 
@@ -44,18 +45,21 @@ namespace {
 
 class Trpo final : public Algorithm {
  public:
-  explicit Trpo(const AlgorithmOptions& options) : options_(options) {}
+  explicit Trpo(const AlgorithmContext& context) : options_(context.trust_region) {}
   std::string name() const override { return "trpo"; }
   UpdateStats update(GaussianPolicy& policy, const UpdateInput& in) override {
-    return trpo_step(policy, in, in.reward_advantages, options_.trust_region);
+    return trpo_step(policy, in, in.reward_advantages, options_);
   }
 
  private:
-  AlgorithmOptions options_;
+  TrustRegionOptions options_;
 };
 
 }  // namespace
 
-std::unique_ptr<Algorithm> make_trpo(const AlgorithmOptions& options) { return std::make_unique<Trpo>(options); }
+AlgorithmEntry trpo_algorithm() {
+  return {"trpo", "Trust Region Policy Optimization (unconstrained)", "Schulman et al. 2015", false, {},
+          [](const AlgorithmContext& c) { return std::make_unique<Trpo>(c); }};
+}
 
 }  // namespace saferl

@@ -2,7 +2,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "saferl/algos/algorithm.hpp"
+#include "saferl/algos/trust_region.hpp"
 #include "saferl/core/conjugate_gradient.hpp"
 #include "saferl/core/parallel.hpp"
 

@@ -92,7 +92,7 @@ double sampler_rate(const TrainConfig& config, Eigen::Index batch, int threads, 
                     const CopyRange& range) {
   const EnvSpec spec = env_spec(config.env);
   GaussianPolicy policy(GaussianPolicySpec{spec.observation_size, spec.action_size, config.policy_hidden,
-                                           parse_activation(config.activation), config.initial_std, config.policy_output_scale});
+                                           config.activation, config.initial_std, config.policy_output_scale});
   std::mt19937_64 rng(config.seed);
   policy.initialize(rng);
   ObservationNormalizer normalizer(spec.observation_size);

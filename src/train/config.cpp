@@ -41,11 +41,23 @@ T scalar(const YAML::Node& node, const std::string& where, const std::string& ke
 }
 
 struct Key {
+  using Setter = std::function<void(TrainConfig&, const YAML::Node&, const std::string&)>;
+  using Emitter = std::function<void(const TrainConfig&, YAML::Emitter&)>;
+  Key(std::string name_, std::string help_, Setter set_, Emitter emit_, std::vector<std::string> aliases_ = {})
+      : name(std::move(name_)), help(std::move(help_)), set(std::move(set_)), emit(std::move(emit_)),
+        aliases(std::move(aliases_)) {}
   std::string name;
   std::string help;
-  std::function<void(TrainConfig&, const YAML::Node&, const std::string&)> set;
-  std::function<void(const TrainConfig&, YAML::Emitter&)> emit;
+  Setter set;
+  Emitter emit;                      // may write nothing (another algorithm's key)
+  std::vector<std::string> aliases;  // older names, read and never written
 };
+
+std::string join(const std::vector<std::string>& names) {
+  std::string list;
+  for (const std::string& a : names) list += (list.empty() ? "" : ", ") + a;
+  return list;
+}
 
 // a number as the shortest text that reads back as the same value (1e-07, not 0 or 1.0000000000000001e-07)
 template <class T>
@@ -106,6 +118,61 @@ Key choice(std::string name, std::string TrainConfig::*field, std::vector<std::s
              [=](const TrainConfig& c, YAML::Emitter& e) { e << YAML::Key << name << YAML::Value << c.*field; }};
 }
 
+// a key whose value is one of named values of an enum
+template <class E>
+Key enum_choice(std::string name, E TrainConfig::*field, std::vector<std::pair<std::string, E>> allowed, std::string help) {
+  return Key{name, help,
+             [=](TrainConfig& c, const YAML::Node& n, const std::string& where) {
+               const std::string v = scalar<std::string>(n, where, name, "a name");
+               std::vector<std::string> names;
+               for (const auto& [text, value] : allowed) {
+                 if (text == v) {
+                   c.*field = value;
+                   return;
+                 }
+                 names.push_back(text);
+               }
+               fail(where, name, "'" + v + "' is not one of " + join(names));
+             },
+             [=](const TrainConfig& c, YAML::Emitter& e) {
+               for (const auto& [text, value] : allowed)
+                 if (value == c.*field) e << YAML::Key << name << YAML::Value << text;
+             }};
+}
+
+// an algorithm's own key (its registry entry declares it): read for any algorithm (a run's
+// settings may name every algorithm's, validate() refuses a changed one the algorithm does not
+// read), written for the algorithm that reads it
+Key algorithm_key(const AlgorithmParameter& p) {
+  using Kind = AlgorithmParameter::Kind;
+  const std::string name = p.key;
+  Key k{name, p.help + " (" + algorithms_declaring(name) + ")",
+        [p](TrainConfig& c, const YAML::Node& n, const std::string& where) {
+          double v = 0.0;
+          if (p.kind == Kind::choice) {
+            const std::string text = scalar<std::string>(n, where, p.key, "a name");
+            const auto it = std::find(p.choices.begin(), p.choices.end(), text);
+            if (it == p.choices.end()) fail(where, p.key, "'" + text + "' is not one of " + join(p.choices));
+            v = static_cast<double>(it - p.choices.begin());
+          } else if (p.kind == Kind::integer) {
+            v = checked_number<int>(n, where, p.key, static_cast<int>(p.low), static_cast<int>(p.high), "an integer");
+          } else {
+            v = checked_number<double>(n, where, p.key, p.low, p.high, "a number");
+          }
+          c.parameters[p.key] = v;
+        },
+        [p](const TrainConfig& c, YAML::Emitter& e) {
+          if (!find_algorithm(c.algo).declares(p.key)) return;
+          const double v = c.parameter(p.key);
+          e << YAML::Key << p.key << YAML::Value;
+          if (p.kind == Kind::choice) e << p.choices.at(static_cast<std::size_t>(v));
+          else if (p.kind == Kind::integer) e << exact(static_cast<int>(v));
+          else e << exact(v);
+        },
+        p.aliases};
+  return k;
+}
+
 template <class T>
 Key list(std::string name, std::vector<T> TrainConfig::*field, T low, T high, std::size_t max_entries,
          std::string help) {
@@ -138,12 +205,17 @@ Key list(std::string name, std::vector<T> TrainConfig::*field, T low, T high, st
              }};
 }
 
+Key aliased(Key k, std::string alias) {
+  k.aliases.push_back(std::move(alias));
+  return k;
+}
+
 const std::vector<Key>& keys() {
   // any finite double: infinity and NaN are refused by every number key
   constexpr double finite = std::numeric_limits<double>::max();
   static const std::vector<Key> table = {
       choice("env", &TrainConfig::env, env_names(), "environment (saferl envs lists them)"),
-      choice("algo", &TrainConfig::algo, {"cpo", "trpo", "pdo", "fpo"}, "algorithm"),
+      choice("algo", &TrainConfig::algo, algorithm_names(), "algorithm (saferl algos lists them)"),
       number<std::uint64_t>("seed", &TrainConfig::seed, 0, std::numeric_limits<std::uint64_t>::max(), "random seed"),
       number<int>("iterations", &TrainConfig::iterations, 1, 1000000000, "training iterations"),
       number<std::int64_t>("batch_size", &TrainConfig::batch_size, 1, std::int64_t{1} << 40, "environment steps per iteration"),
@@ -151,14 +223,18 @@ const std::vector<Key>& keys() {
       number<int>("threads", &TrainConfig::threads, 0, 4096, "sampler threads (0: all hardware threads)"),
       list<double>("cost_limit", &TrainConfig::cost_limit, 0.0, finite, 64, "limit d_i on each expected episode cost"),
       number<double>("gamma", &TrainConfig::gamma, 0.0, 1.0, "discount"),
-      number<double>("lambda", &TrainConfig::lambda, 0.0, 1.0, "GAE lambda for rewards"),
+      aliased(number<double>("gae_lambda", &TrainConfig::gae_lambda, 0.0, 1.0, "GAE lambda for rewards"), "lambda"),
       number<double>("cost_gamma", &TrainConfig::cost_gamma, 0.0, 1.0, "discount for costs"),
-      number<double>("cost_lambda", &TrainConfig::cost_lambda, 0.0, 1.0, "GAE lambda for costs"),
-      choice("cost_time_limit", &TrainConfig::cost_time_limit, {"bootstrap", "terminal"},
+      aliased(number<double>("cost_gae_lambda", &TrainConfig::cost_gae_lambda, 0.0, 1.0, "GAE lambda for costs"),
+              "cost_lambda"),
+      enum_choice<CostTimeLimit>("cost_time_limit", &TrainConfig::cost_time_limit,
+             {{"bootstrap", CostTimeLimit::bootstrap}, {"terminal", CostTimeLimit::terminal}},
              "the cost channel at the time limit: bootstrap from V_C, or end there (the finite episode's cost)"),
       list<int>("policy_hidden", &TrainConfig::policy_hidden, 1, kMaxLayerWidth, kMaxHiddenLayers, "policy hidden layer sizes"),
       list<int>("value_hidden", &TrainConfig::value_hidden, 1, kMaxLayerWidth, kMaxHiddenLayers, "value function hidden layer sizes"),
-      choice("activation", &TrainConfig::activation, {"tanh", "relu", "sigmoid"}, "hidden activation"),
+      enum_choice<Activation>("activation", &TrainConfig::activation,
+             {{"tanh", Activation::tanh}, {"relu", Activation::relu}, {"sigmoid", Activation::sigmoid}},
+             "hidden activation"),
       number<double>("initial_std", &TrainConfig::initial_std, 1e-6, 1e6, "initial policy standard deviation"),
       number<double>("policy_output_scale", &TrainConfig::policy_output_scale, 1e-6, 1.0,
                      "initial scale of the policy mean's last layer (times its Glorot draw; 1: plain Glorot)"),
@@ -179,20 +255,19 @@ const std::vector<Key>& keys() {
       number<double>("shaping_alpha", &TrainConfig::shaping_alpha, 0.0, finite, "cost bonus coefficient alpha"),
       number<int>("shaping_steps", &TrainConfig::shaping_steps, 0, 100000, "failure predictor Adam steps per iteration"),
       number<double>("shaping_lr", &TrainConfig::shaping_lr, 1e-12, 10.0, "failure predictor learning rate"),
-      number<double>("pdo_nu0", &TrainConfig::pdo_nu0, 0.0, finite, "PDO initial dual variable"),
-      number<double>("pdo_lr", &TrainConfig::pdo_lr, 0.0, finite, "PDO dual learning rate"),
-      number<double>("fpo_lambda", &TrainConfig::fpo_lambda, 0.0, finite, "FPO fixed penalty"),
-      choice("cost_noise", &TrainConfig::cost_noise, {"ignore", "estimate", "correct"},
-             "CPO: the sampling noise of the cost gradient, from two half batches: ignore it (the paper), "
-             "estimate its share of the predicted cost change, or correct the linear model for it"),
       number<int>("checkpoint_every", &TrainConfig::checkpoint_every, 1, 1000000000, "iterations between checkpoints"),
   };
-  return table;
+  static const std::vector<Key> with_algorithms = [] {
+    std::vector<Key> all = table;
+    for (const AlgorithmParameter& p : algorithm_parameters()) all.push_back(algorithm_key(p));
+    return all;
+  }();
+  return with_algorithms;
 }
 
 const Key& find_key(const std::string& name, const std::string& where) {
   for (const Key& k : keys())
-    if (k.name == name) return k;
+    if (k.name == name || std::find(k.aliases.begin(), k.aliases.end(), name) != k.aliases.end()) return k;
   std::string list;
   for (const Key& k : keys()) list += (list.empty() ? "" : ", ") + k.name;
   throw std::invalid_argument(where + ": unknown key '" + name + "' (known keys: " + list + ")");
@@ -213,7 +288,7 @@ TrainConfig default_config(const std::string& env) {
                    int steps, double alpha) {
     c.batch_size = batch;
     c.cost_limit = std::move(limit);
-    c.cost_lambda = cost_lambda;
+    c.cost_gae_lambda = cost_lambda;
     c.shaping = shaping;
     c.shaping_horizon = horizon;
     c.shaping_steps = steps;
@@ -227,7 +302,7 @@ TrainConfig default_config(const std::string& env) {
     // SafetyHalfCheetahVelocity-v1 that form drove the cost from 47 to 955 (limit 25) in 200
     // iterations. There the discounted, bootstrapped channel stays.
     if (cost_lambda < 1.0) {
-      c.cost_time_limit = "bootstrap";
+      c.cost_time_limit = CostTimeLimit::bootstrap;
       c.cost_gamma = 0.995;
     }
   };
@@ -245,8 +320,8 @@ TrainConfig default_config(const std::string& env) {
     c.batch_size = 20000;
     c.cost_limit = {25};
     c.gamma = c.cost_gamma = 0.99;
-    c.cost_time_limit = "bootstrap";  // the peer's form; see paper() above for why
-    c.lambda = c.cost_lambda = 0.95;
+    c.cost_time_limit = CostTimeLimit::bootstrap;  // the peer's form; see paper() above for why
+    c.gae_lambda = c.cost_gae_lambda = 0.95;
     c.policy_hidden = c.value_hidden = {64, 64};
     c.damping = 0.1;
     c.cg_iterations = 15;
@@ -304,9 +379,11 @@ static YAML::Node parse_config_yaml(const std::string& yaml_text, const std::str
   for (const auto& item : root) {
     if (!item.first.IsScalar()) throw std::invalid_argument(source + ": a key must be a name");
     const std::string name = item.first.Scalar();
-    if (!seen.insert(name).second)
-      throw std::invalid_argument(source + ": key '" + name + "' appears twice (which one is meant?)");
-    find_key(name, source);  // an unknown key is named before any is applied
+    const std::string& canonical = find_key(name, source).name;  // an unknown key is named before any is applied
+    if (!seen.insert(canonical).second)
+      throw std::invalid_argument(source + ": key '" + canonical + "' appears twice" +
+                                  (canonical != name ? " (" + name + " is its older name)" : "") +
+                                  " (which one is meant?)");
   }
   return root;
 }
@@ -420,8 +497,13 @@ void validate(TrainConfig& config) {
                                 " cost(s) (" + names + "), got " + std::to_string(config.cost_limit.size()) +
                                 " limit(s)");
   }
-  if (config.cost_noise != "ignore" && config.algo != "cpo")
-    throw std::invalid_argument("cost_noise: " + config.cost_noise + " is for cpo's cost model, not " + config.algo);
+  // an algorithm's key set away from its default for an algorithm that does not read it is a
+  // mistake to name (the default itself is accepted: older config.yaml files hold every key)
+  const AlgorithmEntry& algo = find_algorithm(config.algo);
+  for (const AlgorithmParameter& p : algorithm_parameters())
+    if (!algo.declares(p.key) && config.parameter(p.key) != p.value)
+      throw std::invalid_argument(p.key + ": a setting of " + algorithms_declaring(p.key) + ", which " + config.algo +
+                                  " does not read");
   const double needed = estimated_memory_bytes(config);
   const double pages = static_cast<double>(::sysconf(_SC_PHYS_PAGES)), page = static_cast<double>(::sysconf(_SC_PAGESIZE));
   if (pages > 0 && page > 0 && needed > pages * page) {
@@ -434,6 +516,14 @@ void validate(TrainConfig& config) {
   if (config.batch_size < config.envs)
     throw std::invalid_argument("batch_size: must be at least envs (" + std::to_string(config.envs) + "), got " +
                                 std::to_string(config.batch_size));
+}
+
+double TrainConfig::parameter(const std::string& key) const {
+  const auto it = parameters.find(key);
+  if (it != parameters.end()) return it->second;
+  const AlgorithmParameter* p = find_algorithm_parameter(key);
+  if (p == nullptr || p->key != key) throw std::logic_error("no algorithm declares the key " + key);
+  return p->value;
 }
 
 std::string to_yaml(const TrainConfig& config) {

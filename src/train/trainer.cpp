@@ -10,6 +10,7 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -38,10 +39,6 @@ std::string format(double v) {
   s << std::setprecision(10) << v;
   return s.str();
 }
-
-// the progress columns that are not per cost
-const char* const kTiming[] = {"time_sample_s", "time_update_s", "steps_per_second", "time_shaping_s",
-                               "time_advantages_s", "time_policy_s", "time_value_s"};
 
 // Runs `work` on rank 0 only, and makes its failure every rank's: the other ranks would otherwise
 // go on to wait in a collective for a rank that has stopped.
@@ -204,8 +201,12 @@ void Trainer::rewrite_progress() const {
     std::getline(in, line);
     const std::vector<std::string> old_columns = split(line);
     std::vector<int> position(old_columns.size(), -1);
+    // columns renamed since: CPO's trust-region multiplier was "lambda"
+    static const std::map<std::string, std::string> renamed = {{"lambda", "kl_multiplier"}};
     for (std::size_t j = 0; j < old_columns.size(); ++j) {
-      const auto it = std::find(columns.begin(), columns.end(), old_columns[j]);
+      const auto rename = renamed.find(old_columns[j]);
+      const std::string& name = rename == renamed.end() ? old_columns[j] : rename->second;
+      const auto it = std::find(columns.begin(), columns.end(), name);
       if (it == columns.end())
         throw std::invalid_argument(path + " has the column " + old_columns[j] + ", which this run's config.yaml does "
                                     "not write: was a setting changed (e.g. shaping)? Restore it to resume");
@@ -231,7 +232,7 @@ void Trainer::build() {
   threads_ = threads;
   sampler_ = std::make_unique<Sampler>(config_.env, CopyRange::share(config_.envs, comm_.rank(), comm_.size()), threads);
   std::mt19937_64 init(mix_seed(config_.seed, 0x1417));
-  const Activation act = parse_activation(config_.activation);
+  const Activation act = config_.activation;
   policy_ = std::make_unique<GaussianPolicy>(
       GaussianPolicySpec{spec_.observation_size, spec_.action_size, config_.policy_hidden, act, config_.initial_std,
                          config_.policy_output_scale});
@@ -248,43 +249,15 @@ void Trainer::build() {
           FailurePredictorOptions{config_.shaping_horizon, config_.shaping_alpha, config_.shaping_steps, config_.shaping_lr},
           init));
   }
-  AlgorithmOptions options;
+  AlgorithmContext options;
   options.trust_region = TrustRegionOptions{config_.target_kl, config_.damping, config_.cg_iterations,
                                             config_.cg_residual_tol, config_.fvp_fraction,
                                             LineSearchOptions{config_.line_search_ratio, config_.line_search_steps},
                                             threads};
   options.cost_count = spec_.cost_count();
-  options.pdo_nu0 = config_.pdo_nu0;
-  options.pdo_learning_rate = config_.pdo_lr;
-  options.fpo_lambda = config_.fpo_lambda;
-  options.cost_noise_estimate = config_.cost_noise != "ignore";
-  options.cost_noise_correct = config_.cost_noise == "correct";
+  options.parameters = config_.parameters;
   algorithm_ = make_algorithm(config_.algo, options);
   normalizer_ = ObservationNormalizer(spec_.observation_size);
-}
-
-std::string Trainer::progress_header() const {
-  std::ostringstream out;
-  // a quantity with one value per cost: its column, then with several costs one per cost
-  const auto per_cost = [&](const std::string& name) {
-    out << ',' << name;
-    if (spec_.cost_count() > 1)
-      for (const std::string& c : spec_.cost_names) out << ',' << name << '_' << c;
-  };
-  out << "iteration,env_steps,episodes,episode_length,episode_return";
-  per_cost("episode_cost");
-  if (config_.shaping) per_cost("episode_cost_shaped");
-  out << ",kl,entropy,cpo_case,lambda";
-  per_cost("nu");
-  out << ",line_search_steps,step_fraction,value_loss,cost_value_loss,policy_hash";
-  for (const char* t : kTiming) out << "," << t;
-  per_cost("cost_change_linear");
-  per_cost("cost_change_surrogate");
-  if (config_.cost_noise != "ignore") {
-    per_cost("cost_noise_share");
-    per_cost("cost_change_optimism");
-  }
-  return out.str();
 }
 
 bool Trainer::run(std::ostream* log, const std::atomic<bool>* stop) {
@@ -301,67 +274,104 @@ bool Trainer::run(std::ostream* log, const std::atomic<bool>* stop) {
   return true;
 }
 
-void Trainer::iterate(std::ostream* log) {
-  const int m = spec_.cost_count();
-  const auto k = static_cast<std::uint64_t>(iteration_);
-  auto t = Clock::now();
-  auto lap = [&t] {
-    const double dt = seconds_since(t);
-    t = Clock::now();
-    return dt;
-  };
+// ---- the iteration's stages ----
+
+// the whole batch's episode statistics (every rank's), from one collective sum
+struct Trainer::EpisodeStatistics {
+  double episodes = 0;               // completed episodes
+  double return_sum = 0;             // their returns' sum
+  double length_sum = 0;             // their lengths' sum
+  Eigen::VectorXd true_cost_sum;     // their true costs' sums (m)
+  Eigen::VectorXd shaped_cost_sum;   // their shaped costs' sums (m): C+ = C + alpha P(s)
+  Eigen::VectorXd shaped_step_sum;   // the shaped costs of every step, ended or not (m)
+
+  double mean_length(int max_episode_steps) const { return episodes > 0 ? length_sum / episodes : max_episode_steps; }
+  double mean_return() const { return episodes > 0 ? return_sum / episodes : std::nan(""); }
+  Eigen::VectorXd mean_true_cost() const {
+    return episodes > 0 ? Eigen::VectorXd(true_cost_sum / episodes)
+                        : Eigen::VectorXd::Constant(true_cost_sum.size(), std::nan(""));
+  }
+};
+
+// the advantages' targets the fits need after the update
+struct Trainer::Advantage {
+  Eigen::VectorXd reward_returns;
+  std::vector<Eigen::VectorXd> cost_returns;
+};
+
+// what one iteration produced: the progress row and the log line are made from this
+struct Trainer::IterationRecord {
+  EpisodeStatistics episodes;
+  double mean_length = 0;
+  Eigen::VectorXd episode_costs;  // J_Ci(pi_k) as the update saw it (shaped when shaping is on)
+  Eigen::VectorXd cost_limits;
+  UpdateStats stats;
+  double value_loss = 0, cost_value_loss = 0;
+  std::uint64_t state_hash = 0;   // under MPI: the ranks' common state
+  double samples = 0;             // the whole batch's steps
+};
+
+void Trainer::sample_batch() {
   sampler_->sample(*policy_, normalizer_, config_.seed, iteration_, config_.batch_size, batch_);
-  timing_.sample = lap();
-  // n: this rank's share of the batch, columns [offset, offset + n) of the whole batch's total
-  const Eigen::Index n = batch_.size();
-  const Eigen::Index total = config_.batch_size;
-  const Eigen::Index offset = sampler_->share_offset(total);
+}
 
-  Eigen::MatrixXd obs(spec_.observation_size, n), boot(spec_.observation_size, batch_.bootstrap_observations.cols());
-  normalizer_.apply(batch_.observations, obs);
-  normalizer_.apply(batch_.bootstrap_observations, boot);
-
-  const auto t_update = Clock::now();
-  // cost shaping: C+ = C + alpha P(s), with the predictor as it stands (refitted below)
+Eigen::MatrixXd Trainer::shaped_costs(const Eigen::MatrixXd& obs) {
+  // cost shaping: C+ = C + alpha P(s), with the predictor as it stands (refitted after the update)
   Eigen::MatrixXd shaped = batch_.costs;
-  for (int i = 0; i < static_cast<int>(predictors_.size()); ++i) {
-    FailurePredictor& predictor = *predictors_[static_cast<std::size_t>(i)];
+  for (std::size_t i = 0; i < predictors_.size(); ++i) {
+    FailurePredictor& predictor = *predictors_[i];
     Eigen::VectorXd p;
     predictor.predict(obs, p);
-    shaped.row(i) += predictor.options().alpha * p.transpose();
+    shaped.row(static_cast<Eigen::Index>(i)) += predictor.options().alpha * p.transpose();
   }
-  timing_.shaping = lap();
+  return shaped;
+}
 
-  // the whole batch's episode statistics, summed over ranks in one go:
-  // [episodes, sum of returns, sum of lengths, true costs (m), shaped episode costs (m), shaped step costs (m)]
-  Eigen::VectorXd sums = Eigen::VectorXd::Zero(3 + 3 * m);
-  sums(0) = static_cast<double>(batch_.episode_returns.size());
-  for (double r : batch_.episode_returns) sums(1) += r;
-  for (int l : batch_.episode_lengths) sums(2) += l;
-  for (const Eigen::VectorXd& c : batch_.episode_costs) sums.segment(3, m) += c;
-  {
-    // per-episode shaped costs of the completed episodes, in column order
-    Eigen::VectorXd acc = Eigen::VectorXd::Zero(m);
-    for (Eigen::Index col = 0; col < n; ++col) {
-      acc += shaped.col(col);
-      const auto i = static_cast<std::size_t>(col);
-      if (batch_.ended[i]) sums.segment(3 + m, m) += acc;
-      if (batch_.ended[i] || batch_.cut[i]) acc.setZero();
-    }
+Trainer::EpisodeStatistics Trainer::episode_statistics(const Eigen::MatrixXd& shaped) const {
+  const Eigen::Index m = spec_.cost_count(), n = batch_.size();
+  EpisodeStatistics e;
+  e.episodes = static_cast<double>(batch_.episode_returns.size());
+  for (double r : batch_.episode_returns) e.return_sum += r;
+  for (int l : batch_.episode_lengths) e.length_sum += l;
+  e.true_cost_sum = Eigen::VectorXd::Zero(m);
+  for (const Eigen::VectorXd& c : batch_.episode_costs) e.true_cost_sum += c;
+  // per-episode shaped costs of the completed episodes, in column order
+  e.shaped_cost_sum = Eigen::VectorXd::Zero(m);
+  Eigen::VectorXd acc = Eigen::VectorXd::Zero(m);
+  for (Eigen::Index col = 0; col < n; ++col) {
+    acc += shaped.col(col);
+    const auto i = static_cast<std::size_t>(col);
+    if (batch_.ended[i]) e.shaped_cost_sum += acc;
+    if (batch_.ended[i] || batch_.cut[i]) acc.setZero();
   }
-  for (int i = 0; i < m; ++i) sums(3 + 2 * m + i) = shaped.row(i).sum();
-  comm_.sum(sums);
-  const double episodes = sums(0);
-  const double mean_length = episodes > 0 ? sums(2) / episodes : spec_.max_episode_steps;
+  e.shaped_step_sum = shaped.rowwise().sum();
+  if (comm_.distributed()) {
+    // one collective for all of it
+    Eigen::VectorXd packed(3 + 3 * m);
+    packed << e.episodes, e.return_sum, e.length_sum, e.true_cost_sum, e.shaped_cost_sum, e.shaped_step_sum;
+    comm_.sum(packed);
+    e.episodes = packed(0);
+    e.return_sum = packed(1);
+    e.length_sum = packed(2);
+    e.true_cost_sum = packed.segment(3, m);
+    e.shaped_cost_sum = packed.segment(3 + m, m);
+    e.shaped_step_sum = packed.segment(3 + 2 * m, m);
+  }
+  return e;
+}
 
-  // advantages
+UpdateInput Trainer::update_input(const Eigen::MatrixXd& obs, const Eigen::MatrixXd& boot, const Eigen::MatrixXd& shaped,
+                                  const EpisodeStatistics& episodes, Advantage& returns) const {
+  const int m = spec_.cost_count();
+  const Eigen::Index n = batch_.size(), total = config_.batch_size;
   Eigen::VectorXd v, v_boot;
   reward_value_->predict(obs, v);
   reward_value_->predict(boot, v_boot);
-  const Advantages reward = generalized_advantages(batch_, batch_.rewards, v, v_boot, config_.gamma, config_.lambda);
+  const Advantages reward = generalized_advantages(batch_, batch_.rewards, v, v_boot, config_.gamma, config_.gae_lambda);
+  returns.reward_returns = reward.returns;
   UpdateInput input;
   input.communicator = &comm_;
-  input.batch_offset = offset;
+  input.batch_offset = sampler_->share_offset(total);
   input.batch_total = total;
   input.observations = &obs;
   input.actions = &batch_.actions;
@@ -373,31 +383,37 @@ void Trainer::iterate(std::ostream* log) {
   input.raw_cost_advantages.resize(n, m);
   input.episode_costs.resize(m);
   input.cost_limits = Eigen::Map<const Eigen::VectorXd>(config_.cost_limit.data(), m);
+  const double mean_length = episodes.mean_length(spec_.max_episode_steps);
   input.mean_episode_length = mean_length;
-  std::vector<Eigen::VectorXd> cost_returns;
+  returns.cost_returns.clear();
   for (int i = 0; i < m; ++i) {
     Eigen::VectorXd cv, cv_boot;
     cost_values_[static_cast<std::size_t>(i)]->predict(obs, cv);
     cost_values_[static_cast<std::size_t>(i)]->predict(boot, cv_boot);
     const Advantages ca = generalized_advantages(batch_, shaped.row(i).transpose(), cv, cv_boot, config_.cost_gamma,
-                                                 config_.cost_lambda, config_.cost_time_limit == "terminal");
+                                                 config_.cost_gae_lambda,
+                                                 config_.cost_time_limit == CostTimeLimit::terminal);
     input.raw_cost_advantages.col(i) = ca.advantages;
     input.cost_advantages.col(i) = ca.advantages.array() - input.batch_mean(ca.advantages);
-    cost_returns.push_back(ca.returns);
+    returns.cost_returns.push_back(ca.returns);
     // J_C of pi_k: the mean (shaped) cost of completed episodes; without one, the per-step mean
     // times the episode length
-    input.episode_costs(i) = episodes > 0 ? sums(3 + m + i) / episodes
-                                          : sums(3 + 2 * m + i) / static_cast<double>(total) * mean_length;
+    input.episode_costs(i) = episodes.episodes > 0
+                                 ? episodes.shaped_cost_sum(i) / episodes.episodes
+                                 : episodes.shaped_step_sum(i) / static_cast<double>(total) * mean_length;
   }
-  timing_.advantages = lap();
+  return input;
+}
 
-  // The policy update spreads its passes over the batch across the threads itself; after it come
-  // independent tasks: each value fit, each predictor fit. Each reads the batch and writes only its
+void Trainer::fit(const Eigen::MatrixXd& obs, const Advantage& returns, IterationRecord& record) {
+  // Independent tasks: each value fit, each predictor fit. Each reads the batch and writes only its
   // own model, so running them at the same time on several threads gives the same result as one
   // after another. Under MPI they run in turn (every rank must enter the collectives in the same
   // order, from one thread).
-  const UpdateStats stats = algorithm_->update(*policy_, input);
-  timing_.policy = lap();
+  const int m = spec_.cost_count();
+  const auto k = static_cast<std::uint64_t>(iteration_);
+  const Eigen::Index total = config_.batch_size, offset = sampler_->share_offset(total);
+  auto t = Clock::now();
   std::vector<double> value_losses(static_cast<std::size_t>(m) + 1, 0.0);
   struct Task {
     bool value;  // a value fit (else a predictor fit), for the timing split
@@ -406,12 +422,13 @@ void Trainer::iterate(std::ostream* log) {
   };
   std::vector<Task> tasks;
   tasks.push_back({true, [&] {
-    value_losses[0] = reward_value_->fit(obs, reward.returns, mix_seed(config_.seed, k, 0xfa1), comm_, offset, total);
+    value_losses[0] = reward_value_->fit(obs, returns.reward_returns, mix_seed(config_.seed, k, 0xfa1), comm_, offset,
+                                         total);
   }});
   for (int i = 0; i < m; ++i)
     tasks.push_back({true, [&, i] {
       value_losses[static_cast<std::size_t>(i) + 1] = cost_values_[static_cast<std::size_t>(i)]->fit(
-          obs, cost_returns[static_cast<std::size_t>(i)],
+          obs, returns.cost_returns[static_cast<std::size_t>(i)],
           mix_seed(config_.seed, k, 0xfa2 + static_cast<std::uint64_t>(i)), comm_, offset, total);
     }});
   for (int i = 0; i < static_cast<int>(predictors_.size()); ++i)
@@ -426,73 +443,215 @@ void Trainer::iterate(std::ostream* log) {
   });
   double value_seconds = 0.0;
   for (const Task& task : tasks) (task.value ? value_seconds : timing_.shaping) += task.seconds;
-  const double value_loss = value_losses[0];
-  double cost_value_loss = 0.0;
-  for (int i = 0; i < m; ++i) cost_value_loss += value_losses[static_cast<std::size_t>(i) + 1];
-  lap();
+  record.value_loss = value_losses[0];
+  record.cost_value_loss = 0.0;
+  for (int i = 0; i < m; ++i) record.cost_value_loss += value_losses[static_cast<std::size_t>(i) + 1];
+  t = Clock::now();
   if (config_.normalize_observations) normalizer_.update(batch_.observations, comm_);
-  timing_.value = value_seconds + lap();
+  timing_.value = value_seconds + seconds_since(t);
+}
+
+void Trainer::check_ranks_agree(IterationRecord& record) const {
+  // data-parallel ranks must hold the same state: compared every iteration, so a divergence is
+  // caught where it happens
+  if (!comm_.distributed()) return;
+  record.state_hash = state_hash();
+  if (!comm_.agree(record.state_hash))
+    throw std::runtime_error("after iteration " + std::to_string(iteration_) +
+                             " the ranks hold different parameters (state hashes differ)");
+}
+
+void Trainer::iterate(std::ostream* log) {
+  auto t = Clock::now();
+  const auto lap = [&t] {
+    const double dt = seconds_since(t);
+    t = Clock::now();
+    return dt;
+  };
+  sample_batch();
+  timing_.sample = lap();
+  const auto t_update = Clock::now();
+  Eigen::MatrixXd obs(spec_.observation_size, batch_.size());
+  Eigen::MatrixXd boot(spec_.observation_size, batch_.bootstrap_observations.cols());
+  normalizer_.apply(batch_.observations, obs);
+  normalizer_.apply(batch_.bootstrap_observations, boot);
+  const Eigen::MatrixXd shaped = shaped_costs(obs);
+  timing_.shaping = lap();
+
+  IterationRecord record;
+  record.episodes = episode_statistics(shaped);
+  Advantage returns;
+  const UpdateInput input = update_input(obs, boot, shaped, record.episodes, returns);
+  record.mean_length = input.mean_episode_length;
+  record.episode_costs = input.episode_costs;
+  record.cost_limits = input.cost_limits;
+  timing_.advantages = lap();
+
+  record.stats = algorithm_->update(*policy_, input);
+  timing_.policy = lap();
+  fit(obs, returns, record);
   timing_.update_wall = seconds_since(t_update);
 
   ++iteration_;
-  env_steps_ += total;
-  // data-parallel ranks must hold the same state: compared every iteration, so a divergence is
-  // caught where it happens
-  const std::uint64_t hash = comm_.distributed() ? state_hash() : 0;
-  if (comm_.distributed() && !comm_.agree(hash))
-    throw std::runtime_error("after iteration " + std::to_string(iteration_) +
-                             " the ranks hold different parameters (state hashes differ)");
+  env_steps_ += config_.batch_size;
+  record.samples = static_cast<double>(config_.batch_size);
+  check_ranks_agree(record);
   if (!comm_.is_root()) return;  // rank 0 writes the row, the log line and the checkpoint
-
-  // the progress row
-  Eigen::VectorXd true_cost = Eigen::VectorXd::Constant(m, std::nan(""));
-  if (episodes > 0) true_cost = sums.segment(3, m) / episodes;
-  const double ret = episodes > 0 ? sums(1) / episodes : std::nan("");
-  const double time_update = timing_.update(), time_sample = timing_.sample;
-  std::ostringstream row;
-  // the values of a progress_header() per_cost column: `main`, then with several costs each
-  // entry of `values`; a vector without m entries (not computed) leaves them empty
-  const auto per_cost = [&](double main, const Eigen::VectorXd& values) {
-    const bool known = values.size() == m;
-    row << ',' << format(known ? main : std::nan(""));
-    if (m > 1)
-      for (int i = 0; i < m; ++i) row << ',' << format(known ? values(i) : std::nan(""));
-  };
-  const auto sum = [](const Eigen::VectorXd& values) { return values.sum(); };
-  row << iteration_ << ',' << env_steps_ << ',' << static_cast<std::int64_t>(episodes) << ','
-      << format(episodes > 0 ? mean_length : std::nan("")) << ',' << format(ret);
-  per_cost(episodes > 0 ? true_cost.sum() : std::nan(""), true_cost);
-  if (config_.shaping) per_cost(input.episode_costs.sum(), input.episode_costs);
-  const Eigen::VectorXd nu = stats.nu.size() == m ? stats.nu : Eigen::VectorXd::Zero(m);
-  row << ',' << format(stats.kl) << ',' << format(stats.entropy) << ',' << stats.cpo_case << ',' << format(stats.lambda);
-  per_cost(nu.sum(), nu);
-  row << ',' << stats.line_search_steps << ',' << format(stats.step_fraction) << ',' << format(value_loss) << ','
-      << format(cost_value_loss) << ',' << std::hex << parameter_hash(policy_->parameters()) << std::dec;
-  row << ',' << format(time_sample) << ',' << format(time_update) << ','
-      << format(static_cast<double>(total) / (time_sample + time_update)) << ',' << format(timing_.shaping) << ','
-      << format(timing_.advantages) << ',' << format(timing_.policy) << ',' << format(timing_.value);
-  per_cost(sum(stats.cost_change_linear), stats.cost_change_linear);
-  per_cost(sum(stats.cost_change_surrogate), stats.cost_change_surrogate);
-  if (config_.cost_noise != "ignore") {
-    // a share is per constraint (their sum is not one): the main column is the first constraint's
-    per_cost(stats.cost_noise_share.size() > 0 ? stats.cost_noise_share(0) : std::nan(""), stats.cost_noise_share);
-    per_cost(sum(stats.cost_change_optimism), stats.cost_change_optimism);
-  }
-  append_to_file((fs::path(run_dir_) / "progress.csv").string(), row.str() + "\n");
-  if (log != nullptr) {
-    *log << "iter " << std::setw(4) << iteration_ << "  steps " << std::setw(9) << env_steps_ << "  return "
-         << std::setw(9) << std::setprecision(4) << ret << "  cost " << std::setw(7) << true_cost.sum() << " (limit "
-         << input.cost_limits.sum() << ")";
-    if (config_.shaping) *log << "  shaped " << std::setw(7) << input.episode_costs.sum();
-    *log << "  kl " << std::setw(8) << stats.kl;
-    if (stats.cpo_case >= 0) *log << "  case " << stats.cpo_case;
-    if (config_.algo == "pdo") *log << "  nu " << nu.sum();
-    *log << "  ls " << stats.line_search_steps << (stats.accepted ? "" : " (kept theta_k)") << "  "
-         << std::setprecision(3) << time_sample << "s+" << time_update << "s";
-    if (comm_.distributed()) *log << "  ranks " << comm_.size() << " hash " << std::hex << hash << std::dec;
-    *log << std::endl;
-  }
+  write_progress(record);
+  if (log != nullptr) write_log_line(record, *log);
   if (iteration_ % config_.checkpoint_every == 0 || iteration_ == config_.iterations) save_checkpoint();
+}
+
+// ---- progress.csv: one table of columns gives its header and its rows ----
+
+namespace {
+
+// a per-cost column's values: the main one, then with several costs one per cost; values without
+// m entries (not computed) leave them empty
+struct PerCost {
+  double main = std::nan("");
+  Eigen::VectorXd values;
+};
+
+}  // namespace
+
+struct Trainer::ProgressColumn {
+  std::string name;
+  enum class Shown { always, shaping, cost_noise } shown = Shown::always;
+  std::function<std::string(const Trainer&, const IterationRecord&)> scalar;  // a column of one value
+  std::function<PerCost(const IterationRecord&)> per_cost;                     // or one per cost
+};
+
+const std::vector<Trainer::ProgressColumn>& Trainer::progress_columns() {
+  using Shown = ProgressColumn::Shown;
+  using R = IterationRecord;
+  const auto value = [](std::string name, std::function<double(const R&)> f) {
+    return ProgressColumn{std::move(name), Shown::always,
+                          [f](const Trainer&, const R& r) { return format(f(r)); }, nullptr};
+  };
+  const auto costs = [](std::string name, Shown shown, std::function<PerCost(const R&)> f) {
+    return ProgressColumn{std::move(name), shown, nullptr, std::move(f)};
+  };
+  const auto summed = [](const Eigen::VectorXd& v) { return PerCost{v.sum(), v}; };
+  const auto timing = [](std::string name, double IterationTiming::*part) {
+    return ProgressColumn{std::move(name), Shown::always,
+                          [part](const Trainer& t, const R&) { return format(t.timing_.*part); }, nullptr};
+  };
+  static const std::vector<ProgressColumn> columns = {
+      ProgressColumn{"iteration", Shown::always, [](const Trainer& t, const R&) { return std::to_string(t.iteration_); },
+                     nullptr},
+      ProgressColumn{"env_steps", Shown::always, [](const Trainer& t, const R&) { return std::to_string(t.env_steps_); },
+                     nullptr},
+      ProgressColumn{"episodes", Shown::always,
+                     [](const Trainer&, const R& r) {
+                       return std::to_string(static_cast<std::int64_t>(r.episodes.episodes));
+                     },
+                     nullptr},
+      value("episode_length", [](const R& r) { return r.episodes.episodes > 0 ? r.mean_length : std::nan(""); }),
+      value("episode_return", [](const R& r) { return r.episodes.mean_return(); }),
+      costs("episode_cost", Shown::always,
+            [](const R& r) {
+              const Eigen::VectorXd c = r.episodes.mean_true_cost();
+              return PerCost{r.episodes.episodes > 0 ? c.sum() : std::nan(""), c};
+            }),
+      costs("episode_cost_shaped", Shown::shaping, [summed](const R& r) { return summed(r.episode_costs); }),
+      value("kl", [](const R& r) { return r.stats.kl; }),
+      value("entropy", [](const R& r) { return r.stats.entropy; }),
+      ProgressColumn{"cpo_case", Shown::always, [](const Trainer&, const R& r) { return std::to_string(r.stats.cpo_case); },
+                     nullptr},
+      value("kl_multiplier", [](const R& r) { return r.stats.kl_multiplier; }),
+      costs("nu", Shown::always,
+            [summed](const R& r) {
+              const auto m = r.cost_limits.size();
+              return summed(r.stats.nu.size() == m ? r.stats.nu : Eigen::VectorXd::Zero(m));
+            }),
+      ProgressColumn{"line_search_steps", Shown::always,
+                     [](const Trainer&, const R& r) { return std::to_string(r.stats.line_search_steps); }, nullptr},
+      value("step_fraction", [](const R& r) { return r.stats.step_fraction; }),
+      value("value_loss", [](const R& r) { return r.value_loss; }),
+      value("cost_value_loss", [](const R& r) { return r.cost_value_loss; }),
+      ProgressColumn{"policy_hash", Shown::always,
+                     [](const Trainer& t, const R&) {
+                       std::ostringstream s;
+                       s << std::hex << parameter_hash(t.policy_->parameters());
+                       return s.str();
+                     },
+                     nullptr},
+      timing("time_sample_s", &IterationTiming::sample),
+      timing("time_update_s", &IterationTiming::update_wall),
+      ProgressColumn{"steps_per_second", Shown::always,
+                     [](const Trainer& t, const R& r) { return format(r.samples / t.timing_.total()); }, nullptr},
+      timing("time_shaping_s", &IterationTiming::shaping),
+      timing("time_advantages_s", &IterationTiming::advantages),
+      timing("time_policy_s", &IterationTiming::policy),
+      timing("time_value_s", &IterationTiming::value),
+      costs("cost_change_linear", Shown::always, [summed](const R& r) { return summed(r.stats.cost_change_linear); }),
+      costs("cost_change_surrogate", Shown::always,
+            [summed](const R& r) { return summed(r.stats.cost_change_surrogate); }),
+      // a share is per constraint (their sum is not one): the main column is the first constraint's
+      costs("cost_noise_share", Shown::cost_noise,
+            [](const R& r) {
+              const Eigen::VectorXd& s = r.stats.cost_noise_share;
+              return PerCost{s.size() > 0 ? s(0) : std::nan(""), s};
+            }),
+      costs("cost_change_optimism", Shown::cost_noise,
+            [summed](const R& r) { return summed(r.stats.cost_change_optimism); }),
+  };
+  return columns;
+}
+
+bool Trainer::shows(const ProgressColumn& column) const {
+  switch (column.shown) {
+    case ProgressColumn::Shown::shaping: return config_.shaping;
+    case ProgressColumn::Shown::cost_noise: return algorithm_->reports_cost_noise();
+    case ProgressColumn::Shown::always: break;
+  }
+  return true;
+}
+
+std::string Trainer::progress_header() const {
+  std::string out;
+  for (const ProgressColumn& column : progress_columns()) {
+    if (!shows(column)) continue;
+    out += (out.empty() ? "" : ",") + column.name;
+    if (column.per_cost && spec_.cost_count() > 1)
+      for (const std::string& c : spec_.cost_names) out += "," + column.name + "_" + c;
+  }
+  return out;
+}
+
+void Trainer::write_progress(const IterationRecord& record) const {
+  const Eigen::Index m = spec_.cost_count();
+  std::string row;
+  for (const ProgressColumn& column : progress_columns()) {
+    if (!shows(column)) continue;
+    if (!row.empty()) row += ",";
+    if (column.scalar) {
+      row += column.scalar(*this, record);
+      continue;
+    }
+    const PerCost v = column.per_cost(record);
+    const bool known = v.values.size() == m;
+    row += format(known ? v.main : std::nan(""));
+    if (m > 1)
+      for (Eigen::Index i = 0; i < m; ++i) row += "," + format(known ? v.values(i) : std::nan(""));
+  }
+  append_to_file((fs::path(run_dir_) / "progress.csv").string(), row + "\n");
+}
+
+void Trainer::write_log_line(const IterationRecord& r, std::ostream& log) const {
+  const UpdateStats& stats = r.stats;
+  log << "iter " << std::setw(4) << iteration_ << "  steps " << std::setw(9) << env_steps_ << "  return "
+      << std::setw(9) << std::setprecision(4) << r.episodes.mean_return() << "  cost " << std::setw(7)
+      << r.episodes.mean_true_cost().sum() << " (limit " << r.cost_limits.sum() << ")";
+  if (config_.shaping) log << "  shaped " << std::setw(7) << r.episode_costs.sum();
+  log << "  kl " << std::setw(8) << stats.kl;
+  if (stats.cpo_case >= 0) log << "  case " << stats.cpo_case;
+  else if (stats.nu.size() > 0) log << "  nu " << stats.nu.sum();
+  log << "  ls " << stats.line_search_steps << (stats.accepted ? "" : " (kept theta_k)") << "  "
+      << std::setprecision(3) << timing_.sample << "s+" << timing_.update() << "s";
+  if (comm_.distributed()) log << "  ranks " << comm_.size() << " hash " << std::hex << r.state_hash << std::dec;
+  log << std::endl;
 }
 
 std::uint64_t Trainer::state_hash() const {
@@ -577,7 +736,7 @@ TrainedPolicy load_trained_policy(const std::string& run_dir) {
   const CheckpointData data = read_checkpoint((fs::path(run_dir) / "checkpoint.bin").string());
   out.policy = std::make_unique<GaussianPolicy>(GaussianPolicySpec{spec.observation_size, spec.action_size,
                                                                    out.config.policy_hidden,
-                                                                   parse_activation(out.config.activation),
+                                                                   out.config.activation,
                                                                    out.config.initial_std});
   out.policy->set_parameters(checkpoint_finite(data, "policy", out.policy->parameter_count()));
   out.normalizer = ObservationNormalizer(spec.observation_size);

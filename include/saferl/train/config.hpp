@@ -7,7 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "saferl/algos/algorithm.hpp"
+#include "saferl/nn/activation.hpp"
+
 namespace saferl {
+
+// the cost channel at a time-limit cut: bootstrap from V_C (the discounted cost that runs past
+// the episode), or end there (the finite episode's cost, the authors' form; with cost_gamma 1)
+enum class CostTimeLimit { bootstrap, terminal };
 
 struct TrainConfig {
   std::string env = "PointCircle";
@@ -19,17 +26,15 @@ struct TrainConfig {
   int threads = 0;                    // 0: all hardware threads
   std::vector<double> cost_limit;     // one per cost; empty: the environment's default
   double gamma = 0.995;
-  double lambda = 0.95;               // GAE lambda for rewards
+  double gae_lambda = 0.95;           // GAE lambda for rewards (key gae_lambda, formerly lambda)
   double cost_gamma = 1.0;            // J_C is the undiscounted episode cost: b is its gradient
                                       // (0.995 where lambda_C < 1, 0.99 on Safety-Gymnasium)
-  double cost_lambda = 1.0;           // GAE lambda_C for costs
-  // the cost channel at a time-limit cut: "bootstrap" from V_C (the discounted cost that runs past
-  // the episode) or "terminal" (the finite episode's cost, the authors' form; with cost_gamma 1)
-  // (the default where lambda_C = 1; the tasks with lambda_C < 1 bootstrap: docs/training.md)
-  std::string cost_time_limit = "terminal";
+  double cost_gae_lambda = 1.0;       // GAE lambda_C for costs (formerly cost_lambda)
+  // terminal where lambda_C = 1; the tasks with lambda_C < 1 bootstrap (docs/training.md)
+  CostTimeLimit cost_time_limit = CostTimeLimit::terminal;
   std::vector<int> policy_hidden{64, 32};
   std::vector<int> value_hidden{64, 32};
-  std::string activation = "tanh";
+  Activation activation = Activation::tanh;
   double initial_std = 1.0;
   double policy_output_scale = 0.01;  // the mean's last layer at 0.01 of Glorot: a centred first policy
   bool normalize_observations = true;
@@ -49,13 +54,12 @@ struct TrainConfig {
   double shaping_alpha = 1.0;
   int shaping_steps = 25;
   double shaping_lr = 1e-3;
-  double pdo_nu0 = 0.0;
-  double pdo_lr = 0.01;
-  double fpo_lambda = 1.0;
-  // CPO's linear cost model and the sampling noise of b (docs/training.md): "ignore" (the
-  // paper), "estimate" (measure its optimism, same steps), "correct" (remove it from the model)
-  std::string cost_noise = "ignore";
   int checkpoint_every = 10;
+  // the algorithms' own keys (declared in their registry entries: pdo_lr, cost_noise, ...), every
+  // registered one at its default unless set; config.yaml holds those of `algo` only
+  ParameterValues parameters = default_parameter_values();
+
+  double parameter(const std::string& key) const;  // throws std::logic_error for an undeclared key
 };
 
 // the paper's settings for an environment (batch size, limits, lambda_C, shaping), over the

@@ -79,8 +79,27 @@ class Trainer {
   struct ResumeTag {};
   Trainer(TrainConfig config, std::string run_dir, const Communicator& communicator, ResumeTag,
           const std::string& checkpoint_bytes);
+  // the stages of an iteration, in order (trainer.cpp); under MPI every rank enters each stage's
+  // collectives in this order
+  struct EpisodeStatistics;
+  struct Advantage;
+  struct IterationRecord;
+  struct ProgressColumn;
+  void sample_batch();
+  Eigen::MatrixXd shaped_costs(const Eigen::MatrixXd& obs);
+  EpisodeStatistics episode_statistics(const Eigen::MatrixXd& shaped) const;
+  UpdateInput update_input(const Eigen::MatrixXd& obs, const Eigen::MatrixXd& boot, const Eigen::MatrixXd& shaped,
+                           const EpisodeStatistics& episodes, Advantage& returns) const;
+  void fit(const Eigen::MatrixXd& obs, const Advantage& returns, IterationRecord& record);
+  void check_ranks_agree(IterationRecord& record) const;
+  void write_progress(const IterationRecord& record) const;
+  void write_log_line(const IterationRecord& record, std::ostream& log) const;
+
   void build();
   void load_checkpoint(const std::string& bytes);
+  // progress.csv's columns for this run (one table gives the header and every row)
+  static const std::vector<ProgressColumn>& progress_columns();
+  bool shows(const ProgressColumn& column) const;
   std::string progress_header() const;  // progress.csv's first line, without the newline
   void create_run();
   void rewrite_progress() const;
