@@ -15,6 +15,9 @@ saferl_test(test_gaussian_policy test_gaussian_policy.cpp)
 saferl_test(test_adam test_adam.cpp)
 saferl_test(test_algorithms test_algorithms.cpp)
 saferl_test(test_rl test_rl.cpp)
+# one file per algorithm's tests (and the machinery they share), found by name
+file(GLOB SAFERL_ALGORITHM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/algos/*.cpp)
+saferl_test(test_algos ${SAFERL_ALGORITHM_TESTS})
 
 # counts heap allocations by wrapping the C allocator at link time: possible only when the
 # library's objects are linked into the test (static library)
@@ -134,3 +137,4 @@ add_test(NAME experiments.sweep_refuses_changed_settings COMMAND ${CMAKE_COMMAND
   "d='${CMAKE_CURRENT_BINARY_DIR}/changed'; rm -rf \"$d\"; $<TARGET_FILE:saferl_cli> sweep '${PROJECT_SOURCE_DIR}/experiments/figure1-point-circle.yaml' --seeds 1 --jobs 1 --only trpo --out \"$d\" --set iterations=1 --set batch_size=1000 > /dev/null && $<TARGET_FILE:saferl_cli> sweep '${PROJECT_SOURCE_DIR}/experiments/figure1-point-circle.yaml' --seeds 1 --jobs 1 --only trpo --out \"$d\" --set iterations=1 --set batch_size=1200")
 set_tests_properties(experiments.sweep_refuses_changed_settings PROPERTIES
   PASS_REGULAR_EXPRESSION "trpo-seed0 was trained with other settings than .* now gives \\(batch_size\\)")
+target_compile_definitions(test_algos PRIVATE SAFERL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -13,6 +13,10 @@ AlgorithmEntry cpo_algorithm();
 AlgorithmEntry trpo_algorithm();
 AlgorithmEntry pdo_algorithm();
 AlgorithmEntry fpo_algorithm();
+AlgorithmEntry ppo_algorithm();
+AlgorithmEntry ppo_lag_algorithm();
+AlgorithmEntry trpo_lag_algorithm();
+AlgorithmEntry cppo_pid_algorithm();
 
 const std::vector<AlgorithmEntry>& algorithms() {
   static const std::vector<AlgorithmEntry> entries = [] {
@@ -21,6 +25,10 @@ const std::vector<AlgorithmEntry>& algorithms() {
         trpo_algorithm(),
         pdo_algorithm(),
         fpo_algorithm(),
+        ppo_algorithm(),
+        ppo_lag_algorithm(),
+        trpo_lag_algorithm(),
+        cppo_pid_algorithm(),
     };
     check_registry(list);
     return list;

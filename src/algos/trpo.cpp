@@ -58,7 +58,7 @@ class Trpo final : public Algorithm {
 }  // namespace
 
 AlgorithmEntry trpo_algorithm() {
-  return {"trpo", "Trust Region Policy Optimization (unconstrained)", "Schulman et al. 2015", false, {},
+  return {"trpo", "Trust Region Policy Optimization", "Schulman et al. 2015", false, {},
           [](const AlgorithmContext& c) { return std::make_unique<Trpo>(c); }};
 }
 

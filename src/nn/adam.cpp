@@ -46,3 +46,12 @@ void Adam::set_state(const Eigen::VectorXd& first_moment, const Eigen::VectorXd&
 }
 
 }  // namespace saferl
+
+namespace saferl {
+
+void Adam::set_learning_rate(double learning_rate) {
+  if (!(learning_rate > 0.0)) throw std::invalid_argument("Adam: learning_rate must be > 0");
+  options_.learning_rate = learning_rate;
+}
+
+}  // namespace saferl

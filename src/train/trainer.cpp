@@ -256,6 +256,9 @@ void Trainer::build() {
                                             threads};
   options.cost_count = spec_.cost_count();
   options.parameters = config_.parameters;
+  options.iterations = config_.iterations;
+  options.policy_parameters = policy_->parameter_count();
+  options.seed = config_.seed;
   algorithm_ = make_algorithm(config_.algo, options);
   normalizer_ = ObservationNormalizer(spec_.observation_size);
 }

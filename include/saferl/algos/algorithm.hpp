@@ -5,6 +5,7 @@
 // help and the docs' table (saferl algos --markdown) all come from these entries, so adding an
 // algorithm is its file, its tests and one line in src/algos/registry.cpp.
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -43,6 +44,9 @@ using ParameterValues = std::map<std::string, double>;
 struct AlgorithmContext {
   TrustRegionOptions trust_region;
   int cost_count = 1;
+  Eigen::Index policy_parameters = 0;  // the policy's parameter count (a first-order optimiser's state)
+  int iterations = 1;          // the run's length (a learning-rate schedule's)
+  std::uint64_t seed = 0;      // the run's seed (minibatch orders)
   ParameterValues parameters;  // at least the algorithm's own; a missing key reads its default
 
   double number(const std::string& key) const;

@@ -22,6 +22,8 @@ class Adam {
   void step(Eigen::Ref<Eigen::VectorXd> parameters, const Eigen::Ref<const Eigen::VectorXd>& gradient);
 
   const AdamOptions& options() const { return options_; }
+  // a schedule's new rate (> 0; throws std::invalid_argument otherwise)
+  void set_learning_rate(double learning_rate);
   // state, exposed so that checkpoints can save and restore it exactly
   const Eigen::VectorXd& first_moment() const { return m_; }
   const Eigen::VectorXd& second_moment() const { return v_; }

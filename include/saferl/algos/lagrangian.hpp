@@ -1,0 +1,115 @@
+#pragma once
+// Lagrange multipliers for the Lagrangian methods, one per constraint, and the advantage they
+// train the policy on.
+//
+// LagrangeMultiplier: gradient ascent on the dual, the most-used peer's form for PPO-Lag and
+// TRPO-Lag: the loss -lambda_i (J_Ci - d_i) minimised by Adam (learning rate 0.035 by default),
+// then lambda_i projected onto [0, inf). Updated with J_C(pi_k) before the policy update, which
+// then uses the new multipliers.
+//
+// PidLagrangeMultiplier: the PID Lagrangian of Stooke, Achiam, Abbeel (2020), Algorithm 2, in the
+// peer's form: with Delta = J_C - d,
+//   I <- max(0, I + K_I Delta)
+//   P <- a_p P + (1 - a_p) Delta                    (an exponential average of Delta)
+//   C <- a_d C + (1 - a_d) J_C,  D = max(0, C - C_(k - delay))   (the cost's rise over `delay`)
+//   lambda = max(0, K_P P + I + K_D D)
+#include <Eigen/Core>
+#include <deque>
+#include <vector>
+
+#include <stdexcept>
+#include <string>
+
+#include "saferl/algos/algorithm.hpp"
+#include "saferl/algos/first_order.hpp"
+#include "saferl/nn/adam.hpp"
+
+namespace saferl {
+
+// (A_R - sum_i lambda_i A_Ci) / (1 + sum_i lambda_i): the penalised advantage of the peer's
+// Lagrangian methods (reward advantages normalised, cost advantages centred), kept on the reward
+// advantage's scale however large the multipliers grow
+Eigen::VectorXd penalised_advantages(const UpdateInput& input, const Eigen::VectorXd& multipliers);
+
+class LagrangeMultiplier {
+ public:
+  LagrangeMultiplier(int constraints, double initial, double learning_rate);
+  // one dual step with the constraints' J_C(pi_k) and limits; returns the new multipliers
+  const Eigen::VectorXd& update(const Eigen::VectorXd& costs, const Eigen::VectorXd& limits);
+  const Eigen::VectorXd& value() const { return lambda_; }
+  Eigen::VectorXd state() const;  // lambda, Adam's moments and step count
+  void set_state(const Eigen::VectorXd& state);
+  static std::vector<AlgorithmParameter> parameters();  // lagrangian_init, lagrangian_lr
+  static LagrangeMultiplier from(const AlgorithmContext& context);
+
+ private:
+  Eigen::VectorXd lambda_;
+  Adam adam_;
+};
+
+struct PidOptions {
+  double kp = 0.1, ki = 0.01, kd = 0.01;
+  int delay = 10;
+  double p_average = 0.95, d_average = 0.95;
+  double initial = 0.0;  // lambda before the first update (which comes before the policy uses it)
+};
+
+class PidLagrangeMultiplier {
+ public:
+  PidLagrangeMultiplier(int constraints, const PidOptions& options);
+  const Eigen::VectorXd& update(const Eigen::VectorXd& costs, const Eigen::VectorXd& limits);
+  const Eigen::VectorXd& value() const { return lambda_; }
+  Eigen::VectorXd state() const;  // lambda, I, P, C and the delay line
+  void set_state(const Eigen::VectorXd& state);
+  static std::vector<AlgorithmParameter> parameters();  // pid_kp, pid_ki, pid_kd, pid_delay, ...
+  static PidLagrangeMultiplier from(const AlgorithmContext& context);
+
+ private:
+  PidOptions options_;
+  Eigen::VectorXd lambda_, integral_, proportional_, cost_average_;
+  std::deque<Eigen::VectorXd> history_;  // the last `delay` cost averages, oldest first
+};
+
+// PPO's clipped update on the penalised advantage, the multipliers from `Multiplier`
+// (LagrangeMultiplier or PidLagrangeMultiplier) updated with J_C(pi_k) first: PPO-Lag and CPPO-PID.
+template <class Multiplier>
+class PenalisedPpo final : public Algorithm {
+ public:
+  PenalisedPpo(std::string name, const AlgorithmContext& context)
+      : name_(std::move(name)),
+        update_(context.policy_parameters, clipped_surrogate_options(context)),
+        multiplier_(Multiplier::from(context)) {}
+  std::string name() const override { return name_; }
+  UpdateStats update(GaussianPolicy& policy, const UpdateInput& in) override {
+    const Eigen::VectorXd lambda = multiplier_.update(in.episode_costs, in.cost_limits);
+    UpdateStats stats = update_.update(policy, in, penalised_advantages(in, lambda));
+    stats.nu = lambda;
+    return stats;
+  }
+  // the clipped update's state, then the multipliers'
+  Eigen::VectorXd state() const override {
+    const Eigen::VectorXd a = update_.state(), b = multiplier_.state();
+    Eigen::VectorXd s(a.size() + b.size());
+    s << a, b;
+    return s;
+  }
+  void set_state(const Eigen::VectorXd& s) override {
+    const Eigen::Index a = update_.state().size();
+    if (s.size() != a + multiplier_.state().size()) throw std::invalid_argument(name_ + ": state has the wrong size");
+    update_.set_state(s.head(a));
+    multiplier_.set_state(s.tail(s.size() - a));
+  }
+  // the clipped update's keys and the multiplier's
+  static std::vector<AlgorithmParameter> parameters() {
+    std::vector<AlgorithmParameter> p = clipped_surrogate_parameters();
+    for (AlgorithmParameter& q : Multiplier::parameters()) p.push_back(std::move(q));
+    return p;
+  }
+
+ private:
+  std::string name_;
+  ClippedSurrogateUpdate update_;
+  Multiplier multiplier_;
+};
+
+}  // namespace saferl

@@ -1,0 +1,169 @@
+// PPO's clipped-surrogate update (first_order.hpp), shared by PPO and the Lagrangian PPO methods.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+#include "saferl/algos/first_order.hpp"
+#include "saferl/rl/sampler.hpp"
+
+namespace saferl {
+namespace {
+
+// exp(log pi - log pi_k) per sample (a plain loop: GCC 12 warns falsely inside Eigen's
+// vectorised exp for AVX-512)
+Eigen::ArrayXd ratios_of(const Eigen::Ref<const Eigen::VectorXd>& log_likelihoods,
+                         const Eigen::Ref<const Eigen::VectorXd>& old_log_likelihoods) {
+  Eigen::ArrayXd r(log_likelihoods.size());
+  for (Eigen::Index j = 0; j < r.size(); ++j) r(j) = std::exp(log_likelihoods(j) - old_log_likelihoods(j));
+  return r;
+}
+
+}  // namespace
+
+std::vector<AlgorithmParameter> clipped_surrogate_parameters() {
+  return {
+      number_parameter("ppo_clip", 0.2, 1e-6, 10.0, "PPO's clip range epsilon of the ratio"),
+      integer_parameter("ppo_epochs", 40, 1, 100000, "PPO's passes over the batch per iteration (at most)"),
+      integer_parameter("ppo_minibatch", 64, 1, 1 << 30, "PPO's minibatch size"),
+      number_parameter("ppo_lr", 3e-4, 1e-12, 10.0, "PPO's Adam learning rate for the policy"),
+      number_parameter("ppo_target_kl", 0.02, 0.0, kAnyFinite,
+                       "PPO's early stop: no further epoch once the mean KL exceeds it (0: never stop early)"),
+      number_parameter("ppo_max_grad_norm", 40.0, 0.0, kAnyFinite, "PPO's gradient norm clip (0: none)"),
+      choice_parameter("ppo_lr_decay", {"linear", "constant"}, "linear",
+                       "PPO's learning rate over the run: falls linearly to 0 at the last iteration, or stays"),
+  };
+}
+
+ClippedSurrogateOptions clipped_surrogate_options(const AlgorithmContext& c) {
+  ClippedSurrogateOptions o;
+  o.clip = c.number("ppo_clip");
+  o.epochs = c.integer("ppo_epochs");
+  o.minibatch = c.integer("ppo_minibatch");
+  o.learning_rate = c.number("ppo_lr");
+  o.target_kl = c.number("ppo_target_kl");
+  o.max_grad_norm = c.number("ppo_max_grad_norm");
+  o.linear_decay = c.choice("ppo_lr_decay") == "linear";
+  o.iterations = std::max(1, c.iterations);
+  o.seed = c.seed;
+  o.threads = c.trust_region.threads;
+  return o;
+}
+
+double clipped_surrogate_weights(const Eigen::Ref<const Eigen::ArrayXd>& ratios,
+                                 const Eigen::Ref<const Eigen::ArrayXd>& advantages, double clip,
+                                 Eigen::Ref<Eigen::ArrayXd> weights) {
+  double sum = 0.0;
+  for (Eigen::Index j = 0; j < ratios.size(); ++j) {
+    const double r = ratios(j), a = advantages(j);
+    const double unclipped = r * a, clipped = std::clamp(r, 1.0 - clip, 1.0 + clip) * a;
+    // inside the range the two terms are one; outside it the clipped term is constant in theta
+    const bool inside = r >= 1.0 - clip && r <= 1.0 + clip;
+    weights(j) = inside || unclipped <= clipped ? unclipped : 0.0;
+    sum += std::min(unclipped, clipped);
+  }
+  return sum;
+}
+
+ClippedSurrogateUpdate::ClippedSurrogateUpdate(Eigen::Index parameter_count, const ClippedSurrogateOptions& options)
+    : options_(options), adam_(parameter_count, AdamOptions{options.learning_rate}) {}
+
+Eigen::VectorXd ClippedSurrogateUpdate::state() const {
+  const Eigen::Index p = adam_.first_moment().size();
+  Eigen::VectorXd s(2 * p + 2);
+  s << adam_.first_moment(), adam_.second_moment(), static_cast<double>(adam_.step_count()),
+      static_cast<double>(updates_);
+  return s;
+}
+
+void ClippedSurrogateUpdate::set_state(const Eigen::VectorXd& s) {
+  const Eigen::Index p = adam_.first_moment().size();
+  if (s.size() != 2 * p + 2) throw std::invalid_argument("the clipped-surrogate update's state has the wrong size");
+  if (!(s(2 * p) >= 0 && s(2 * p + 1) >= 0 && s(2 * p) == std::floor(s(2 * p)) && s(2 * p + 1) == std::floor(s(2 * p + 1))))
+    throw std::invalid_argument("the clipped-surrogate update's counters are not whole numbers >= 0");
+  adam_.set_state(s.head(p), s.segment(p, p), static_cast<std::int64_t>(s(2 * p)));
+  updates_ = static_cast<std::int64_t>(s(2 * p + 1));
+}
+
+UpdateStats ClippedSurrogateUpdate::update(GaussianPolicy& policy, const UpdateInput& in,
+                                           const Eigen::VectorXd& advantages) {
+  const Eigen::MatrixXd& obs = *in.observations;
+  const Eigen::MatrixXd& actions = *in.actions;
+  const Eigen::VectorXd& old_ll = *in.log_likelihoods;
+  const Eigen::Index n = obs.cols(), total = in.total(), offset = in.batch_offset;
+  const Communicator& comm = in.comm();
+  const int act = policy.action_size();
+
+  double rate = options_.learning_rate;
+  if (options_.linear_decay)
+    rate *= std::max(0.0, 1.0 - static_cast<double>(updates_) / static_cast<double>(options_.iterations));
+  UpdateStats stats;
+  stats.step_fraction = rate;
+  ++updates_;
+  PolicyWorkspace ws;
+  const Eigen::MatrixXd old_means = policy.mean(obs, ws);
+  const Eigen::VectorXd old_log_std = policy.log_std();
+  const auto whole_batch_kl = [&] {
+    const double local = n > 0 ? policy.mean_kl_of_means(policy.mean(obs, ws), old_means, old_log_std, ws) : 0.0;
+    const double share = local * static_cast<double>(n) / static_cast<double>(total);
+    return comm.distributed() ? comm.sum(share) : share;
+  };
+  if (rate > 0.0) {
+    adam_.set_learning_rate(rate);
+    // the minibatches: a permutation of the whole batch's columns, the same on every rank
+    std::mt19937_64 rng(mix_seed(options_.seed, static_cast<std::uint64_t>(updates_), 0x990));
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(total));
+    std::iota(order.begin(), order.end(), Eigen::Index{0});
+    for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
+    Eigen::VectorXd theta = policy.parameters(), gradient(theta.size());
+    Eigen::MatrixXd mb_obs(obs.rows(), options_.minibatch), mb_act(act, options_.minibatch);
+    Eigen::VectorXd mb_old(options_.minibatch), mb_adv(options_.minibatch), ll;
+    Eigen::ArrayXd weights(options_.minibatch);
+    for (int epoch = 0; epoch < options_.epochs; ++epoch) {
+      for (Eigen::Index start = 0; start < total; start += options_.minibatch) {
+        const Eigen::Index size = std::min<Eigen::Index>(options_.minibatch, total - start);
+        Eigen::Index local = 0;  // this share's columns of the minibatch
+        for (Eigen::Index i = start; i < start + size; ++i) {
+          const Eigen::Index j = order[static_cast<std::size_t>(i)] - offset;
+          if (j < 0 || j >= n) continue;
+          mb_obs.col(local) = obs.col(j);
+          mb_act.col(local) = actions.col(j);
+          mb_old(local) = old_ll(j);
+          mb_adv(local) = advantages(j);
+          ++local;
+        }
+        gradient.setZero();
+        if (local > 0) {
+          policy.log_likelihood(mb_obs.leftCols(local), mb_act.leftCols(local), ws, ll);
+          const Eigen::ArrayXd ratios = ratios_of(ll, mb_old.head(local));
+          clipped_surrogate_weights(ratios, mb_adv.head(local).array(), options_.clip, weights.head(local));
+          policy.weighted_log_likelihood_gradient(mb_obs.leftCols(local), mb_act.leftCols(local),
+                                                  weights.head(local).matrix(), ws, gradient);
+        }
+        if (comm.distributed()) comm.sum(gradient);
+        gradient /= -static_cast<double>(size);  // the loss -L's gradient
+        const double norm = gradient.norm();
+        if (options_.max_grad_norm > 0.0 && norm > options_.max_grad_norm) gradient *= options_.max_grad_norm / norm;
+        adam_.step(theta, gradient);
+        policy.set_parameters(theta);
+      }
+      ++stats.line_search_steps;
+      stats.kl = whole_batch_kl();
+      if (options_.target_kl > 0.0 && stats.kl > options_.target_kl) break;
+    }
+  }
+  // the clipped surrogate's rise over the batch, for the progress row
+  Eigen::VectorXd ll_all;
+  policy.log_likelihood(obs, actions, ws, ll_all);
+  const Eigen::ArrayXd ratios = ratios_of(ll_all, old_ll);
+  Eigen::ArrayXd w(n);
+  const double local_sum = clipped_surrogate_weights(ratios, advantages.array(), options_.clip, w) - advantages.sum();
+  stats.surrogate_improvement = (comm.distributed() ? comm.sum(local_sum) : local_sum) / static_cast<double>(total);
+  if (stats.line_search_steps == 0) stats.kl = whole_batch_kl();
+  stats.entropy = policy.entropy();
+  stats.accepted = stats.line_search_steps > 0;
+  return stats;
+}
+
+}  // namespace saferl
