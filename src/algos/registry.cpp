@@ -17,6 +17,8 @@ AlgorithmEntry ppo_algorithm();
 AlgorithmEntry ppo_lag_algorithm();
 AlgorithmEntry trpo_lag_algorithm();
 AlgorithmEntry cppo_pid_algorithm();
+AlgorithmEntry pcpo_algorithm();
+AlgorithmEntry crpo_algorithm();
 
 const std::vector<AlgorithmEntry>& algorithms() {
   static const std::vector<AlgorithmEntry> entries = [] {
@@ -29,6 +31,8 @@ const std::vector<AlgorithmEntry>& algorithms() {
         ppo_lag_algorithm(),
         trpo_lag_algorithm(),
         cppo_pid_algorithm(),
+        pcpo_algorithm(),
+        crpo_algorithm(),
     };
     check_registry(list);
     return list;
@@ -192,7 +196,9 @@ std::string algorithms_markdown() {
     std::string keys;
     for (const AlgorithmParameter& p : e.parameters)
       keys += (keys.empty() ? "" : ", ") + std::string("`") + p.key + "` (" + default_text(p) + ")";
-    out << "| `" << e.name << "` | " << e.title << " | " << e.reference << " | " << (e.constrained ? "yes" : "no")
+    const std::string constrained =
+        !e.constrained ? "no" : e.max_constraints > 0 ? "yes (" + std::to_string(e.max_constraints) + ")" : "yes";
+    out << "| `" << e.name << "` | " << e.title << " | " << e.reference << " | " << constrained
         << " | " << (keys.empty() ? "none" : keys) << " |\n";
   }
   out << "\nThe keys:\n\n";

@@ -500,6 +500,10 @@ void validate(TrainConfig& config) {
   // an algorithm's key set away from its default for an algorithm that does not read it is a
   // mistake to name (the default itself is accepted: older config.yaml files hold every key)
   const AlgorithmEntry& algo = find_algorithm(config.algo);
+  if (algo.max_constraints > 0 && spec.cost_count() > algo.max_constraints)
+    throw std::invalid_argument("algo: " + config.algo + " handles " + std::to_string(algo.max_constraints) +
+                                " constraint(s) (its paper's), and " + config.env + " has " +
+                                std::to_string(spec.cost_count()));
   for (const AlgorithmParameter& p : algorithm_parameters())
     if (!algo.declares(p.key) && config.parameter(p.key) != p.value)
       throw std::invalid_argument(p.key + ": a setting of " + algorithms_declaring(p.key) + ", which " + config.algo +

@@ -117,12 +117,20 @@ std::vector<std::string> progress_rows(const std::string& dir) {
   return rows;
 }
 
-// Tests every registered algorithm on the two-constraint PointCircle2: it trains (finite rows),
+// Tests every registered algorithm on the two-constraint PointCircle2 (one constraint where its
+// paper has one, after the two are refused): it trains (finite rows),
 // and a run of 4 iterations stopped after 2 and resumed gives the rows of an uninterrupted run, so
 // whatever state the algorithm carries (multipliers, optimiser moments) is in its checkpoint.
 TEST(Registry, EveryAlgorithmTrainsOnTwoConstraintsAndResumesExactly) {
   for (const AlgorithmEntry& a : algorithms()) {
     TrainConfig c = default_config("PointCircle2");
+    if (a.max_constraints == 1) {
+      // refused by name on two constraints, then tested on one
+      TrainConfig two = c;
+      apply_assignment(two, "algo=" + a.name);
+      EXPECT_NE(message([&] { validate(two); }).find(a.name + " handles 1 constraint(s)"), std::string::npos);
+      c = default_config("PointCircle");
+    }
     apply_assignment(c, "algo=" + a.name);
     c.iterations = 4;
     c.batch_size = 1200;

@@ -61,6 +61,7 @@ struct AlgorithmEntry {
   bool constrained = true; // it reads the cost limits
   std::vector<AlgorithmParameter> parameters;
   std::function<std::unique_ptr<Algorithm>(const AlgorithmContext&)> make;
+  int max_constraints = 0; // the most constraints its paper handles (0: any number)
   bool declares(const std::string& key) const;
 };
 
