@@ -4,11 +4,11 @@ env: PointCircle
 iterations: 100
 runs:
   cpo: {algo: cpo}
-  fpo-1: {algo: fpo, fpo_lambda: 1}
-  fpo-5: {algo: fpo, fpo_lambda: 5}
-  fpo-50: {algo: fpo, fpo_lambda: 50}
+  fpo-1: {algo: fpo, fpo_penalty: 1}
+  fpo-5: {algo: fpo, fpo_penalty: 5}
+  fpo-50: {algo: fpo, fpo_penalty: 50}
   # our reward uses the point's real velocity (50x the per-step displacement), so the paper's
   # lambdas are weak here; these are the same penalties in the paper's units x 50
-  fpo-250: {algo: fpo, fpo_lambda: 250}
-  fpo-1000: {algo: fpo, fpo_lambda: 1000}
-  fpo-2500: {algo: fpo, fpo_lambda: 2500}
+  fpo-250: {algo: fpo, fpo_penalty: 250}
+  fpo-1000: {algo: fpo, fpo_penalty: 1000}
+  fpo-2500: {algo: fpo, fpo_penalty: 2500}
