@@ -17,3 +17,5 @@ runs:
   cppo_pid: {algo: cppo_pid}
   pcpo: {algo: pcpo}
   crpo: {algo: crpo}
+  focops: {algo: focops}
+  ipo: {algo: ipo}

@@ -13,7 +13,7 @@ cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSAFERL
 cmake --build build-sanitize --parallel "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir build-sanitize --output-on-failure --parallel "$(nproc)" \
-  -E '^(Training\.|experiments\.|Files\.EveryFailedWrite|cli\.interrupt|GaussianPolicy\.GradientsMatch|Architectures/)'
+  -E '^(Training\.|ConstrainedTraining\.|experiments\.|Files\.EveryFailedWrite|cli\.interrupt|GaussianPolicy\.GradientsMatch|Architectures/)'
 
 # ThreadSanitizer over what runs on several threads: the sampler's copies, the parallel passes
 # of the update (trust-region chunks, value and predictor fits side by side) and the trainer that

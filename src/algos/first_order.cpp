@@ -22,29 +22,31 @@ Eigen::ArrayXd ratios_of(const Eigen::Ref<const Eigen::VectorXd>& log_likelihood
 
 }  // namespace
 
-std::vector<AlgorithmParameter> clipped_surrogate_parameters() {
+std::vector<AlgorithmParameter> minibatch_parameters() {
   return {
-      number_parameter("ppo_clip", 0.2, 1e-6, 10.0, "PPO's clip range epsilon of the ratio"),
-      integer_parameter("ppo_epochs", 40, 1, 100000, "PPO's passes over the batch per iteration (at most)"),
-      integer_parameter("ppo_minibatch", 64, 1, 1 << 30, "PPO's minibatch size"),
-      number_parameter("ppo_lr", 3e-4, 1e-12, 10.0, "PPO's Adam learning rate for the policy"),
-      number_parameter("ppo_target_kl", 0.02, 0.0, kAnyFinite,
-                       "PPO's early stop: no further epoch once the mean KL exceeds it (0: never stop early)"),
-      number_parameter("ppo_max_grad_norm", 40.0, 0.0, kAnyFinite, "PPO's gradient norm clip (0: none)"),
-      choice_parameter("ppo_lr_decay", {"linear", "constant"}, "linear",
-                       "PPO's learning rate over the run: falls linearly to 0 at the last iteration, or stays"),
+      integer_parameter("policy_epochs", 40, 1, 100000, "first-order methods: passes over the batch per iteration (at most)"),
+      integer_parameter("policy_minibatch", 64, 1, 1 << 30, "first-order methods: the policy's minibatch size"),
+      number_parameter("policy_lr", 3e-4, 1e-12, 10.0, "first-order methods: the policy's Adam learning rate"),
+      number_parameter("policy_target_kl", 0.02, 0.0, kAnyFinite,
+                       "first-order methods: no further epoch once the batch's mean KL exceeds it (0: never stop early)"),
+      number_parameter("policy_max_grad_norm", 40.0, 0.0, kAnyFinite, "first-order methods: gradient norm clip (0: none)"),
+      choice_parameter("policy_lr_decay", {"linear", "constant"}, "linear",
+                       "first-order methods: the learning rate falls linearly to 0 at the last iteration, or stays"),
   };
 }
 
-ClippedSurrogateOptions clipped_surrogate_options(const AlgorithmContext& c) {
-  ClippedSurrogateOptions o;
-  o.clip = c.number("ppo_clip");
-  o.epochs = c.integer("ppo_epochs");
-  o.minibatch = c.integer("ppo_minibatch");
-  o.learning_rate = c.number("ppo_lr");
-  o.target_kl = c.number("ppo_target_kl");
-  o.max_grad_norm = c.number("ppo_max_grad_norm");
-  o.linear_decay = c.choice("ppo_lr_decay") == "linear";
+AlgorithmParameter clip_parameter() { return number_parameter("ppo_clip", 0.2, 1e-6, 10.0, "PPO's clip range epsilon of the ratio"); }
+
+double clip_of(const AlgorithmContext& c) { return c.number("ppo_clip"); }
+
+MinibatchOptions minibatch_options(const AlgorithmContext& c) {
+  MinibatchOptions o;
+  o.epochs = c.integer("policy_epochs");
+  o.minibatch = c.integer("policy_minibatch");
+  o.learning_rate = c.number("policy_lr");
+  o.target_kl = c.number("policy_target_kl");
+  o.max_grad_norm = c.number("policy_max_grad_norm");
+  o.linear_decay = c.choice("policy_lr_decay") == "linear";
   o.iterations = std::max(1, c.iterations);
   o.seed = c.seed;
   o.threads = c.trust_region.threads;
@@ -66,10 +68,23 @@ double clipped_surrogate_weights(const Eigen::Ref<const Eigen::ArrayXd>& ratios,
   return sum;
 }
 
-ClippedSurrogateUpdate::ClippedSurrogateUpdate(Eigen::Index parameter_count, const ClippedSurrogateOptions& options)
+MinibatchObjective clipped_surrogate(double clip) {
+  return [clip](const GaussianPolicy& policy, const Minibatch& b, PolicyWorkspace& ws, Eigen::Ref<Eigen::VectorXd> gradient) {
+    Eigen::VectorXd ll;
+    policy.log_likelihood(b.observations, b.actions, ws, ll);
+    const Eigen::ArrayXd ratios = ratios_of(ll, b.old_log_likelihoods);
+    Eigen::ArrayXd weights(ratios.size());
+    clipped_surrogate_weights(ratios, b.advantages.array(), clip, weights);
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(gradient.size());
+    policy.weighted_log_likelihood_gradient(b.observations, b.actions, weights.matrix(), ws, g);
+    gradient += g / static_cast<double>(b.whole_size);
+  };
+}
+
+MinibatchPolicyUpdate::MinibatchPolicyUpdate(Eigen::Index parameter_count, const MinibatchOptions& options)
     : options_(options), adam_(parameter_count, AdamOptions{options.learning_rate}) {}
 
-Eigen::VectorXd ClippedSurrogateUpdate::state() const {
+Eigen::VectorXd MinibatchPolicyUpdate::state() const {
   const Eigen::Index p = adam_.first_moment().size();
   Eigen::VectorXd s(2 * p + 2);
   s << adam_.first_moment(), adam_.second_moment(), static_cast<double>(adam_.step_count()),
@@ -77,7 +92,7 @@ Eigen::VectorXd ClippedSurrogateUpdate::state() const {
   return s;
 }
 
-void ClippedSurrogateUpdate::set_state(const Eigen::VectorXd& s) {
+void MinibatchPolicyUpdate::set_state(const Eigen::VectorXd& s) {
   const Eigen::Index p = adam_.first_moment().size();
   if (s.size() != 2 * p + 2) throw std::invalid_argument("the clipped-surrogate update's state has the wrong size");
   if (!(s(2 * p) >= 0 && s(2 * p + 1) >= 0 && s(2 * p) == std::floor(s(2 * p)) && s(2 * p + 1) == std::floor(s(2 * p + 1))))
@@ -86,8 +101,8 @@ void ClippedSurrogateUpdate::set_state(const Eigen::VectorXd& s) {
   updates_ = static_cast<std::int64_t>(s(2 * p + 1));
 }
 
-UpdateStats ClippedSurrogateUpdate::update(GaussianPolicy& policy, const UpdateInput& in,
-                                           const Eigen::VectorXd& advantages) {
+UpdateStats MinibatchPolicyUpdate::update(GaussianPolicy& policy, const UpdateInput& in,
+                                          const Eigen::VectorXd& advantages, const MinibatchObjective& objective) {
   const Eigen::MatrixXd& obs = *in.observations;
   const Eigen::MatrixXd& actions = *in.actions;
   const Eigen::VectorXd& old_ll = *in.log_likelihoods;
@@ -117,9 +132,9 @@ UpdateStats ClippedSurrogateUpdate::update(GaussianPolicy& policy, const UpdateI
     std::iota(order.begin(), order.end(), Eigen::Index{0});
     for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
     Eigen::VectorXd theta = policy.parameters(), gradient(theta.size());
-    Eigen::MatrixXd mb_obs(obs.rows(), options_.minibatch), mb_act(act, options_.minibatch);
-    Eigen::VectorXd mb_old(options_.minibatch), mb_adv(options_.minibatch), ll;
-    Eigen::ArrayXd weights(options_.minibatch);
+    Eigen::MatrixXd mb_obs(obs.rows(), options_.minibatch), mb_act(act, options_.minibatch),
+        mb_means(act, options_.minibatch);
+    Eigen::VectorXd mb_old(options_.minibatch), mb_adv(options_.minibatch);
     for (int epoch = 0; epoch < options_.epochs; ++epoch) {
       for (Eigen::Index start = 0; start < total; start += options_.minibatch) {
         const Eigen::Index size = std::min<Eigen::Index>(options_.minibatch, total - start);
@@ -129,20 +144,19 @@ UpdateStats ClippedSurrogateUpdate::update(GaussianPolicy& policy, const UpdateI
           if (j < 0 || j >= n) continue;
           mb_obs.col(local) = obs.col(j);
           mb_act.col(local) = actions.col(j);
+          mb_means.col(local) = old_means.col(j);
           mb_old(local) = old_ll(j);
           mb_adv(local) = advantages(j);
           ++local;
         }
         gradient.setZero();
-        if (local > 0) {
-          policy.log_likelihood(mb_obs.leftCols(local), mb_act.leftCols(local), ws, ll);
-          const Eigen::ArrayXd ratios = ratios_of(ll, mb_old.head(local));
-          clipped_surrogate_weights(ratios, mb_adv.head(local).array(), options_.clip, weights.head(local));
-          policy.weighted_log_likelihood_gradient(mb_obs.leftCols(local), mb_act.leftCols(local),
-                                                  weights.head(local).matrix(), ws, gradient);
-        }
+        if (local > 0)
+          objective(policy,
+                    Minibatch{mb_obs.leftCols(local), mb_act.leftCols(local), mb_old.head(local), mb_adv.head(local),
+                              mb_means.leftCols(local), old_log_std, size},
+                    ws, gradient);
         if (comm.distributed()) comm.sum(gradient);
-        gradient /= -static_cast<double>(size);  // the loss -L's gradient
+        gradient = -gradient;  // the loss's gradient
         const double norm = gradient.norm();
         if (options_.max_grad_norm > 0.0 && norm > options_.max_grad_norm) gradient *= options_.max_grad_norm / norm;
         adam_.step(theta, gradient);
@@ -153,12 +167,11 @@ UpdateStats ClippedSurrogateUpdate::update(GaussianPolicy& policy, const UpdateI
       if (options_.target_kl > 0.0 && stats.kl > options_.target_kl) break;
     }
   }
-  // the clipped surrogate's rise over the batch, for the progress row
+  // the plain surrogate's rise over the batch, for the progress row
   Eigen::VectorXd ll_all;
   policy.log_likelihood(obs, actions, ws, ll_all);
   const Eigen::ArrayXd ratios = ratios_of(ll_all, old_ll);
-  Eigen::ArrayXd w(n);
-  const double local_sum = clipped_surrogate_weights(ratios, advantages.array(), options_.clip, w) - advantages.sum();
+  const double local_sum = ((ratios - 1.0) * advantages.array()).sum();
   stats.surrogate_improvement = (comm.distributed() ? comm.sum(local_sum) : local_sum) / static_cast<double>(total);
   if (stats.line_search_steps == 0) stats.kl = whole_batch_kl();
   stats.entropy = policy.entropy();

@@ -1,6 +1,7 @@
 // Lagrange multipliers for the Lagrangian methods (lagrangian.hpp).
 #include "saferl/algos/lagrangian.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -12,14 +13,16 @@ Eigen::VectorXd penalised_advantages(const UpdateInput& in, const Eigen::VectorX
 
 // ---- gradient ascent on the dual ----
 
-LagrangeMultiplier::LagrangeMultiplier(int constraints, double initial, double learning_rate)
-    : lambda_(Eigen::VectorXd::Constant(constraints, initial)), adam_(constraints, AdamOptions{learning_rate}) {}
+LagrangeMultiplier::LagrangeMultiplier(int constraints, double initial, double learning_rate, double upper)
+    : lambda_(Eigen::VectorXd::Constant(constraints, std::min(initial, upper))),
+      adam_(constraints, AdamOptions{learning_rate}),
+      upper_(upper) {}
 
 const Eigen::VectorXd& LagrangeMultiplier::update(const Eigen::VectorXd& costs, const Eigen::VectorXd& limits) {
   // the loss -lambda . (J_C - d): its gradient in lambda is -(J_C - d)
   const Eigen::VectorXd gradient = -(costs - limits);
   adam_.step(lambda_, gradient);
-  lambda_ = lambda_.cwiseMax(0.0);
+  lambda_ = lambda_.cwiseMax(0.0).cwiseMin(upper_);
   return lambda_;
 }
 

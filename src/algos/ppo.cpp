@@ -9,25 +9,31 @@ namespace {
 
 class Ppo final : public Algorithm {
  public:
-  Ppo(const AlgorithmContext& context, Eigen::Index parameters)
-      : update_(parameters, clipped_surrogate_options(context)) {}
+  explicit Ppo(const AlgorithmContext& context)
+      : update_(context.policy_parameters, minibatch_options(context)), objective_(clipped_surrogate(clip_of(context))) {}
   std::string name() const override { return "ppo"; }
   UpdateStats update(GaussianPolicy& policy, const UpdateInput& in) override {
-    return update_.update(policy, in, in.reward_advantages);
+    return update_.update(policy, in, in.reward_advantages, objective_);
   }
   Eigen::VectorXd state() const override { return update_.state(); }
   void set_state(const Eigen::VectorXd& s) override { update_.set_state(s); }
 
  private:
-  ClippedSurrogateUpdate update_;
+  MinibatchPolicyUpdate update_;
+  MinibatchObjective objective_;
 };
+
+std::vector<AlgorithmParameter> parameters() {
+  std::vector<AlgorithmParameter> p = minibatch_parameters();
+  p.push_back(clip_parameter());
+  return p;
+}
 
 }  // namespace
 
 AlgorithmEntry ppo_algorithm() {
   return {"ppo", "Proximal Policy Optimization", "Schulman et al. 2017", false,
-          clipped_surrogate_parameters(),
-          [](const AlgorithmContext& c) { return std::make_unique<Ppo>(c, c.policy_parameters); }};
+          parameters(), [](const AlgorithmContext& c) { return std::make_unique<Ppo>(c); }};
 }
 
 }  // namespace saferl

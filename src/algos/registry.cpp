@@ -19,6 +19,8 @@ AlgorithmEntry trpo_lag_algorithm();
 AlgorithmEntry cppo_pid_algorithm();
 AlgorithmEntry pcpo_algorithm();
 AlgorithmEntry crpo_algorithm();
+AlgorithmEntry focops_algorithm();
+AlgorithmEntry ipo_algorithm();
 
 const std::vector<AlgorithmEntry>& algorithms() {
   static const std::vector<AlgorithmEntry> entries = [] {
@@ -33,6 +35,8 @@ const std::vector<AlgorithmEntry>& algorithms() {
         cppo_pid_algorithm(),
         pcpo_algorithm(),
         crpo_algorithm(),
+        focops_algorithm(),
+        ipo_algorithm(),
     };
     check_registry(list);
     return list;

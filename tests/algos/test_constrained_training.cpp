@@ -1,5 +1,5 @@
 // Short trainings that check the property the constrained methods exist for: on PointCircle
-// (limit 5) each Lagrangian method brings the true episode cost near the limit, while PPO, on the
+// (limit 5) each Lagrangian method (and FOCOPS) brings the true episode cost near the limit, while PPO, on the
 // same seed and batch, runs to the unconstrained optimum far above it.
 
 #include <gtest/gtest.h>
@@ -48,7 +48,7 @@ double train(const std::string& algo) {
   c.seed = 1;
   c.threads = 2;
   c.shaping = false;
-  if (find_algorithm(algo).declares("ppo_epochs")) apply_assignment(c, "ppo_epochs=10");  // a quarter of the default
+  if (find_algorithm(algo).declares("policy_epochs")) apply_assignment(c, "policy_epochs=10");  // a quarter of the default
   const std::string dir = testing::temp_dir("constrained-" + algo);
   Trainer(c, dir).run(nullptr);
   const double cost = final_cost(dir, 10);
@@ -60,7 +60,7 @@ TEST(ConstrainedTraining, LagrangianMethodsHoldTheLimitWhilePpoDoesNot) {
   const double limit = 5.0;
   const double ppo = train("ppo");
   EXPECT_GT(ppo, 4 * limit) << "PPO should run far above the limit";
-  for (const std::string algo : {"ppo_lag", "cppo_pid", "trpo_lag"}) {
+  for (const std::string algo : {"ppo_lag", "cppo_pid", "trpo_lag", "focops"}) {
     const double cost = train(algo);
     EXPECT_LT(cost, 2 * limit) << algo << " (PPO: " << ppo << ")";
   }

@@ -73,13 +73,13 @@ TEST(ClippedSurrogate, GradientMatchesFiniteDifferences) {
 // its target, and that a second update (its state restored in a fresh object) continues exactly.
 TEST(ClippedSurrogate, UpdateRisesStopsEarlyAndResumesExactly) {
   SyntheticBatch b(2000, 4);
-  ClippedSurrogateOptions o;
+  MinibatchOptions o;
   o.epochs = 50;
   o.minibatch = 64;
   o.target_kl = 0.01;
   o.iterations = 10;
-  ClippedSurrogateUpdate update(b.policy.parameter_count(), o);
-  const UpdateStats stats = update.update(b.policy, b.input, b.input.reward_advantages);
+  MinibatchPolicyUpdate update(b.policy.parameter_count(), o);
+  const UpdateStats stats = update.update(b.policy, b.input, b.input.reward_advantages, clipped_surrogate(0.2));
   EXPECT_GT(stats.surrogate_improvement, 0.0);
   EXPECT_GT(stats.kl, o.target_kl) << "stopped by the KL";
   EXPECT_LT(stats.line_search_steps, o.epochs);
@@ -87,11 +87,11 @@ TEST(ClippedSurrogate, UpdateRisesStopsEarlyAndResumesExactly) {
   EXPECT_DOUBLE_EQ(stats.step_fraction, o.learning_rate);  // the first update's rate, before the decay
 
   // the next update from a copy of the state equals the original's next update
-  ClippedSurrogateUpdate copy(b.policy.parameter_count(), o);
+  MinibatchPolicyUpdate copy(b.policy.parameter_count(), o);
   copy.set_state(update.state());
   GaussianPolicy twin = b.policy;
-  const UpdateStats a = update.update(b.policy, b.input, b.input.reward_advantages);
-  const UpdateStats c = copy.update(twin, b.input, b.input.reward_advantages);
+  const UpdateStats a = update.update(b.policy, b.input, b.input.reward_advantages, clipped_surrogate(0.2));
+  const UpdateStats c = copy.update(twin, b.input, b.input.reward_advantages, clipped_surrogate(0.2));
   EXPECT_EQ(b.policy.parameters(), twin.parameters());
   EXPECT_DOUBLE_EQ(a.step_fraction, o.learning_rate * 0.9);  // linear decay: 1 - 1/10
   EXPECT_EQ(a.line_search_steps, c.line_search_steps);

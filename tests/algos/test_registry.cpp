@@ -137,7 +137,7 @@ TEST(Registry, EveryAlgorithmTrainsOnTwoConstraintsAndResumesExactly) {
     c.envs = 4;
     c.threads = 1;
     c.checkpoint_every = 2;
-    if (a.declares("ppo_epochs")) apply_assignment(c, "ppo_epochs=3");
+    if (a.declares("policy_epochs")) apply_assignment(c, "policy_epochs=3");
     const std::string straight = testing::temp_dir("reg-" + a.name + "-straight"),
                       stopped = testing::temp_dir("reg-" + a.name + "-stopped");
     Trainer(c, straight).run(nullptr);

@@ -1,12 +1,12 @@
 #pragma once
-// The first-order policy update of PPO (Schulman, Wolski, Dhariwal, Radford, Klimov 2017) that
-// PPO and the Lagrangian PPO methods share: epochs of Adam steps on minibatches of the clipped
-// surrogate (eq. 7), L = mean_j min(r_j A_j, clip(r_j, 1 - eps, 1 + eps) A_j), with
-// r_j = pi_theta(a_j|s_j) / pi_k(a_j|s_j); the gradient's global norm clipped; an epoch ends the
-// update early when the batch's mean KL(pi_k || pi_theta) exceeds a target afterwards; the
-// learning rate falls linearly to 0 over the run (or stays). The settings default to the
-// most-used peer's published ones (40 epochs of minibatches of 64, eps 0.2, Adam 3e-4, norm 40,
-// KL 0.02, linear decay).
+// The first-order policy update that PPO (Schulman, Wolski, Dhariwal, Radford, Klimov 2017) and
+// the methods built on it share: epochs of Adam steps on minibatches of an objective (PPO's
+// clipped surrogate, eq. 7: L = mean_j min(r_j A_j, clip(r_j, 1 - eps, 1 + eps) A_j), with
+// r_j = pi_theta(a_j|s_j) / pi_k(a_j|s_j); or an algorithm's own, such as FOCOPS's); the
+// gradient's global norm clipped; an epoch ends the update early when the batch's mean
+// KL(pi_k || pi_theta) exceeds a target afterwards; the learning rate falls linearly to 0 over the
+// run (or stays). The settings default to the most-used peer's published ones (40 epochs of
+// minibatches of 64, Adam 3e-4, norm 40, KL 0.02, linear decay; PPO's eps 0.2).
 //
 // The minibatches are drawn from the whole batch (a permutation of its columns seeded by the
 // iteration), so a data-parallel update is the same as one process's: each rank forms the
@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "saferl/algos/algorithm.hpp"
@@ -21,8 +22,7 @@
 
 namespace saferl {
 
-struct ClippedSurrogateOptions {
-  double clip = 0.2;
+struct MinibatchOptions {
   int epochs = 40;
   int minibatch = 64;
   double learning_rate = 3e-4;
@@ -34,10 +34,28 @@ struct ClippedSurrogateOptions {
   int threads = 1;
 };
 
-// the ppo_* keys, for the registry entries of the algorithms that use this update
-std::vector<AlgorithmParameter> clipped_surrogate_parameters();
-// their values in a context (with its trust region's threads)
-ClippedSurrogateOptions clipped_surrogate_options(const AlgorithmContext& context);
+// the policy_* keys (epochs, minibatch, lr, target_kl, max_grad_norm, lr_decay) of the
+// algorithms that use this update, and their values in a context
+std::vector<AlgorithmParameter> minibatch_parameters();
+MinibatchOptions minibatch_options(const AlgorithmContext& context);
+// PPO's ppo_clip key and its value
+AlgorithmParameter clip_parameter();
+double clip_of(const AlgorithmContext& context);
+
+// One minibatch of this share's columns, with what pi_k gave them.
+struct Minibatch {
+  Eigen::Ref<const Eigen::MatrixXd> observations, actions;
+  Eigen::Ref<const Eigen::VectorXd> old_log_likelihoods, advantages;
+  Eigen::Ref<const Eigen::MatrixXd> old_means;  // pi_k's means (its log std: the update's)
+  const Eigen::VectorXd& old_log_std;
+  Eigen::Index whole_size;  // the minibatch's columns over every rank (the mean's divisor)
+};
+// Adds to `gradient` the gradient of this share's part of a minibatch objective to maximise,
+// sum_j l_j / whole_size, at the policy's parameters.
+using MinibatchObjective = std::function<void(const GaussianPolicy& policy, const Minibatch& batch,
+                                              PolicyWorkspace& workspace, Eigen::Ref<Eigen::VectorXd> gradient)>;
+// PPO's clipped surrogate as a minibatch objective
+MinibatchObjective clipped_surrogate(double clip);
 
 // the clipped surrogate's gradient weights: the objective's gradient is (1/B) sum_j w_j
 // grad log pi(a_j|s_j), w_j = r_j A_j where the unclipped term is the smaller (or the ratio is
@@ -46,20 +64,22 @@ double clipped_surrogate_weights(const Eigen::Ref<const Eigen::ArrayXd>& ratios,
                                  const Eigen::Ref<const Eigen::ArrayXd>& advantages, double clip,
                                  Eigen::Ref<Eigen::ArrayXd> weights);
 
-class ClippedSurrogateUpdate {
+class MinibatchPolicyUpdate {
  public:
-  ClippedSurrogateUpdate(Eigen::Index parameter_count, const ClippedSurrogateOptions& options);
-  // the update on the given advantages (one per sample of this share); the policy ends at the
-  // last step's parameters. UpdateStats: kl, entropy, line_search_steps = epochs done,
-  // step_fraction = the learning rate used, surrogate_improvement = the clipped surrogate's rise.
-  UpdateStats update(GaussianPolicy& policy, const UpdateInput& input, const Eigen::VectorXd& advantages);
+  MinibatchPolicyUpdate(Eigen::Index parameter_count, const MinibatchOptions& options);
+  // the update of `objective` on the given advantages (one per sample of this share); the policy
+  // ends at the last step's parameters. UpdateStats: kl, entropy, line_search_steps = epochs
+  // done, step_fraction = the learning rate used, surrogate_improvement = the rise of the plain
+  // surrogate mean(r A) - mean(A) on the whole batch.
+  UpdateStats update(GaussianPolicy& policy, const UpdateInput& input, const Eigen::VectorXd& advantages,
+                     const MinibatchObjective& objective);
   // Adam's state and the number of updates done, for checkpoints
   Eigen::VectorXd state() const;
   void set_state(const Eigen::VectorXd& state);
-  const ClippedSurrogateOptions& options() const { return options_; }
+  const MinibatchOptions& options() const { return options_; }
 
  private:
-  ClippedSurrogateOptions options_;
+  MinibatchOptions options_;
   Adam adam_;
   std::int64_t updates_ = 0;
 };

@@ -33,7 +33,8 @@ Eigen::VectorXd penalised_advantages(const UpdateInput& input, const Eigen::Vect
 
 class LagrangeMultiplier {
  public:
-  LagrangeMultiplier(int constraints, double initial, double learning_rate);
+  // projected onto [0, upper] after each step
+  LagrangeMultiplier(int constraints, double initial, double learning_rate, double upper = kAnyFinite);
   // one dual step with the constraints' J_C(pi_k) and limits; returns the new multipliers
   const Eigen::VectorXd& update(const Eigen::VectorXd& costs, const Eigen::VectorXd& limits);
   const Eigen::VectorXd& value() const { return lambda_; }
@@ -45,6 +46,7 @@ class LagrangeMultiplier {
  private:
   Eigen::VectorXd lambda_;
   Adam adam_;
+  double upper_;
 };
 
 struct PidOptions {
@@ -70,19 +72,23 @@ class PidLagrangeMultiplier {
   std::deque<Eigen::VectorXd> history_;  // the last `delay` cost averages, oldest first
 };
 
-// PPO's clipped update on the penalised advantage, the multipliers from `Multiplier`
-// (LagrangeMultiplier or PidLagrangeMultiplier) updated with J_C(pi_k) first: PPO-Lag and CPPO-PID.
+// A first-order update (PPO's clipped surrogate unless another objective is given) on the
+// penalised advantage, the multipliers from `Multiplier` (LagrangeMultiplier,
+// PidLagrangeMultiplier, ...) updated with J_C(pi_k) first: PPO-Lag, CPPO-PID, IPO, FOCOPS.
 template <class Multiplier>
 class PenalisedPpo final : public Algorithm {
  public:
   PenalisedPpo(std::string name, const AlgorithmContext& context)
+      : PenalisedPpo(std::move(name), context, clipped_surrogate(clip_of(context)), Multiplier::from(context)) {}
+  PenalisedPpo(std::string name, const AlgorithmContext& context, MinibatchObjective objective, Multiplier multiplier)
       : name_(std::move(name)),
-        update_(context.policy_parameters, clipped_surrogate_options(context)),
-        multiplier_(Multiplier::from(context)) {}
+        update_(context.policy_parameters, minibatch_options(context)),
+        objective_(std::move(objective)),
+        multiplier_(std::move(multiplier)) {}
   std::string name() const override { return name_; }
   UpdateStats update(GaussianPolicy& policy, const UpdateInput& in) override {
     const Eigen::VectorXd lambda = multiplier_.update(in.episode_costs, in.cost_limits);
-    UpdateStats stats = update_.update(policy, in, penalised_advantages(in, lambda));
+    UpdateStats stats = update_.update(policy, in, penalised_advantages(in, lambda), objective_);
     stats.nu = lambda;
     return stats;
   }
@@ -101,14 +107,16 @@ class PenalisedPpo final : public Algorithm {
   }
   // the clipped update's keys and the multiplier's
   static std::vector<AlgorithmParameter> parameters() {
-    std::vector<AlgorithmParameter> p = clipped_surrogate_parameters();
+    std::vector<AlgorithmParameter> p = minibatch_parameters();
+    p.push_back(clip_parameter());
     for (AlgorithmParameter& q : Multiplier::parameters()) p.push_back(std::move(q));
     return p;
   }
 
  private:
   std::string name_;
-  ClippedSurrogateUpdate update_;
+  MinibatchPolicyUpdate update_;
+  MinibatchObjective objective_;
   Multiplier multiplier_;
 };
 
