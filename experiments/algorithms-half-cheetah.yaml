@@ -14,6 +14,8 @@ runs:
   pcpo: {algo: pcpo}
   crpo: {algo: crpo}
   ipo: {algo: ipo}
+  p3o: {algo: p3o}
+  cup: {algo: cup}
   ppo: {algo: ppo}
   trpo: {algo: trpo}
   pdo: {algo: pdo}

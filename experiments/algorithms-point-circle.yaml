@@ -19,3 +19,5 @@ runs:
   crpo: {algo: crpo}
   focops: {algo: focops}
   ipo: {algo: ipo}
+  p3o: {algo: p3o}
+  cup: {algo: cup}

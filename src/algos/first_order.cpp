@@ -1,6 +1,7 @@
 // PPO's clipped-surrogate update (first_order.hpp), shared by PPO and the Lagrangian PPO methods.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -70,13 +71,46 @@ double clipped_surrogate_weights(const Eigen::Ref<const Eigen::ArrayXd>& ratios,
 
 MinibatchObjective clipped_surrogate(double clip) {
   return [clip](const GaussianPolicy& policy, const Minibatch& b, PolicyWorkspace& ws, Eigen::Ref<Eigen::VectorXd> gradient) {
+    if (b.observations.cols() == 0) return;
     Eigen::VectorXd ll;
     policy.log_likelihood(b.observations, b.actions, ws, ll);
     const Eigen::ArrayXd ratios = ratios_of(ll, b.old_log_likelihoods);
     Eigen::ArrayXd weights(ratios.size());
-    clipped_surrogate_weights(ratios, b.advantages.array(), clip, weights);
+    clipped_surrogate_weights(ratios, b.advantages.col(0).array(), clip, weights);
     Eigen::VectorXd g = Eigen::VectorXd::Zero(gradient.size());
     policy.weighted_log_likelihood_gradient(b.observations, b.actions, weights.matrix(), ws, g);
+    gradient += g / static_cast<double>(b.whole_size);
+  };
+}
+
+MinibatchObjective kl_regularised_surrogate(double lambda, double eta) {
+  return [lambda, eta](const GaussianPolicy& policy, const Minibatch& b, PolicyWorkspace& ws,
+                       Eigen::Ref<Eigen::VectorXd> gradient) {
+    if (b.observations.cols() == 0) return;
+    const Eigen::Index k = b.observations.cols(), act = policy.action_size();
+    const Eigen::Index net = policy.mean_network().parameter_count();
+    const Eigen::MatrixXd mu = policy.mean(b.observations, ws);  // (the forward pass backward() needs)
+    const Eigen::ArrayXd log_std = policy.log_std().array(), old_log_std = b.old_log_std.array();
+    const Eigen::ArrayXd var = (2 * log_std).exp(), old_var = (2 * old_log_std).exp(), inv_std = (-log_std).exp();
+    Eigen::MatrixXd out(act, k);  // d(objective)/d(mean), per sample
+    Eigen::VectorXd log_std_gradient = Eigen::VectorXd::Zero(act);
+    for (Eigen::Index j = 0; j < k; ++j) {
+      const Eigen::ArrayXd diff = (mu.col(j) - b.old_means.col(j)).array();
+      const double kl = (old_log_std - log_std + (var + diff.square()) / (2 * old_var) - 0.5).sum();
+      if (!(kl <= eta)) {
+        out.col(j).setZero();
+        continue;
+      }
+      const Eigen::ArrayXd z = (b.actions.col(j) - mu.col(j)).array() * inv_std;
+      const double log_ratio = -0.5 * z.square().sum() - log_std.sum() -
+                               0.5 * static_cast<double>(act) * std::log(2 * std::numbers::pi) - b.old_log_likelihoods(j);
+      const double w = std::exp(log_ratio) * b.advantages(j, 0) / lambda;  // d(r A / lambda) = w grad log pi
+      out.col(j) = (w * z * inv_std - diff / old_var).matrix();
+      log_std_gradient += (w * (z.square() - 1.0) - (var / old_var - 1.0)).matrix();
+    }
+    Eigen::VectorXd g(policy.parameter_count());
+    policy.mean_network().backward(b.observations, ws.network, out, g.head(net));
+    g.tail(act) = log_std_gradient;
     gradient += g / static_cast<double>(b.whole_size);
   };
 }
@@ -102,7 +136,8 @@ void MinibatchPolicyUpdate::set_state(const Eigen::VectorXd& s) {
 }
 
 UpdateStats MinibatchPolicyUpdate::update(GaussianPolicy& policy, const UpdateInput& in,
-                                          const Eigen::VectorXd& advantages, const MinibatchObjective& objective) {
+                                          const Eigen::MatrixXd& advantages, const MinibatchObjective& objective,
+                                          bool new_iteration) {
   const Eigen::MatrixXd& obs = *in.observations;
   const Eigen::MatrixXd& actions = *in.actions;
   const Eigen::VectorXd& old_ll = *in.log_likelihoods;
@@ -110,6 +145,8 @@ UpdateStats MinibatchPolicyUpdate::update(GaussianPolicy& policy, const UpdateIn
   const Communicator& comm = in.comm();
   const int act = policy.action_size();
 
+  if (!new_iteration && updates_ == 0) throw std::logic_error("a second update before the iteration's first");
+  if (!new_iteration) --updates_;  // the iteration's first update's rate and order
   double rate = options_.learning_rate;
   if (options_.linear_decay)
     rate *= std::max(0.0, 1.0 - static_cast<double>(updates_) / static_cast<double>(options_.iterations));
@@ -134,7 +171,8 @@ UpdateStats MinibatchPolicyUpdate::update(GaussianPolicy& policy, const UpdateIn
     Eigen::VectorXd theta = policy.parameters(), gradient(theta.size());
     Eigen::MatrixXd mb_obs(obs.rows(), options_.minibatch), mb_act(act, options_.minibatch),
         mb_means(act, options_.minibatch);
-    Eigen::VectorXd mb_old(options_.minibatch), mb_adv(options_.minibatch);
+    Eigen::VectorXd mb_old(options_.minibatch);
+    Eigen::MatrixXd mb_adv(options_.minibatch, advantages.cols());
     for (int epoch = 0; epoch < options_.epochs; ++epoch) {
       for (Eigen::Index start = 0; start < total; start += options_.minibatch) {
         const Eigen::Index size = std::min<Eigen::Index>(options_.minibatch, total - start);
@@ -146,15 +184,14 @@ UpdateStats MinibatchPolicyUpdate::update(GaussianPolicy& policy, const UpdateIn
           mb_act.col(local) = actions.col(j);
           mb_means.col(local) = old_means.col(j);
           mb_old(local) = old_ll(j);
-          mb_adv(local) = advantages(j);
+          mb_adv.row(local) = advantages.row(j);
           ++local;
         }
         gradient.setZero();
-        if (local > 0)
-          objective(policy,
-                    Minibatch{mb_obs.leftCols(local), mb_act.leftCols(local), mb_old.head(local), mb_adv.head(local),
-                              mb_means.leftCols(local), old_log_std, size},
-                    ws, gradient);
+        objective(policy,
+                  Minibatch{mb_obs.leftCols(local), mb_act.leftCols(local), mb_old.head(local), mb_adv.topRows(local),
+                            mb_means.leftCols(local), old_log_std, size, comm},
+                  ws, gradient);
         if (comm.distributed()) comm.sum(gradient);
         gradient = -gradient;  // the loss's gradient
         const double norm = gradient.norm();
@@ -171,7 +208,7 @@ UpdateStats MinibatchPolicyUpdate::update(GaussianPolicy& policy, const UpdateIn
   Eigen::VectorXd ll_all;
   policy.log_likelihood(obs, actions, ws, ll_all);
   const Eigen::ArrayXd ratios = ratios_of(ll_all, old_ll);
-  const double local_sum = ((ratios - 1.0) * advantages.array()).sum();
+  const double local_sum = ((ratios - 1.0) * advantages.col(0).array()).sum();
   stats.surrogate_improvement = (comm.distributed() ? comm.sum(local_sum) : local_sum) / static_cast<double>(total);
   if (stats.line_search_steps == 0) stats.kl = whole_batch_kl();
   stats.entropy = policy.entropy();

@@ -21,6 +21,8 @@ AlgorithmEntry pcpo_algorithm();
 AlgorithmEntry crpo_algorithm();
 AlgorithmEntry focops_algorithm();
 AlgorithmEntry ipo_algorithm();
+AlgorithmEntry p3o_algorithm();
+AlgorithmEntry cup_algorithm();
 
 const std::vector<AlgorithmEntry>& algorithms() {
   static const std::vector<AlgorithmEntry> entries = [] {
@@ -37,6 +39,8 @@ const std::vector<AlgorithmEntry>& algorithms() {
         crpo_algorithm(),
         focops_algorithm(),
         ipo_algorithm(),
+        p3o_algorithm(),
+        cup_algorithm(),
     };
     check_registry(list);
     return list;

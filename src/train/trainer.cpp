@@ -259,6 +259,8 @@ void Trainer::build() {
   options.iterations = config_.iterations;
   options.policy_parameters = policy_->parameter_count();
   options.seed = config_.seed;
+  options.cost_gamma = config_.cost_gamma;
+  options.cost_gae_lambda = config_.cost_gae_lambda;
   algorithm_ = make_algorithm(config_.algo, options);
   normalizer_ = ObservationNormalizer(spec_.observation_size);
 }

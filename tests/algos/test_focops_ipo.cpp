@@ -12,9 +12,6 @@
 #include "../synthetic_batch.hpp"
 
 namespace saferl {
-
-MinibatchObjective focops_objective(double lambda, double eta);
-
 namespace {
 
 // -mean_j [KL(pi || pi_k)[s_j] - r_j A_j / lambda] 1{KL <= eta}, from the policy's public passes
@@ -54,9 +51,9 @@ TEST(Focops, GradientMatchesFiniteDifferences) {
   const double lambda = 1.5, eta = 0.02;
   const auto gradient_of = [&](double e) {
     Eigen::VectorXd g = Eigen::VectorXd::Zero(theta.size());
-    focops_objective(lambda, e)(b.policy,
+    kl_regularised_surrogate(lambda, e)(b.policy,
                                 Minibatch{b.observations, b.actions, b.log_likelihoods, b.input.reward_advantages,
-                                          old_means, old_log_std, b.observations.cols()},
+                                          old_means, old_log_std, b.observations.cols(), single_process()},
                                 ws, g);
     return g;
   };

@@ -47,6 +47,7 @@ struct AlgorithmContext {
   Eigen::Index policy_parameters = 0;  // the policy's parameter count (a first-order optimiser's state)
   int iterations = 1;          // the run's length (a learning-rate schedule's)
   std::uint64_t seed = 0;      // the run's seed (minibatch orders)
+  double cost_gamma = 0.99, cost_gae_lambda = 0.95;  // the cost channel's GAE (CUP's coefficient)
   ParameterValues parameters;  // at least the algorithm's own; a missing key reads its default
 
   double number(const std::string& key) const;

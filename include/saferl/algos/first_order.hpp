@@ -45,17 +45,24 @@ double clip_of(const AlgorithmContext& context);
 // One minibatch of this share's columns, with what pi_k gave them.
 struct Minibatch {
   Eigen::Ref<const Eigen::MatrixXd> observations, actions;
-  Eigen::Ref<const Eigen::VectorXd> old_log_likelihoods, advantages;
+  Eigen::Ref<const Eigen::VectorXd> old_log_likelihoods;
+  Eigen::Ref<const Eigen::MatrixXd> advantages;  // one row per column, the update's advantage channels
   Eigen::Ref<const Eigen::MatrixXd> old_means;  // pi_k's means (its log std: the update's)
   const Eigen::VectorXd& old_log_std;
   Eigen::Index whole_size;  // the minibatch's columns over every rank (the mean's divisor)
+  const Communicator& communicator;  // an objective that needs a whole-minibatch mean sums over it
 };
 // Adds to `gradient` the gradient of this share's part of a minibatch objective to maximise,
-// sum_j l_j / whole_size, at the policy's parameters.
+// sum_j l_j / whole_size, at the policy's parameters. Called on every rank for every minibatch,
+// also where this share holds none of its columns (so that its collectives match).
 using MinibatchObjective = std::function<void(const GaussianPolicy& policy, const Minibatch& batch,
                                               PolicyWorkspace& workspace, Eigen::Ref<Eigen::VectorXd> gradient)>;
 // PPO's clipped surrogate as a minibatch objective
 MinibatchObjective clipped_surrogate(double clip);
+// -mean_j [KL(pi || pi_old)[s_j] - r_j A_j / lambda] 1{KL(pi || pi_old)[s_j] <= eta}, pi_old the
+// update's starting policy (Minibatch::old_means), r_j against the batch's pi_k: FOCOPS's loss
+// (Zhang et al. 2020, eq. 9-10) and, with lambda 1 and eta infinite, CUP's projection
+MinibatchObjective kl_regularised_surrogate(double lambda, double eta);
 
 // the clipped surrogate's gradient weights: the objective's gradient is (1/B) sum_j w_j
 // grad log pi(a_j|s_j), w_j = r_j A_j where the unclipped term is the smaller (or the ratio is
@@ -67,12 +74,16 @@ double clipped_surrogate_weights(const Eigen::Ref<const Eigen::ArrayXd>& ratios,
 class MinibatchPolicyUpdate {
  public:
   MinibatchPolicyUpdate(Eigen::Index parameter_count, const MinibatchOptions& options);
-  // the update of `objective` on the given advantages (one per sample of this share); the policy
-  // ends at the last step's parameters. UpdateStats: kl, entropy, line_search_steps = epochs
+  // the update of `objective` on the given advantages; the policy ends at the last step's
+  // parameters. UpdateStats: kl, entropy, line_search_steps = epochs
   // done, step_fraction = the learning rate used, surrogate_improvement = the rise of the plain
   // surrogate mean(r A) - mean(A) on the whole batch.
-  UpdateStats update(GaussianPolicy& policy, const UpdateInput& input, const Eigen::VectorXd& advantages,
-                     const MinibatchObjective& objective);
+  // A second update in the same iteration (CUP's projection) passes new_iteration = false: the
+  // learning rate and the minibatch order's seed then stay those of the iteration's first.
+  // `advantages` has one row per sample of this share and one column per channel the objective
+  // reads (PPO: one; P3O: the reward's and each cost's); the first is the reported surrogate's.
+  UpdateStats update(GaussianPolicy& policy, const UpdateInput& input, const Eigen::MatrixXd& advantages,
+                     const MinibatchObjective& objective, bool new_iteration = true);
   // Adam's state and the number of updates done, for checkpoints
   Eigen::VectorXd state() const;
   void set_state(const Eigen::VectorXd& state);
