@@ -67,6 +67,7 @@ add_library(saferl
   src/nn/gaussian_policy.cpp
   src/envs/mujoco_env.cpp
   src/envs/registry.cpp
+  src/envs/saute.cpp
   src/envs/velocity/velocity_env.cpp
   src/envs/velocity/half_cheetah.cpp
   src/envs/velocity/planar_walker.cpp

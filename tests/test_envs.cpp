@@ -4,6 +4,7 @@
 #include <random>
 
 #include <saferl/envs/env.hpp>
+#include <saferl/envs/saute.hpp>
 
 namespace saferl {
 namespace {
@@ -271,6 +272,62 @@ TEST(PaperGather, ApplesBombsAndSensors) {
     }
     EXPECT_GT(seen, 0) << name << ": the sensors never saw an object";
   }
+}
+
+}  // namespace
+}  // namespace saferl
+
+namespace saferl {
+namespace {
+
+// Tests the Saute wrapper step by step against the same environment unwrapped, on the same seed
+// and actions: the observation is the inner one with the budget z appended, z follows
+// z <- (z - c / B) / gamma from 1 at each reset (B the scaled limit), the costs and the task's
+// reward pass through, and the reward is the unsafe one exactly on the steps after which z <= 0.
+TEST(Saute, BudgetFollowsTheRecursionAndTheRewardTurnsUnsafe) {
+  const SauteOptions o{{5.0, 10.0}, 0.99, -0.1, true};
+  auto inner = make_env("PointCircle2");
+  auto wrapped = make_saute(make_env("PointCircle2"), o);
+  const EnvSpec& spec = inner->spec();
+  ASSERT_EQ(wrapped->spec().observation_size, spec.observation_size + 2);
+  const std::vector<double> budgets = saute_budgets(o, spec.max_episode_steps);
+  const double T = spec.max_episode_steps;
+  EXPECT_NEAR(budgets[0], 5.0 * (1 - std::pow(0.99, T)) / (0.01 * T), 1e-12);
+  Eigen::VectorXd a(spec.observation_size), b(spec.observation_size + 2), ca(2), cb(2), act(spec.action_size);
+  inner->reset(7, a);
+  wrapped->reset(7, b);
+  Eigen::Vector2d z(1, 1);
+  EXPECT_EQ(b.head(spec.observation_size), a);
+  EXPECT_EQ(b.tail(2), z);
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int unsafe = 0, steps = 0;
+  for (int t = 0; t < 3 * spec.max_episode_steps; ++t) {
+    for (int j = 0; j < spec.action_size; ++j) act(j) = u(rng);
+    const StepOutcome sa = inner->step(act, a, ca);
+    const StepOutcome sb = wrapped->step(act, b, cb);
+    ++steps;
+    EXPECT_EQ(cb, ca);
+    EXPECT_EQ(b.head(spec.observation_size), a);
+    for (int i = 0; i < 2; ++i) z(i) = (z(i) - ca(i) / budgets[static_cast<std::size_t>(i)]) / 0.99;
+    EXPECT_NEAR((b.tail(2) - z).norm(), 0.0, 1e-12);
+    EXPECT_EQ(sb.task_reward, sa.reward);
+    const bool spent = z(0) <= 0 || z(1) <= 0;
+    EXPECT_EQ(sb.reward, spent ? -0.1 : sa.reward);
+    unsafe += spent;
+    EXPECT_EQ(sb.terminated, sa.terminated);
+    EXPECT_EQ(sb.truncated, sa.truncated);
+    if (sa.terminated || sa.truncated) {
+      inner->reset(a);
+      wrapped->reset(b);
+      z.setOnes();
+      EXPECT_EQ(b.tail(2), z);
+    }
+  }
+  EXPECT_GT(unsafe, 0) << "random actions should spend the budget";
+  EXPECT_LT(unsafe, steps);
+  EXPECT_THROW(make_saute(make_env("PointCircle"), SauteOptions{{5.0, 1.0}}), std::invalid_argument);
+  EXPECT_THROW(make_saute(make_env("PointCircle"), SauteOptions{{0.0}}), std::invalid_argument);
 }
 
 }  // namespace

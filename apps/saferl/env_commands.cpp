@@ -43,7 +43,8 @@ int run_rollout(const RolloutOptions& options) {
       throw std::invalid_argument("--env " + env_name + " differs from the run's environment " + trained->config.env);
   }
   if (env_name.empty()) throw std::invalid_argument("--env is required with --policy random");
-  const std::unique_ptr<Env> env = make_env(env_name);
+  // a run's policy sees what it was trained on (with Saute: the budget)
+  const std::unique_ptr<Env> env = trained ? make_run_env(trained->config) : make_env(env_name);
   PolicyWorkspace ws;
   Eigen::MatrixXd normalized;
   const EnvSpec& spec = env->spec();

@@ -119,7 +119,7 @@ int run_train(const TrainOptions& o, const Communicator& comm) {
 
 int run_eval(const EvalOptions& o) {
   const TrainedPolicy trained = load_trained_policy(o.run);
-  Sampler sampler(trained.config.env, 1, 1);
+  Sampler sampler([&] { return make_run_env(trained.config); }, CopyRange{0, 1, 1}, 1);
   const auto result = sampler.evaluate(*trained.policy, trained.normalizer, o.seed, o.episodes, o.deterministic);
   const EnvSpec& spec = sampler.spec();
   double ret = 0, len = 0;

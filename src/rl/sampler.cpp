@@ -46,12 +46,16 @@ CopyRange CopyRange::share(int total, int rank, int ranks) {
 Sampler::Sampler(const std::string& env_name, int copies, int threads)
     : Sampler(env_name, CopyRange{0, copies, copies}, threads) {}
 
-Sampler::Sampler(const std::string& env_name, CopyRange range, int threads) : range_(range), threads_(threads) {
+Sampler::Sampler(const std::string& env_name, CopyRange range, int threads)
+    : Sampler([&env_name] { return make_env(env_name); }, range, threads) {}
+
+Sampler::Sampler(const std::function<std::unique_ptr<Env>()>& make, CopyRange range, int threads)
+    : range_(range), threads_(threads) {
   if (range.count < 1) throw std::invalid_argument("sampler: the number of environment copies must be >= 1");
   if (range.first < 0 || range.first + range.count > range.total)
     throw std::invalid_argument("sampler: the copy range is outside the batch's copies");
   if (threads < 1) throw std::invalid_argument("sampler: threads must be >= 1");
-  for (int i = 0; i < range.count; ++i) envs_.push_back(make_env(env_name));
+  for (int i = 0; i < range.count; ++i) envs_.push_back(make());
 }
 
 namespace {
@@ -131,7 +135,7 @@ void Sampler::sample(const GaussianPolicy& policy, const ObservationNormalizer& 
       const StepOutcome s = env.step(clipped, next, costs);
       batch.rewards(col) = s.reward;
       batch.costs.col(col) = costs;
-      episode_return += s.reward;
+      episode_return += s.logged_reward();
       episode_cost += costs;
       ++episode_length;
       const bool last = col + 1 == end;
@@ -211,7 +215,7 @@ Sampler::EvaluationResult Sampler::evaluate(const GaussianPolicy& policy,
         action(j) = mean(j, 0) + (deterministic ? 0.0 : std_dev(j) * normal(noise_rng));
       action = action.cwiseMax(spec.action_low).cwiseMin(spec.action_high);
       const StepOutcome s = env.step(action, obs, costs);
-      ret += s.reward;
+      ret += s.logged_reward();
       cost += costs;
       ++length;
       if (s.terminated || s.truncated) break;

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "saferl/envs/env.hpp"
+#include "saferl/envs/saute.hpp"
 #include "saferl/train/files.hpp"
 
 namespace saferl {
@@ -256,6 +257,11 @@ const std::vector<Key>& keys() {
       number<int>("shaping_steps", &TrainConfig::shaping_steps, 0, 100000, "failure predictor Adam steps per iteration"),
       number<double>("shaping_lr", &TrainConfig::shaping_lr, 1e-12, 10.0, "failure predictor learning rate"),
       number<int>("checkpoint_every", &TrainConfig::checkpoint_every, 1, 1000000000, "iterations between checkpoints"),
+      flag("saute", &TrainConfig::saute, "Saute RL: the remaining safety budget (cost_limit) in the observation, "
+           "the reward replaced by saute_unsafe_reward once it is spent"),
+      number<double>("saute_gamma", &TrainConfig::saute_gamma, 1e-6, 1.0, "Saute: the budget's discount"),
+      number<double>("saute_unsafe_reward", &TrainConfig::saute_unsafe_reward, -finite, finite,
+                     "Saute: the reward on every step after the budget is spent"),
   };
   static const std::vector<Key> with_algorithms = [] {
     std::vector<Key> all = table;
@@ -464,7 +470,7 @@ ConfigAssignment parse_set(const std::string& assignment) {
 }
 
 double estimated_memory_bytes(const TrainConfig& c) {
-  const EnvSpec spec = env_spec(c.env);
+  const EnvSpec spec = run_env_spec(c);
   const double m = spec.cost_count(), obs = spec.observation_size, act = spec.action_size;
   const auto parameters = [&](const std::vector<int>& hidden, double out) {
     double count = 0, previous = obs;
@@ -497,6 +503,9 @@ void validate(TrainConfig& config) {
                                 " cost(s) (" + names + "), got " + std::to_string(config.cost_limit.size()) +
                                 " limit(s)");
   }
+  if (config.saute)
+    for (double d : config.cost_limit)
+      if (!(d > 0.0)) throw std::invalid_argument("saute: the cost limits are its budgets and must be > 0");
   // an algorithm's key set away from its default for an algorithm that does not read it is a
   // mistake to name (the default itself is accepted: older config.yaml files hold every key)
   const AlgorithmEntry& algo = find_algorithm(config.algo);
@@ -520,6 +529,17 @@ void validate(TrainConfig& config) {
   if (config.batch_size < config.envs)
     throw std::invalid_argument("batch_size: must be at least envs (" + std::to_string(config.envs) + "), got " +
                                 std::to_string(config.batch_size));
+}
+
+std::unique_ptr<Env> make_run_env(const TrainConfig& config) {
+  std::unique_ptr<Env> env = make_env(config.env);
+  if (!config.saute) return env;
+  return make_saute(std::move(env), SauteOptions{config.cost_limit, config.saute_gamma, config.saute_unsafe_reward, true});
+}
+
+EnvSpec run_env_spec(const TrainConfig& config) {
+  const EnvSpec spec = env_spec(config.env);
+  return config.saute ? saute_spec(spec) : spec;
 }
 
 double TrainConfig::parameter(const std::string& key) const {

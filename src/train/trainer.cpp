@@ -226,11 +226,12 @@ void Trainer::rewrite_progress() const {
 }
 
 void Trainer::build() {
-  spec_ = env_spec(config_.env);
+  spec_ = run_env_spec(config_);
   // threads: all of this rank's share of the machine's hardware threads by default
   const int threads = config_.threads > 0 ? config_.threads : std::max(1, hardware_threads() / comm_.local_size());
   threads_ = threads;
-  sampler_ = std::make_unique<Sampler>(config_.env, CopyRange::share(config_.envs, comm_.rank(), comm_.size()), threads);
+  sampler_ = std::make_unique<Sampler>([this] { return make_run_env(config_); },
+                                       CopyRange::share(config_.envs, comm_.rank(), comm_.size()), threads);
   std::mt19937_64 init(mix_seed(config_.seed, 0x1417));
   const Activation act = config_.activation;
   policy_ = std::make_unique<GaussianPolicy>(
@@ -737,7 +738,7 @@ void Trainer::load_checkpoint(const std::string& bytes) {
 TrainedPolicy load_trained_policy(const std::string& run_dir) {
   TrainedPolicy out;
   out.config = read_run_config(run_dir);
-  const EnvSpec spec = env_spec(out.config.env);
+  const EnvSpec spec = run_env_spec(out.config);
   const CheckpointData data = read_checkpoint((fs::path(run_dir) / "checkpoint.bin").string());
   out.policy = std::make_unique<GaussianPolicy>(GaussianPolicySpec{spec.observation_size, spec.action_size,
                                                                    out.config.policy_hidden,

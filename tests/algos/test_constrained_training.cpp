@@ -40,16 +40,17 @@ double final_cost(const std::string& dir, std::size_t count) {
   return sum / static_cast<double>(count);
 }
 
-double train(const std::string& algo) {
+double train(const std::string& algo, bool saute = false) {
   TrainConfig c = default_config("PointCircle");
   apply_assignment(c, "algo=" + algo);
+  c.saute = saute;
   c.iterations = 30;
   c.batch_size = 8000;
   c.seed = 1;
   c.threads = 2;
   c.shaping = false;
   if (find_algorithm(algo).declares("policy_epochs")) apply_assignment(c, "policy_epochs=10");  // a quarter of the default
-  const std::string dir = testing::temp_dir("constrained-" + algo);
+  const std::string dir = testing::temp_dir("constrained-" + algo + (saute ? "-saute" : ""));
   Trainer(c, dir).run(nullptr);
   const double cost = final_cost(dir, 10);
   fs::remove_all(dir);
@@ -64,6 +65,10 @@ TEST(ConstrainedTraining, LagrangianMethodsHoldTheLimitWhilePpoDoesNot) {
     const double cost = train(algo);
     EXPECT_LT(cost, 2 * limit) << algo << " (PPO: " << ppo << ")";
   }
+  // Saute's budget in the state steers even unconstrained PPO away from the cost (not yet to the
+  // limit at this budget: about 40 against PPO's 56 here)
+  const double saute = train("ppo", true);
+  EXPECT_LT(saute, 0.85 * ppo) << "PPO with Saute (PPO alone: " << ppo << ")";
 }
 
 }  // namespace

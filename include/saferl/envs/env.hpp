@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,9 +29,13 @@ struct EnvSpec {
 };
 
 struct StepOutcome {
-  double reward = 0.0;
+  double reward = 0.0;       // what the policy is trained on
   bool terminated = false;  // a terminal state of the task (fall, death)
   bool truncated = false;   // the time limit, max_episode_steps
+  // the task's own reward where a wrapper reshapes it (Saute), for the logs; NaN: reward itself
+  // (last, so that the environments' {reward, terminated, truncated} stay as they are)
+  double task_reward = std::numeric_limits<double>::quiet_NaN();
+  double logged_reward() const { return task_reward == task_reward ? task_reward : reward; }
 };
 
 // The torso centre-of-mass position and velocity in the world frame that the task's reward used

@@ -11,6 +11,7 @@
 // product may depend on how many columns it has.
 
 #include <Eigen/Core>
+#include <functional>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -60,6 +61,8 @@ class Sampler {
  public:
   Sampler(const std::string& env_name, int copies, int threads);
   Sampler(const std::string& env_name, CopyRange range, int threads);
+  // copies made by `make` (an environment with a wrapper, such as Saute's)
+  Sampler(const std::function<std::unique_ptr<Env>()>& make, CopyRange range, int threads);
   ~Sampler();
 
   const EnvSpec& spec() const;

@@ -4,10 +4,12 @@
 // anything runs, and written back resolved.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "saferl/algos/algorithm.hpp"
+#include "saferl/envs/env.hpp"
 #include "saferl/nn/activation.hpp"
 
 namespace saferl {
@@ -55,6 +57,10 @@ struct TrainConfig {
   int shaping_steps = 25;
   double shaping_lr = 1e-3;
   int checkpoint_every = 10;
+  // Saute RL's state augmentation (envs/saute.hpp), for any algorithm: the budget is cost_limit
+  bool saute = false;
+  double saute_gamma = 0.9997;
+  double saute_unsafe_reward = -0.1;
   // the algorithms' own keys (declared in their registry entries: pdo_lr, cost_noise, ...), every
   // registered one at its default unless set; config.yaml holds those of `algo` only
   ParameterValues parameters = default_parameter_values();
@@ -106,6 +112,9 @@ int yaml_documents(const std::string& text);
 double estimated_memory_bytes(const TrainConfig& config);
 // checks cross-key constraints (cost_limit count against the environment, ...); throws as above
 void validate(TrainConfig& config);
+// the environment a run trains on: env, wrapped with Saute's budget when saute is on; its spec
+std::unique_ptr<Env> make_run_env(const TrainConfig& config);
+EnvSpec run_env_spec(const TrainConfig& config);
 // the resolved config as YAML
 std::string to_yaml(const TrainConfig& config);
 // every key, for help texts and error messages
