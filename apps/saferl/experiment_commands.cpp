@@ -263,7 +263,8 @@ int run_plot(const PlotOptions& o) {
   const fs::path& work = scratch.path;
   const std::string partial = o.out + ".partial-" + std::to_string(::getpid());
   std::ostringstream gp;
-  gp << "set terminal pngcairo size 1200,450 font ',10'\nset output " << quote(partial) << "\n";
+  // noenhanced: labels are run names (ppo_lag), not gnuplot markup (where _ would subscript)
+  gp << "set terminal pngcairo noenhanced size 1200,450 font ',10'\nset output " << quote(partial) << "\n";
   if (!o.trajectory.empty()) {
     // Figure 5: the path of the agent, the target circle, the x_lim boundaries
     const auto rows = read_csv(o.trajectory);
@@ -327,12 +328,15 @@ int run_plot(const PlotOptions& o) {
     s.costs.push_back(c);
     s.shaped.push_back(sh);
   }
-  const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf"};
+  // 14 colours (a run with more groups reuses them, with a dash pattern per round)
+  const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf",
+                          "#e377c2", "#7f7f7f", "#bcbd22", "#000080", "#800000", "#008080", "#ff00ff"};
+  constexpr int kColors = 14;
   std::ostringstream ret_plot, cost_plot;
   int g = 0;
   double limit = 0;
   for (const auto& [label, s] : groups) {
-    const std::string color = colors[g % 7];
+    const std::string color = colors[g % kColors];
     const std::string base = (work / ("g" + std::to_string(g))).string();
     std::ofstream(base + ".ret") << [&] { std::ostringstream x; write_band(x, s.returns); return x.str(); }();
     std::ofstream(base + ".cost") << [&] { std::ostringstream x; write_band(x, s.costs); return x.str(); }();
