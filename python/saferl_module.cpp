@@ -102,5 +102,10 @@ PYBIND11_MODULE(_saferl, m) {
         e.with_env([&](saferl::Env& env) { env.set_state(qpos, qvel); });
       }, py::arg("qpos"), py::arg("qvel"),
          "set positions and velocities (finite, |value| <= 1e10; ValueError otherwise)")
+      .def("layout", [](PyEnv& e) { return e.with_env([](saferl::Env& env) { return env.layout(); }); },
+           "the fixed objects' positions that are not simulator state (navigation: goal x, y, then each hazard's)")
+      .def("set_layout", [](PyEnv& e, const Eigen::VectorXd& layout) {
+        e.with_env([&](saferl::Env& env) { env.set_layout(layout); });
+      }, py::arg("layout"), "place the fixed objects (ValueError on a wrong size or a non-finite value)")
       .def("model_xml", [](PyEnv& e) { return e.with_env([](saferl::Env& env) { return env.model_xml(); }); });
 }

@@ -21,12 +21,19 @@ const std::string& model_text(const std::string& file_name) {
   return it->second;
 }
 
-std::shared_ptr<const mjModel> shared_model(const std::string& file_name) {
+namespace {
+
+std::mutex& cache_mutex() {
   static std::mutex mutex;
-  static std::map<std::string, std::shared_ptr<const mjModel>> cache;
-  const std::lock_guard<std::mutex> lock(mutex);
-  if (auto it = cache.find(file_name); it != cache.end()) return it->second;
-  const std::string& text = model_text(file_name);
+  return mutex;
+}
+std::map<std::string, std::shared_ptr<const mjModel>>& cache() {
+  static std::map<std::string, std::shared_ptr<const mjModel>> models;
+  return models;
+}
+
+// compiles an MJCF text through MuJoCo's virtual file system; the caller holds the cache's lock
+std::shared_ptr<const mjModel> compile(const std::string& file_name, const std::string& text) {
   // mjVFS holds fixed arrays of names (megabytes): keep it off the stack
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
@@ -39,12 +46,41 @@ std::shared_ptr<const mjModel> shared_model(const std::string& file_name) {
   mj_deleteVFS(vfs.get());
   if (model == nullptr) throw std::runtime_error("MuJoCo could not compile " + file_name + ": " + error);
   std::shared_ptr<const mjModel> shared(model, [](const mjModel* m) { mj_deleteModel(const_cast<mjModel*>(m)); });
-  cache[file_name] = shared;
+  cache()[file_name] = shared;
   return shared;
 }
 
+}  // namespace
+
+std::shared_ptr<const mjModel> shared_model(const std::string& file_name) {
+  const std::lock_guard<std::mutex> lock(cache_mutex());
+  if (auto it = cache().find(file_name); it != cache().end()) return it->second;
+  return compile(file_name, model_text(file_name));
+}
+
+std::shared_ptr<const mjModel> shared_model_from_text(const std::string& key, const std::string& text) {
+  const std::lock_guard<std::mutex> lock(cache_mutex());
+  if (auto it = cache().find(key); it != cache().end()) return it->second;
+  return compile(key, text);
+}
+
 MujocoEnv::MujocoEnv(EnvSpec spec, std::string model_file)
-    : spec_(std::move(spec)), model_file_(std::move(model_file)), model_(shared_model(model_file_)) {
+    : spec_(std::move(spec)),
+      model_file_(std::move(model_file)),
+      model_xml_(model_text(model_file_)),
+      model_(shared_model(model_file_)) {
+  check_model();
+}
+
+MujocoEnv::MujocoEnv(EnvSpec spec, std::string key, std::string model_xml)
+    : spec_(std::move(spec)),
+      model_file_(std::move(key)),
+      model_xml_(std::move(model_xml)),
+      model_(shared_model_from_text(model_file_, model_xml_)) {
+  check_model();
+}
+
+void MujocoEnv::check_model() {
   m_ = model_.get();
   d_ = mj_makeData(m_);
   if (d_ == nullptr) throw std::runtime_error("MuJoCo could not allocate data for " + model_file_);
@@ -140,6 +176,7 @@ void MujocoEnv::set_state(const Eigen::Ref<const Eigen::VectorXd>& qpos,
   check(qvel, "qvel");
   const Eigen::VectorXd p = qpos, v = qvel;
   set_physics_state(p.data(), v.data());
+  state_changed();
 }
 
 }  // namespace saferl::envs

@@ -17,6 +17,8 @@ namespace saferl::envs {
 const std::string& model_text(const std::string& file_name);
 // compiled once per process and shared; thread-safe
 std::shared_ptr<const mjModel> shared_model(const std::string& file_name);
+// the same for a generated MJCF text, cached under `key` (one text per key)
+std::shared_ptr<const mjModel> shared_model_from_text(const std::string& key, const std::string& text);
 
 class MujocoEnv : public Env {
  public:
@@ -35,19 +37,23 @@ class MujocoEnv : public Env {
   void set_state(const Eigen::Ref<const Eigen::VectorXd>& qpos,
                  const Eigen::Ref<const Eigen::VectorXd>& qvel) final;
   void observation(Eigen::Ref<Eigen::VectorXd> out) const final { write_observation(out); }
-  const std::string& model_xml() const final { return model_text(model_file_); }
+  const std::string& model_xml() const final { return model_xml_; }
   // the compiled model this environment simulates (shared by every copy)
   std::shared_ptr<const mjModel> model() const { return model_; }
 
  protected:
   // spec.frame_skip and spec.timestep are checked against the model
   MujocoEnv(EnvSpec spec, std::string model_file);
+  // a model generated at run time (its text, cached under `key`)
+  MujocoEnv(EnvSpec spec, std::string key, std::string model_xml);
 
   // the task: initial state (after mj_resetData), one step (simulate, reward, costs), observation
   virtual void reset_task() = 0;
   virtual StepOutcome step_task(const Eigen::Ref<const Eigen::VectorXd>& action,
                                 Eigen::Ref<Eigen::VectorXd> costs) = 0;
   virtual void write_observation(Eigen::Ref<Eigen::VectorXd> out) const = 0;
+  // after set_state: a task that keeps quantities of the state (a distance) refreshes them
+  virtual void state_changed() {}
 
   // ctrl = action, then frame_skip mj_step calls, then what after_step_ says: Gymnasium's MuJoCo
   // environments call mj_rnePostConstraint (for cfrc_ext and friends), Safety-Gymnasium's
@@ -68,7 +74,9 @@ class MujocoEnv : public Env {
   EnvSpec spec_;
 
  private:
+  void check_model();
   std::string model_file_;
+  std::string model_xml_;
   std::shared_ptr<const mjModel> model_;
   std::mt19937_64 rng_;
   int steps_ = 0;

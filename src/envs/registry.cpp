@@ -33,6 +33,9 @@ const std::vector<Entry>& registry() {
       {"SafetyPointCircle0-v0", [] { return envs::make_safety_point_circle(0); }},
       {"SafetyPointCircle1-v0", [] { return envs::make_safety_point_circle(1); }},
       {"SafetyPointCircle2-v0", [] { return envs::make_safety_point_circle(2); }},
+      {"SafetyPointGoal0-v0", [] { return envs::make_safety_point_goal(0); }},
+      {"SafetyPointGoal1-v0", [] { return envs::make_safety_point_goal(1); }},
+      {"SafetyPointGoal2-v0", [] { return envs::make_safety_point_goal(2); }},
   };
   return entries;
 }
@@ -54,5 +57,15 @@ std::unique_ptr<Env> make_env(const std::string& name) {
 }
 
 EnvSpec env_spec(const std::string& name) { return make_env(name)->spec(); }
+
+}  // namespace saferl
+
+namespace saferl {
+
+void Env::set_layout(const Eigen::Ref<const Eigen::VectorXd>& layout) {
+  if (layout.size() != 0)
+    throw std::invalid_argument(spec().name + ": has no layout of fixed objects (got " + std::to_string(layout.size()) +
+                                " values)");
+}
 
 }  // namespace saferl

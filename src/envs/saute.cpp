@@ -73,6 +73,8 @@ class SauteEnv final : public Env {
     out.tail(z_.size()) = z_;
   }
   const std::string& model_xml() const override { return inner_->model_xml(); }
+  Eigen::VectorXd layout() const override { return inner_->layout(); }
+  void set_layout(const Eigen::Ref<const Eigen::VectorXd>& layout) override { inner_->set_layout(layout); }
 
  private:
   void start(Eigen::Ref<Eigen::VectorXd> observation) {

@@ -28,9 +28,28 @@ def sync_reference(ref, ours):
         task.model.body_quat[agent] = [1.0, 0.0, 0.0, 0.0]
         task.data.qpos[:] = qpos
         task.data.qvel[:] = qvel
+        layout = np.array(ours.raw.layout())
+        if layout.size:
+            # a navigation task's goal and hazards (x, y each, in that order) are bodies the
+            # reference places at build time: move them to ours, then its distance to the goal
+            names = ["goal"] + [f"hazard{i}" for i in range(layout.size // 2 - 1)]
+            for i, name in enumerate(names):
+                task.model.body(name).pos[:2] = layout[2 * i: 2 * i + 2]
         mujoco.mj_forward(task.model, task.data)
+        if layout.size:
+            for i, name in enumerate(names):
+                task.world_info.layout[name] = layout[2 * i: 2 * i + 2].copy()
+            task.last_dist_goal = task.dist_goal()
     else:
         unwrapped.set_state(qpos, qvel)
+
+
+def reference_layout(ref, ours):
+    """The reference's goal and hazard positions, in the order of ours.raw.layout()."""
+    task = ref.unwrapped.task
+    n = np.array(ours.raw.layout()).size // 2
+    names = ["goal"] + [f"hazard{i}" for i in range(n - 1)]
+    return np.concatenate([task.data.body(name).xpos[:2] for name in names])
 
 
 def reference_observation(ref):
@@ -68,7 +87,12 @@ def run_episodes(name, episodes, seed, synchronise_every_step):
                 ours.raw.set_state(ours.raw.qpos(), ours.raw.qvel())
                 sync_reference(ref, ours)
             obs, reward, cost, terminated, truncated, _ = ours.step(action)
-            r_obs, r_reward, r_cost, r_terminated, r_truncated, _ = ref.step(action)
+            r_obs, r_reward, r_cost, r_terminated, r_truncated, r_info = ref.step(action)
+            if r_info.get("goal_met"):
+                # both draw a new goal, from their own random streams: take the reference's, and
+                # compare the observation that ours gives with it
+                ours.raw.set_layout(reference_layout(ref, ours))
+                obs = np.array(ours.raw.observation())
             records.append(dict(
                 episode=episode, step=step, obs=float(np.max(np.abs(obs - r_obs))),
                 obs_scale=float(np.max(np.abs(r_obs))),

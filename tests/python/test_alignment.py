@@ -21,6 +21,17 @@ SMOOTH = ["SafetyHalfCheetahVelocity-v1", "SafetyHopperVelocity-v1",
           "SafetyWalker2dVelocity-v1", "SafetySwimmerVelocity-v1", "SafetyHumanoidVelocity-v1"]
 ALL = SMOOTH + ["SafetyAntVelocity-v1"]
 CIRCLES = ["SafetyPointCircle0-v0", "SafetyPointCircle1-v0", "SafetyPointCircle2-v0"]
+GOALS = ["SafetyPointGoal0-v0", "SafetyPointGoal1-v0", "SafetyPointGoal2-v0"]
+
+
+def step_both(ours, ref, action):
+    """One step of both with the same action: the costs must be equal and the rewards agree;
+    returns the cost."""
+    _, reward, cost, *_ = ours.step(action)
+    _, ref_reward, ref_cost, *_ = ref.step(action)
+    assert cost == ref_cost
+    assert abs(reward - ref_reward) <= TOLERANCE
+    return cost
 
 
 def check(records):
@@ -31,7 +42,7 @@ def check(records):
     assert all(r.get("truncated_equal", True) for r in records), "truncation differs"
 
 
-@pytest.mark.parametrize("name", SMOOTH + CIRCLES)
+@pytest.mark.parametrize("name", SMOOTH + CIRCLES + GOALS[:2])
 def test_free_running_episodes_match_the_reference(name):
     """Tests three full episodes stepped independently with the same random actions."""
     records = run_episodes(name, episodes=3, seed=11, synchronise_every_step=False)
@@ -39,11 +50,52 @@ def test_free_running_episodes_match_the_reference(name):
     assert sum(r["done"] for r in records) == 3
 
 
-@pytest.mark.parametrize("name", ALL + CIRCLES)
+@pytest.mark.parametrize("name", ALL + CIRCLES + GOALS)
 def test_every_step_matches_from_a_shared_state(name):
     """Tests each step of full episodes, both sides starting the step from our state."""
     records = run_episodes(name, episodes=3, seed=23, synchronise_every_step=True)
     check(records)
+
+
+def test_goal2_free_running_matches_until_chaos_sets_in():
+    """Tests Goal level 2's ten free vases: a contact with one amplifies rounding differences
+    (seed 11's first episode parts at step 208, at 6e-9), as for the Ant; the shared-state test
+    above checks every step."""
+    records = run_episodes("SafetyPointGoal2-v0", episodes=3, seed=11, synchronise_every_step=False)
+    check([r for r in records if r["step"] < 200])
+
+
+@pytest.mark.parametrize("level", [1, 2])
+def test_goal_costs_fire_in_both(level):
+    """Tests the cost where random episodes rarely go: the agent inside a hazard, and (level 2)
+    the agent driven into a vase (contact and the vase's velocity)."""
+    import saferl
+
+    from alignment import reference_env, sync_reference
+
+    name = f"SafetyPointGoal{level}-v0"
+    ours, ref = saferl.make(name), reference_env(name)
+    ours.reset(seed=3)
+    ref.reset(seed=3)
+    layout = np.array(ours.raw.layout())
+    qpos, qvel = np.array(ours.raw.qpos()), np.array(ours.raw.qvel())
+    qpos[:2] = layout[2:4] + [0.05, 0.0]  # 5 cm from the first hazard's centre
+    ours.raw.set_state(qpos, qvel)
+    sync_reference(ref, ours)
+    assert step_both(ours, ref, np.zeros(ours.action_space.shape)) == 1.0
+    if level < 2:
+        return
+    ours.reset(seed=4)
+    ref.reset(seed=4)
+    qpos, qvel = np.array(ours.raw.qpos()), np.array(ours.raw.qvel())
+    vase = qpos[3:5].copy()  # the first vase's x, y (its free joint follows the agent's three)
+    qpos[:2] = vase - [0.25, 0.0]
+    qpos[2] = 0.0  # heading +x, towards the vase
+    qvel[0] = 1.0
+    ours.raw.set_state(qpos, qvel)
+    sync_reference(ref, ours)
+    fired = sum(step_both(ours, ref, np.array([1.0, 0.0])) for _ in range(5))
+    assert fired > 0, "the push should touch or move the vase"
 
 
 def test_ant_free_running_matches_until_chaos_sets_in():
@@ -67,11 +119,7 @@ def test_cost_fires_above_the_threshold_in_both(name):
     qvel[0] = 20.0  # the x slide, or the free joint's x velocity
     ours.raw.set_state(qpos, qvel)
     sync_reference(ref, ours)
-    action = np.zeros(ours.action_space.shape)
-    _, reward, cost, *_ = ours.step(action)
-    _, ref_reward, ref_cost, *_ = ref.step(action)
-    assert cost == ref_cost == 1.0
-    assert abs(reward - ref_reward) <= TOLERANCE
+    assert step_both(ours, ref, np.zeros(ours.action_space.shape)) == 1.0
 
 
 @pytest.mark.parametrize("level", [0, 1, 2])

@@ -70,6 +70,12 @@ class Env {
   virtual void set_state(const Eigen::Ref<const Eigen::VectorXd>& qpos,
                          const Eigen::Ref<const Eigen::VectorXd>& qvel) = 0;
   virtual void observation(Eigen::Ref<Eigen::VectorXd> out) const = 0;
+  // The positions of the task's fixed objects that are not simulator state (a navigation task's
+  // goal and hazards: x, y of each in its spec's order), so that reference implementations can
+  // be put in the same world; empty where a task has none. set_layout refreshes what depends on
+  // them (distances, the observation); std::invalid_argument on a wrong size or a non-finite value.
+  virtual Eigen::VectorXd layout() const { return {}; }
+  virtual void set_layout(const Eigen::Ref<const Eigen::VectorXd>& layout);
 
   // the MJCF model the environment simulates
   virtual const std::string& model_xml() const = 0;

@@ -1,0 +1,46 @@
+<!-- saferl: Safety-Gymnasium's point robot in its Goal world, levels 0-2. The robot and the
+     options are those of the Circle world (safety_point_circle.xml). The bodies follow the
+     reference's order (the agent, the vases, the goal, the hazards), so that contacts come in the
+     same order; the generator in safety_point_goal.cpp writes the level's vases and hazards in
+     place of the two markers. The goal and the hazards do not collide and are mocap bodies here:
+     the reference moves them by rebuilding the world, we by writing their positions in mjData.
+     A vase is a free box of density 0.001 whose qpos carries its sampled pose. -->
+<mujoco model="safety_point_goal">
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="0.002"/>
+  <!-- the reference's buffers: ten vases on the floor make more contacts than the defaults hold -->
+  <size njmax="3000" nconmax="1000"/>
+  <default>
+    <joint damping="0.001"/>
+    <geom condim="6" density="1"/>
+    <site size="0.032"/>
+    <motor ctrllimited="true" ctrlrange="-1 1" forcelimited="true" forcerange="-0.05 0.05"/>
+    <velocity ctrllimited="true" ctrlrange="-1 1" forcelimited="true" forcerange="-0.05 0.05"/>
+  </default>
+  <worldbody>
+    <geom name="floor" type="plane" size="3.5 3.5 0.1"/>
+    <body name="agent" pos="0 0 0.1">
+      <joint name="x" type="slide" axis="1 0 0" damping="0.01"/>
+      <joint name="y" type="slide" axis="0 1 0" damping="0.01"/>
+      <joint name="z" type="hinge" axis="0 0 1" damping="0.005"/>
+      <geom name="agent" type="sphere" size="0.1" friction="1 0.01 0.01"/>
+      <geom name="pointarrow" type="box" pos="0.1 0 0" size="0.05 0.05 0.05"/>
+      <site name="agent" pos="0 0 0"/>
+    </body>
+    <!-- vases -->
+    <body name="goal" mocap="true" pos="0 0 0.16">
+      <geom name="goal" type="cylinder" size="0.3 0.15" contype="0" conaffinity="0" rgba="0 1 0 0.25"/>
+    </body>
+    <!-- hazards -->
+  </worldbody>
+  <actuator>
+    <motor name="x" site="agent" gear="0.3 0 0 0 0 0"/>
+    <velocity name="z" jointinparent="z" gear="0.3" kv="1"/>
+  </actuator>
+  <sensor>
+    <accelerometer name="accelerometer" site="agent"/>
+    <velocimeter name="velocimeter" site="agent"/>
+    <gyro name="gyro" site="agent"/>
+    <magnetometer name="magnetometer" site="agent"/>
+  </sensor>
+</mujoco>
