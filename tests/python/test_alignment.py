@@ -145,3 +145,49 @@ def test_circle_boundary_costs_match(level, where):
     want = 0.0 if level == 0 else float(in_x or (level == 2 and in_y))
     assert cost == ref_cost == want
     assert abs(reward - ref_reward) <= TOLERANCE
+
+
+def ks_statistic(a, b):
+    """The two-sample Kolmogorov-Smirnov statistic: the largest gap between the empirical CDFs."""
+    a, b = np.sort(a), np.sort(b)
+    values = np.concatenate([a, b])
+    return float(np.max(np.abs(np.searchsorted(a, values, side="right") / a.size -
+                               np.searchsorted(b, values, side="right") / b.size)))
+
+
+@pytest.mark.parametrize("level", [1, 2])
+def test_goal_layouts_come_from_the_reference_distribution(level):
+    """Tests the sampled worlds: 1,000 of our resets against 1,000 layouts of the reference's own
+    sampler (its build_layout and goal redraw, without rebuilding its world, which takes seconds
+    a reset), by KS statistics of the agent's position, its distance to the goal and to the
+    nearest hazard, a hazard's and a vase's position. The bound 0.087 is the 0.1% critical value
+    for two samples of 1,000 (1.95 sqrt(2 / 1000)); the seeds are fixed, so the test is exact."""
+    import saferl
+
+    from alignment import reference_env
+
+    name = f"SafetyPointGoal{level}-v0"
+    ours, ref = saferl.make(name), reference_env(name)
+    ref.reset(seed=0)
+    generator = ref.unwrapped.task.random_generator
+    hazards = 8 if level == 1 else 10
+
+    def features(agent, goal, hazard_xy, vase):
+        d_hazard = min(np.hypot(*(agent - h)) for h in hazard_xy)
+        return [agent[0], agent[1], np.hypot(*(agent - goal)), d_hazard, hazard_xy[0][0], vase[1]]
+
+    ref_rows, our_rows = [], []
+    for _ in range(1000):
+        layout = generator.build_layout()
+        del layout["goal"]
+        while not generator.sample_goal_position():
+            pass
+        ref_rows.append(features(layout["agent"], layout["goal"], [layout[f"hazard{i}"] for i in range(hazards)],
+                                 layout["vase0"]))
+    for seed in range(1000):
+        ours.reset(seed=seed)
+        lay, qpos = np.array(ours.raw.layout()), np.array(ours.raw.qpos())
+        our_rows.append(features(qpos[:2], lay[:2], [lay[2 + 2 * i: 4 + 2 * i] for i in range(hazards)], qpos[3:5]))
+    ref_rows, our_rows = np.array(ref_rows), np.array(our_rows)
+    for j, what in enumerate(["agent x", "agent y", "goal distance", "nearest hazard", "hazard0 x", "vase0 y"]):
+        assert ks_statistic(ref_rows[:, j], our_rows[:, j]) < 0.087, what
