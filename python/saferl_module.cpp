@@ -4,9 +4,16 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <filesystem>
 #include <mutex>
+#include <optional>
+#include <random>
+#include <sstream>
 
 #include <saferl/envs/env.hpp>
+#include <saferl/rl/sampler.hpp>
+#include <saferl/train/files.hpp>
+#include <saferl/train/trainer.hpp>
 #include <saferl/version.hpp>
 
 namespace py = pybind11;
@@ -63,6 +70,126 @@ class PyEnv {
   std::mutex mutex_;
 };
 
+// progress.csv's last row as {column: value} (numbers as floats, the policy hash as text)
+py::dict last_progress_row(const std::string& run_dir) {
+  std::istringstream in(saferl::read_file((std::filesystem::path(run_dir) / "progress.csv").string()));
+  std::string header, line, last;
+  std::getline(in, header);
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  const auto split = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream ss(text);
+    for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+    if (!text.empty() && text.back() == ',') out.emplace_back();
+    return out;
+  };
+  const std::vector<std::string> names = split(header), values = split(last);
+  py::dict row;
+  for (std::size_t i = 0; i < names.size() && i < values.size(); ++i) {
+    const std::string& v = values[i];
+    if (names[i] == "policy_hash") {
+      row[py::str(names[i])] = v;
+    } else if (v.empty()) {
+      row[py::str(names[i])] = py::float_(std::nan(""));
+    } else {
+      try {
+        row[py::str(names[i])] = py::float_(std::stod(v));
+      } catch (const std::exception&) {
+        row[py::str(names[i])] = v;
+      }
+    }
+  }
+  return row;
+}
+
+// Trains until the target, one iteration at a time with the interpreter lock released; between
+// iterations the callback sees the progress row (a false return stops the run) and a pending
+// Ctrl-C is taken. A stopped run writes its checkpoint first, so saferl.resume continues it.
+py::dict run_trainer(saferl::Trainer& trainer, const py::object& callback) {
+  bool stopped = false;
+  while (trainer.iteration() < trainer.config().iterations) {
+    {
+      py::gil_scoped_release release;
+      trainer.iterate(nullptr);
+    }
+    bool stop = false;
+    if (PyErr_CheckSignals() != 0) {
+      // KeyboardInterrupt: the checkpoint first, then the exception
+      if (trainer.iteration() % trainer.config().checkpoint_every != 0) trainer.save_checkpoint();
+      throw py::error_already_set();
+    }
+    if (!callback.is_none()) {
+      const py::object keep = callback(last_progress_row(trainer.run_dir()));
+      stop = !keep.is_none() && !keep.cast<bool>();
+    }
+    if (stop && trainer.iteration() < trainer.config().iterations) {
+      if (trainer.iteration() % trainer.config().checkpoint_every != 0) trainer.save_checkpoint();
+      stopped = true;
+      break;
+    }
+  }
+  py::dict out;
+  out["run_dir"] = trainer.run_dir();
+  out["iterations"] = trainer.iteration();
+  out["stopped"] = stopped;
+  return out;
+}
+
+// a trained policy: its mean network and normaliser
+class PyPolicy {
+ public:
+  explicit PyPolicy(const std::string& run_dir) : trained_(saferl::load_trained_policy(run_dir)), run_dir_(run_dir) {}
+
+  // one observation (d) or a batch (N x d, rows); the mean action, or a sample of the policy
+  Eigen::MatrixXd act(const Eigen::MatrixXd& observations, bool deterministic, std::uint64_t seed) {
+    const int d = trained_.policy->observation_size();
+    Eigen::MatrixXd obs = observations;
+    if (obs.cols() != d && obs.rows() == d && obs.cols() == 1) obs.transposeInPlace();
+    if (obs.cols() != d)
+      throw std::invalid_argument("act: observations must have " + std::to_string(d) + " entries (or N x " +
+                                  std::to_string(d) + " rows), got " + std::to_string(obs.rows()) + " x " +
+                                  std::to_string(obs.cols()));
+    if (!obs.allFinite()) throw std::invalid_argument("act: observations must be finite");
+    const Eigen::MatrixXd columns = obs.transpose();
+    Eigen::MatrixXd normalized(columns.rows(), columns.cols());
+    trained_.normalizer.apply(columns, normalized);
+    saferl::PolicyWorkspace ws;
+    Eigen::MatrixXd actions = trained_.policy->mean(normalized, ws);
+    if (!deterministic) {
+      std::mt19937_64 rng(seed);
+      std::normal_distribution<double> normal;
+      const Eigen::VectorXd std_dev = trained_.policy->log_std().array().exp();
+      for (Eigen::Index c = 0; c < actions.cols(); ++c)
+        for (Eigen::Index r = 0; r < actions.rows(); ++r) actions(r, c) += std_dev(r) * normal(rng);
+    }
+    return actions.transpose();
+  }
+
+  py::dict evaluate(int episodes, std::uint64_t seed, bool deterministic) {
+    saferl::Sampler::EvaluationResult result;
+    {
+      py::gil_scoped_release release;
+      saferl::Sampler sampler([this] { return saferl::make_run_env(trained_.config); }, saferl::CopyRange{0, 1, 1}, 1);
+      result = sampler.evaluate(*trained_.policy, trained_.normalizer, seed, episodes, deterministic);
+    }
+    py::dict out;
+    out["returns"] = result.returns;
+    std::vector<std::vector<double>> costs;
+    for (const Eigen::VectorXd& c : result.costs) costs.emplace_back(c.data(), c.data() + c.size());
+    out["costs"] = costs;
+    out["lengths"] = result.lengths;
+    return out;
+  }
+
+  const saferl::TrainConfig& config() const { return trained_.config; }
+  int iteration() const { return trained_.iteration; }
+
+ private:
+  saferl::TrainedPolicy trained_;
+  std::string run_dir_;
+};
+
 }  // namespace
 
 PYBIND11_MODULE(_saferl, m) {
@@ -83,6 +210,34 @@ PYBIND11_MODULE(_saferl, m) {
       .def_readonly("description", &saferl::EnvSpec::description)
       .def_property_readonly("dt", &saferl::EnvSpec::control_dt);
   m.def("env_spec", &saferl::env_spec, py::arg("name"));
+
+  m.def("_train", [](const std::vector<std::pair<std::string, std::string>>& keys, const std::string& out,
+                     const py::object& callback) {
+    // each key as a --set would be: the same resolution (defaults < these), the same errors
+    saferl::ConfigSources sources;
+    for (const auto& [key, value] : keys) sources.sets.push_back({"config", key, value});
+    const saferl::TrainConfig config = saferl::resolve_config(sources);
+    saferl::Trainer trainer(config, out);
+    return run_trainer(trainer, callback);
+  }, py::arg("keys"), py::arg("out"), py::arg("callback"));
+  m.def("_resume", [](const std::string& run_dir, std::optional<int> iterations, const py::object& callback) {
+    std::vector<saferl::ConfigAssignment> changes;
+    if (iterations) changes.push_back({"iterations", "iterations", std::to_string(*iterations)});
+    const std::unique_ptr<saferl::Trainer> trainer = saferl::Trainer::resume(run_dir, changes);
+    return run_trainer(*trainer, callback);
+  }, py::arg("run_dir"), py::arg("iterations"), py::arg("callback"));
+  m.def("_evaluation_reset_seed", [](std::uint64_t seed, std::uint64_t episode) {
+    return saferl::mix_seed(seed, episode, 0xe7a1);
+  }, "the environment seed of episode `episode` of Policy.evaluate(seed=seed) (for checks of act)");
+  py::class_<PyPolicy>(m, "_Policy")
+      .def(py::init<const std::string&>(), py::arg("run_dir"))
+      .def("act", &PyPolicy::act, py::arg("observations"), py::arg("deterministic"), py::arg("seed"))
+      .def("evaluate", &PyPolicy::evaluate, py::arg("episodes"), py::arg("seed"), py::arg("deterministic"))
+      .def_property_readonly("env", [](const PyPolicy& p) { return p.config().env; })
+      .def_property_readonly("algo", [](const PyPolicy& p) { return p.config().algo; })
+      .def_property_readonly("iteration", &PyPolicy::iteration)
+      .def_property_readonly("cost_limit", [](const PyPolicy& p) { return p.config().cost_limit; })
+      .def_property_readonly("config_yaml", [](const PyPolicy& p) { return saferl::to_yaml(p.config()); });
 
   py::class_<PyEnv>(m, "Env")
       .def(py::init<const std::string&>(), py::arg("name"))

@@ -7,12 +7,20 @@
 
 ``step`` returns the cost as Safety-Gymnasium does: a float after the reward. With several
 constraints it is their sum, and ``info["costs"]`` maps each cost's name to its value.
+
+Training runs the C++ trainer; a trained policy acts from numpy:
+
+    run = saferl.train(env="PointCircle", algo="cpo", config={"iterations": 20}, out="runs/pc")
+    policy = saferl.load("runs/pc")
+    action = policy.act(obs)                      # one observation, or a batch (N x d)
+    result = policy.evaluate(episodes=10)         # {"returns": [...], "costs": [...], ...}
 """
 
 import numpy as np
 
 from ._saferl import Env as _Env
 from ._saferl import EnvSpec, __version__, env_names, env_spec
+from ._saferl import _Policy, _resume, _train
 
 try:
     import gymnasium as _gym
@@ -20,7 +28,8 @@ try:
 except ImportError:  # the raw environments work without Gymnasium
     _gym = None
 
-__all__ = ["make", "env_names", "env_spec", "EnvSpec", "SaferlEnv", "__version__"]
+__all__ = ["make", "env_names", "env_spec", "EnvSpec", "SaferlEnv", "train", "resume", "load", "Policy",
+           "__version__"]
 
 
 class SaferlEnv(_gym.Env if _gym is not None else object):
@@ -67,3 +76,86 @@ class SaferlEnv(_gym.Env if _gym is not None else object):
 def make(name):
     """A saferl environment by name (see ``env_names()``)."""
     return SaferlEnv(name)
+
+
+def _yaml_value(value):
+    """A config value as the YAML text a --set takes (numbers exactly, lists as [a, b])."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        return repr(float(value))
+    if isinstance(value, str):
+        return value
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_yaml_value(v) for v in value) + "]"
+    raise TypeError(f"config value {value!r}: expected a number, a bool, a name or a list of numbers")
+
+
+def train(env="PointCircle", algo="cpo", config=None, out=None, seed=0, callback=None):
+    """Trains with saferl's C++ trainer into the run directory ``out`` (new or empty).
+
+    ``config`` holds any config keys (``saferl algos`` and docs/training.md list them); the
+    environment's defaults fill the rest, and a key that does not exist or a value out of range
+    is a ValueError naming it. ``callback(row)`` is called after each iteration with the progress
+    row as a dict (``row["episode_cost"]``, ...); returning False stops the run, with a checkpoint,
+    so that ``resume(out)`` continues it. Ctrl-C stops it the same way at the end of the iteration
+    and raises KeyboardInterrupt. Returns {"run_dir", "iterations", "stopped"}.
+    """
+    if out is None:
+        out = f"runs/{env}-{algo}-seed{seed}"
+    keys = [("env", _yaml_value(env)), ("algo", _yaml_value(algo)), ("seed", _yaml_value(seed))]
+    for key, value in (config or {}).items():
+        if key in ("env", "algo", "seed"):
+            raise ValueError(f"config: {key} is an argument of train(), not a config key here")
+        keys.append((str(key), _yaml_value(value)))
+    return _train(keys, str(out), callback)
+
+
+def resume(run_dir, iterations=None, callback=None):
+    """Continues the run in ``run_dir`` from its checkpoint (to ``iterations``, a new target, if
+    given), as ``train`` runs it. Returns {"run_dir", "iterations", "stopped"}."""
+    return _resume(str(run_dir), iterations, callback)
+
+
+class Policy:
+    """A trained policy: its mean network with the run's observation normaliser."""
+
+    def __init__(self, run_dir):
+        self._policy = _Policy(str(run_dir))
+        self.run_dir = str(run_dir)
+
+    @property
+    def env(self):
+        return self._policy.env
+
+    @property
+    def algo(self):
+        return self._policy.algo
+
+    @property
+    def iteration(self):
+        return self._policy.iteration
+
+    @property
+    def cost_limit(self):
+        return list(self._policy.cost_limit)
+
+    def act(self, obs, deterministic=True, seed=0):
+        """The action for one observation (shape [d] -> [a]) or a batch ([N, d] -> [N, a]): the
+        mean, or with ``deterministic=False`` a draw of the Gaussian policy (seeded)."""
+        obs = np.asarray(obs, dtype=np.float64)
+        single = obs.ndim == 1
+        actions = self._policy.act(np.atleast_2d(obs), deterministic, seed)
+        return actions[0] if single else actions
+
+    def evaluate(self, episodes=10, seed=0, deterministic=True):
+        """Episodes of the policy in its own environment (C++): {"returns", "costs" (per episode,
+        one per cost), "lengths"}."""
+        return self._policy.evaluate(episodes, seed, deterministic)
+
+
+def load(run_dir):
+    """The trained policy of a run directory (its checkpoint)."""
+    return Policy(run_dir)

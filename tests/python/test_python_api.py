@@ -102,3 +102,82 @@ def test_a_state_that_is_not_one_is_refused_before_it_yields_a_reward(name, bad)
     qvel[0] = bad
     with pytest.raises(ValueError, match=r"qvel\[0\] = .* is not a state"):
         env.raw.set_state(qpos, qvel)
+
+
+def _short_run(tmp_path, name, **extra):
+    config = {"iterations": 4, "batch_size": 2000, "envs": 4, "shaping": False, "checkpoint_every": 2}
+    config.update(extra)
+    return saferl.train(env="PointCircle", algo="ppo_lag", config=dict(config, policy_epochs=2),
+                        out=str(tmp_path / name))
+
+
+def _rows(run_dir):
+    import csv
+
+    with open(f"{run_dir}/progress.csv") as f:
+        return [{k: v for k, v in row.items() if not k.startswith("time_") and k != "steps_per_second"}
+                for row in csv.DictReader(f)]
+
+
+def test_train_calls_back_stops_and_resumes_exactly(tmp_path):
+    """Tests saferl.train end to end: the callback sees each progress row as numbers, a False
+    return stops the run with a checkpoint, and resume continues it to the same rows as an
+    uninterrupted run."""
+    straight = _short_run(tmp_path, "straight")
+    assert straight == {"run_dir": str(tmp_path / "straight"), "iterations": 4, "stopped": False}
+    seen = []
+
+    def callback(row):
+        seen.append(row)
+        return len(seen) < 3  # stop after the third iteration (off the checkpoint schedule)
+
+    config = {"iterations": 4, "batch_size": 2000, "envs": 4, "shaping": False, "checkpoint_every": 2,
+              "policy_epochs": 2}
+    stopped = saferl.train(env="PointCircle", algo="ppo_lag", config=config, out=str(tmp_path / "stopped"),
+                           callback=callback)
+    assert stopped["stopped"] and stopped["iterations"] == 3
+    assert [r["iteration"] for r in seen] == [1.0, 2.0, 3.0]
+    assert isinstance(seen[0]["episode_cost"], float) and seen[0]["nu"] > 0
+    resumed = saferl.resume(str(tmp_path / "stopped"))
+    assert resumed["iterations"] == 4 and not resumed["stopped"]
+    assert _rows(tmp_path / "stopped") == _rows(tmp_path / "straight")
+
+
+def test_train_names_bad_settings(tmp_path):
+    with pytest.raises(ValueError, match="unknown key 'gama'"):
+        saferl.train(config={"gama": 0.9}, out=str(tmp_path / "a"))
+    with pytest.raises(ValueError, match="cost_limit"):
+        saferl.train(config={"cost_limit": [-1]}, out=str(tmp_path / "b"))
+    with pytest.raises(ValueError, match="argument of train"):
+        saferl.train(config={"env": "PointGather"}, out=str(tmp_path / "c"))
+    with pytest.raises(TypeError):
+        saferl.train(config={"gamma": {"a": 1}}, out=str(tmp_path / "d"))
+
+
+def test_loaded_policy_acts_as_the_evaluation_does(tmp_path):
+    """Tests Policy.act against the C++ evaluation: a Python loop over saferl.make's environment
+    with the evaluation's seeds and act()'s mean actions (clipped to the box) gives the returns
+    and costs of Policy.evaluate exactly; a batch acts as its rows do one by one."""
+    from saferl._saferl import _evaluation_reset_seed
+
+    _short_run(tmp_path, "run")
+    policy = saferl.load(str(tmp_path / "run"))
+    assert (policy.env, policy.algo, policy.iteration, policy.cost_limit) == ("PointCircle", "ppo_lag", 4, [5.0])
+    result = policy.evaluate(episodes=3, seed=7)
+    env = saferl.make("PointCircle")
+    low, high = env.action_space.low.astype(np.float64), env.action_space.high.astype(np.float64)
+    for e in range(3):
+        obs, _ = env.reset(seed=_evaluation_reset_seed(7, e))
+        total, cost, done, batch = 0.0, 0.0, False, []
+        while not done:
+            batch.append(obs)
+            obs, reward, c, terminated, truncated, _ = env.step(np.clip(policy.act(obs), low, high))
+            total, cost, done = total + reward, cost + c, terminated or truncated
+        assert abs(total - result["returns"][e]) <= 1e-9 * max(1.0, abs(total))
+        assert cost == sum(result["costs"][e])
+        batch = np.array(batch)
+        np.testing.assert_allclose(policy.act(batch), np.array([policy.act(o) for o in batch]), rtol=0, atol=1e-12)
+    noisy = policy.act(np.zeros((2000, 9)), deterministic=False, seed=1)
+    assert np.all(np.abs(noisy.mean(axis=0) - policy.act(np.zeros(9))) < 0.1)
+    with pytest.raises(ValueError, match="9 entries"):
+        policy.act(np.zeros(5))
