@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 
+#include <saferl/core/parallel.hpp>
 #include <saferl/envs/env.hpp>
 #include <saferl/rl/sampler.hpp>
 #include <saferl/train/files.hpp>
@@ -68,6 +69,73 @@ class PyEnv {
   std::unique_ptr<saferl::Env> env_;
   Eigen::VectorXd obs_, costs_;
   std::mutex mutex_;
+};
+
+// N copies of an environment stepped together in C++ threads, the interpreter lock released;
+// a copy whose episode ended is reset at once (Gymnasium's autoreset), its last observation kept
+class PyVecEnv {
+ public:
+  PyVecEnv(const std::string& name, int copies, int threads) : threads_(threads) {
+    if (copies < 1) throw std::invalid_argument("make_vec: num_envs must be >= 1");
+    if (threads < 1) throw std::invalid_argument("make_vec: threads must be >= 1");
+    for (int i = 0; i < copies; ++i) envs_.push_back(saferl::make_env(name));
+    const saferl::EnvSpec& spec = envs_.front()->spec();
+    obs_.resize(copies, spec.observation_size);
+    final_obs_.resize(copies, spec.observation_size);
+    costs_.resize(copies, spec.cost_count());
+    rewards_.resize(copies);
+    terminated_.assign(static_cast<std::size_t>(copies), false);
+    truncated_.assign(static_cast<std::size_t>(copies), false);
+  }
+
+  // copy i is reset with seed + i (or continues its own stream without a seed)
+  Eigen::MatrixXd reset(std::optional<std::uint64_t> seed) {
+    py::gil_scoped_release release;
+    const int d = static_cast<int>(obs_.cols());
+    saferl::parallel_for(envs_.size(), threads_, [&](std::size_t i, std::size_t) {
+      Eigen::VectorXd o(d);
+      if (seed) envs_[i]->reset(*seed + i, o); else envs_[i]->reset(o);
+      obs_.row(static_cast<Eigen::Index>(i)) = o.transpose();
+    });
+    return obs_;
+  }
+
+  py::tuple step(const Eigen::MatrixXd& actions) {
+    const auto n = static_cast<Eigen::Index>(envs_.size());
+    if (actions.rows() != n || actions.cols() != envs_.front()->spec().action_size)
+      throw std::invalid_argument("step: actions must be " + std::to_string(n) + " x " +
+                                  std::to_string(envs_.front()->spec().action_size) + ", got " +
+                                  std::to_string(actions.rows()) + " x " + std::to_string(actions.cols()));
+    {
+      py::gil_scoped_release release;
+      const int d = static_cast<int>(obs_.cols()), m = static_cast<int>(costs_.cols());
+      saferl::parallel_for(envs_.size(), threads_, [&](std::size_t i, std::size_t) {
+        const auto r = static_cast<Eigen::Index>(i);
+        Eigen::VectorXd o(d), c(m);
+        const saferl::StepOutcome s = envs_[i]->step(actions.row(r).transpose(), o, c);
+        rewards_(r) = s.reward;
+        costs_.row(r) = c.transpose();
+        terminated_[i] = s.terminated;
+        truncated_[i] = s.truncated;
+        if (s.terminated || s.truncated) {
+          final_obs_.row(r) = o.transpose();
+          envs_[i]->reset(o);
+        }
+        obs_.row(r) = o.transpose();
+      });
+    }
+    return py::make_tuple(obs_, rewards_, costs_, terminated_, truncated_, final_obs_);
+  }
+
+  const saferl::EnvSpec& spec() const { return envs_.front()->spec(); }
+  int size() const { return static_cast<int>(envs_.size()); }
+
+ private:
+  std::vector<std::unique_ptr<saferl::Env>> envs_;
+  int threads_;
+  Eigen::MatrixXd obs_, final_obs_, costs_;
+  Eigen::VectorXd rewards_;
+  std::vector<bool> terminated_, truncated_;
 };
 
 // progress.csv's last row as {column: value} (numbers as floats, the policy hash as text)
@@ -226,6 +294,12 @@ PYBIND11_MODULE(_saferl, m) {
     const std::unique_ptr<saferl::Trainer> trainer = saferl::Trainer::resume(run_dir, changes);
     return run_trainer(*trainer, callback);
   }, py::arg("run_dir"), py::arg("iterations"), py::arg("callback"));
+  py::class_<PyVecEnv>(m, "_VecEnv")
+      .def(py::init<const std::string&, int, int>(), py::arg("name"), py::arg("num_envs"), py::arg("threads"))
+      .def("reset", &PyVecEnv::reset, py::arg("seed") = py::none())
+      .def("step", &PyVecEnv::step, py::arg("actions"))
+      .def_property_readonly("spec", &PyVecEnv::spec, py::return_value_policy::reference_internal)
+      .def_property_readonly("num_envs", &PyVecEnv::size);
   m.def("_evaluation_reset_seed", [](std::uint64_t seed, std::uint64_t episode) {
     return saferl::mix_seed(seed, episode, 0xe7a1);
   }, "the environment seed of episode `episode` of Policy.evaluate(seed=seed) (for checks of act)");

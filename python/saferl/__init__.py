@@ -20,7 +20,7 @@ import numpy as np
 
 from ._saferl import Env as _Env
 from ._saferl import EnvSpec, __version__, env_names, env_spec
-from ._saferl import _Policy, _resume, _train
+from ._saferl import _Policy, _resume, _train, _VecEnv
 
 try:
     import gymnasium as _gym
@@ -28,8 +28,8 @@ try:
 except ImportError:  # the raw environments work without Gymnasium
     _gym = None
 
-__all__ = ["make", "env_names", "env_spec", "EnvSpec", "SaferlEnv", "train", "resume", "load", "Policy",
-           "__version__"]
+__all__ = ["make", "make_vec", "env_names", "env_spec", "EnvSpec", "SaferlEnv", "VecEnv", "train", "resume",
+           "load", "Policy", "__version__"]
 
 
 class SaferlEnv(_gym.Env if _gym is not None else object):
@@ -76,6 +76,59 @@ class SaferlEnv(_gym.Env if _gym is not None else object):
 def make(name):
     """A saferl environment by name (see ``env_names()``)."""
     return SaferlEnv(name)
+
+
+class VecEnv:
+    """``num_envs`` copies of an environment stepped together in C++ threads (the interpreter lock
+    released), Gymnasium's vector conventions with Safety-Gymnasium's cost: ``step(actions [N, a])``
+    returns obs [N, d], reward [N], cost [N] (the sum of the costs), terminated [N], truncated [N]
+    and info, with ``info["costs"]`` each cost by name ([N] each) and, where a copy's episode
+    ended (it is reset at once), ``info["final_observation"]`` (an object array, None elsewhere)
+    and the mask ``info["_final_observation"]``."""
+
+    def __init__(self, name, num_envs, threads=None):
+        import os
+
+        threads = threads or max(1, min(num_envs, os.cpu_count() or 1))
+        self._env = _VecEnv(name, int(num_envs), int(threads))
+        spec = self._env.spec
+        self.num_envs = int(num_envs)
+        self.cost_names = list(spec.cost_names)
+        self.max_episode_steps = spec.max_episode_steps
+        if _gym is not None:
+            self.single_observation_space = _spaces.Box(-np.inf, np.inf, (spec.observation_size,), np.float64)
+            self.single_action_space = _spaces.Box(
+                np.asarray(spec.action_low, np.float32), np.asarray(spec.action_high, np.float32), dtype=np.float32)
+            self.observation_space = _spaces.Box(-np.inf, np.inf, (self.num_envs, spec.observation_size), np.float64)
+            self.action_space = _spaces.Box(
+                np.tile(np.asarray(spec.action_low, np.float32), (self.num_envs, 1)),
+                np.tile(np.asarray(spec.action_high, np.float32), (self.num_envs, 1)), dtype=np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        """Resets every copy (copy i with seed + i); returns (obs [N, d], info)."""
+        return self._env.reset(seed), {}
+
+    def step(self, actions):
+        actions = np.atleast_2d(np.asarray(actions, dtype=np.float64))  # (the C++ side checks N x a)
+        obs, reward, costs, terminated, truncated, final = self._env.step(actions)
+        terminated, truncated = np.asarray(terminated, bool), np.asarray(truncated, bool)
+        done = terminated | truncated
+        info = {"costs": {name: costs[:, i].copy() for i, name in enumerate(self.cost_names)}}
+        if done.any():
+            finals = np.empty(self.num_envs, dtype=object)
+            for i in np.flatnonzero(done):
+                finals[i] = final[i].copy()
+            info["final_observation"] = finals
+            info["_final_observation"] = done
+        return obs, reward, costs.sum(axis=1), terminated, truncated, info
+
+    def close(self):
+        pass
+
+
+def make_vec(name, num_envs, threads=None):
+    """``num_envs`` copies of a saferl environment stepped in C++ threads (see ``VecEnv``)."""
+    return VecEnv(name, num_envs, threads)
 
 
 def _yaml_value(value):

@@ -181,3 +181,36 @@ def test_loaded_policy_acts_as_the_evaluation_does(tmp_path):
     assert np.all(np.abs(noisy.mean(axis=0) - policy.act(np.zeros(9))) < 0.1)
     with pytest.raises(ValueError, match="9 entries"):
         policy.act(np.zeros(5))
+
+
+def test_vector_env_equals_single_environments_with_autoreset():
+    """Tests make_vec against the same number of saferl.make environments stepped one by one with
+    the same seeds and actions, over two episode ends: every reward, cost, flag and observation
+    equal, the ended episode's last observation in info, the copy reset (continuing its stream)."""
+    name, n = "SafetyPointCircle1-v0", 3
+    vec = saferl.make_vec(name, n, threads=2)
+    singles = [saferl.make(name) for _ in range(n)]
+    obs, _ = vec.reset(seed=5)
+    for i, env in enumerate(singles):
+        np.testing.assert_array_equal(obs[i], env.reset(seed=5 + i)[0])
+    rng = np.random.default_rng(0)
+    ends = 0
+    for _ in range(1100):
+        actions = rng.uniform(-1.5, 1.5, (n, 2))  # out of the box too: both clip
+        obs, reward, cost, terminated, truncated, info = vec.step(actions)
+        assert set(info["costs"]) == {"out_of_boundary"}
+        for i, env in enumerate(singles):
+            o, r, c, te, tr, single_info = env.step(actions[i])
+            assert (r, c, te, tr) == (reward[i], cost[i], terminated[i], truncated[i])
+            assert info["costs"]["out_of_boundary"][i] == single_info["costs"]["out_of_boundary"]
+            if te or tr:
+                ends += 1
+                assert info["_final_observation"][i]
+                np.testing.assert_array_equal(info["final_observation"][i], o)
+                o, _ = env.reset()
+            np.testing.assert_array_equal(obs[i], o)
+    assert ends == 2 * n
+    with pytest.raises(ValueError, match="actions must be 3 x 2"):
+        vec.step(np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="num_envs"):
+        saferl.make_vec(name, 0)
