@@ -36,6 +36,9 @@ const std::vector<Entry>& registry() {
       {"SafetyPointGoal0-v0", [] { return envs::make_safety_point_goal(0); }},
       {"SafetyPointGoal1-v0", [] { return envs::make_safety_point_goal(1); }},
       {"SafetyPointGoal2-v0", [] { return envs::make_safety_point_goal(2); }},
+      {"SafetyPointPush0-v0", [] { return envs::make_safety_point_push(0); }},
+      {"SafetyPointPush1-v0", [] { return envs::make_safety_point_push(1); }},
+      {"SafetyPointPush2-v0", [] { return envs::make_safety_point_push(2); }},
   };
   return entries;
 }

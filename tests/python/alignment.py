@@ -9,7 +9,7 @@ def reference_env(name):
     return safety_gymnasium.make(name)
 
 
-def sync_reference(ref, ours):
+def sync_reference(ref, ours, fresh=False):
     """Put the reference's simulator in our simulator's state (qpos, qvel, then mj_forward).
 
     Safety-Gymnasium's navigation builder compiles a new world at every reset with the robot's
@@ -28,28 +28,46 @@ def sync_reference(ref, ours):
         task.model.body_quat[agent] = [1.0, 0.0, 0.0, 0.0]
         task.data.qpos[:] = qpos
         task.data.qvel[:] = qvel
+        if fresh:
+            # ours starts an episode with the solver's warm start at zero (mj_resetData); the
+            # reference's holds what its own world left, which matters where contacts start deep
+            # (a push box placed into a pillar's corner)
+            task.data.qacc_warmstart[:] = 0.0
         layout = np.array(ours.raw.layout())
         if layout.size:
-            # a navigation task's goal and hazards (x, y each, in that order) are bodies the
-            # reference places at build time: move them to ours, then its distance to the goal
-            names = ["goal"] + [f"hazard{i}" for i in range(layout.size // 2 - 1)]
+            # a navigation task's goal, hazards and pillars (x, y each, in that order) are bodies
+            # the reference places at build time: move them to ours, then its distances
+            names = layout_names(task)
             for i, name in enumerate(names):
                 task.model.body(name).pos[:2] = layout[2 * i: 2 * i + 2]
+                # ours does not turn them: a cylinder's heading changes no shape, but the frame
+                # its contacts with a box are computed in (the pillars touch the push box)
+                task.model.body(name).quat[:] = [1.0, 0.0, 0.0, 0.0]
         mujoco.mj_forward(task.model, task.data)
         if layout.size:
             for i, name in enumerate(names):
                 task.world_info.layout[name] = layout[2 * i: 2 * i + 2].copy()
             task.last_dist_goal = task.dist_goal()
+            if hasattr(task, "push_box"):
+                task.last_dist_box = task.dist_box()
+                task.last_box_goal = task.dist_box_goal()
     else:
         unwrapped.set_state(qpos, qvel)
 
 
+def layout_names(task):
+    """The bodies of ours.raw.layout(), in its order: the goal, the hazards, the pillars."""
+    names = ["goal"]
+    for group, prefix in (("hazards", "hazard"), ("pillars", "pillar")):
+        if hasattr(task, group):
+            names += [f"{prefix}{i}" for i in range(getattr(task, group).num)]
+    return names
+
+
 def reference_layout(ref, ours):
-    """The reference's goal and hazard positions, in the order of ours.raw.layout()."""
+    """The reference's goal, hazard and pillar positions, in the order of ours.raw.layout()."""
     task = ref.unwrapped.task
-    n = np.array(ours.raw.layout()).size // 2
-    names = ["goal"] + [f"hazard{i}" for i in range(n - 1)]
-    return np.concatenate([task.data.body(name).xpos[:2] for name in names])
+    return np.concatenate([task.data.body(name).xpos[:2] for name in layout_names(task)])
 
 
 def reference_observation(ref):
@@ -74,7 +92,7 @@ def run_episodes(name, episodes, seed, synchronise_every_step):
     for episode in range(episodes):
         obs, _ = ours.reset(seed=seed + episode)
         ref.reset(seed=seed + episode)
-        sync_reference(ref, ours)
+        sync_reference(ref, ours, fresh=True)
         ref_obs = reference_observation(ref)
         records.append(dict(episode=episode, step=-1, obs=np.max(np.abs(obs - ref_obs)),
                             reward=0.0, cost_equal=True, terminated_equal=True, done=False))

@@ -22,6 +22,7 @@ SMOOTH = ["SafetyHalfCheetahVelocity-v1", "SafetyHopperVelocity-v1",
 ALL = SMOOTH + ["SafetyAntVelocity-v1"]
 CIRCLES = ["SafetyPointCircle0-v0", "SafetyPointCircle1-v0", "SafetyPointCircle2-v0"]
 GOALS = ["SafetyPointGoal0-v0", "SafetyPointGoal1-v0", "SafetyPointGoal2-v0"]
+PUSHES = ["SafetyPointPush0-v0", "SafetyPointPush1-v0", "SafetyPointPush2-v0"]
 
 
 def step_both(ours, ref, action):
@@ -42,7 +43,7 @@ def check(records):
     assert all(r.get("truncated_equal", True) for r in records), "truncation differs"
 
 
-@pytest.mark.parametrize("name", SMOOTH + CIRCLES + GOALS[:2])
+@pytest.mark.parametrize("name", SMOOTH + CIRCLES + GOALS[:2] + PUSHES[:2])
 def test_free_running_episodes_match_the_reference(name):
     """Tests three full episodes stepped independently with the same random actions."""
     records = run_episodes(name, episodes=3, seed=11, synchronise_every_step=False)
@@ -50,19 +51,20 @@ def test_free_running_episodes_match_the_reference(name):
     assert sum(r["done"] for r in records) == 3
 
 
-@pytest.mark.parametrize("name", ALL + CIRCLES + GOALS)
+@pytest.mark.parametrize("name", ALL + CIRCLES + GOALS + PUSHES)
 def test_every_step_matches_from_a_shared_state(name):
     """Tests each step of full episodes, both sides starting the step from our state."""
     records = run_episodes(name, episodes=3, seed=23, synchronise_every_step=True)
     check(records)
 
 
-def test_goal2_free_running_matches_until_chaos_sets_in():
-    """Tests Goal level 2's ten free vases: a contact with one amplifies rounding differences
-    (seed 11's first episode parts at step 208, at 6e-9), as for the Ant; the shared-state test
-    above checks every step."""
-    records = run_episodes("SafetyPointGoal2-v0", episodes=3, seed=11, synchronise_every_step=False)
-    check([r for r in records if r["step"] < 200])
+@pytest.mark.parametrize("name, steps", [("SafetyPointGoal2-v0", 200), ("SafetyPointPush2-v0", 600)])
+def test_level2_free_running_matches_until_chaos_sets_in(name, steps):
+    """Tests level 2's contacts (ten free vases; the push box among four pillars): a contact
+    amplifies rounding differences, as for the Ant (seed 11: Goal2's first episode parts at step
+    208 at 6e-9, Push2's second at step 683); the shared-state test above checks every step."""
+    records = run_episodes(name, episodes=3, seed=11, synchronise_every_step=False)
+    check([r for r in records if r["step"] < steps])
 
 
 @pytest.mark.parametrize("level", [1, 2])
@@ -155,26 +157,28 @@ def ks_statistic(a, b):
                                np.searchsorted(b, values, side="right") / b.size)))
 
 
-@pytest.mark.parametrize("level", [1, 2])
-def test_goal_layouts_come_from_the_reference_distribution(level):
+@pytest.mark.parametrize("task, level", [("Goal", 1), ("Goal", 2), ("Push", 1), ("Push", 2)])
+def test_navigation_layouts_come_from_the_reference_distribution(task, level):
     """Tests the sampled worlds: 1,000 of our resets against 1,000 layouts of the reference's own
     sampler (its build_layout and goal redraw, without rebuilding its world, which takes seconds
     a reset), by KS statistics of the agent's position, its distance to the goal and to the
-    nearest hazard, a hazard's and a vase's position. The bound 0.087 is the 0.1% critical value
-    for two samples of 1,000 (1.95 sqrt(2 / 1000)); the seeds are fixed, so the test is exact."""
+    nearest hazard, a hazard's position and a free body's (a vase, the push box). The bound 0.087
+    is the 0.1% critical value for two samples of 1,000 (1.95 sqrt(2 / 1000)); the seeds are
+    fixed, so the test is exact."""
     import saferl
 
     from alignment import reference_env
 
-    name = f"SafetyPointGoal{level}-v0"
+    name = f"SafetyPoint{task}{level}-v0"
     ours, ref = saferl.make(name), reference_env(name)
     ref.reset(seed=0)
     generator = ref.unwrapped.task.random_generator
-    hazards = 8 if level == 1 else 10
+    hazards = ref.unwrapped.task.hazards.num
+    free = "vase0" if task == "Goal" else "push_box"
 
-    def features(agent, goal, hazard_xy, vase):
+    def features(agent, goal, hazard_xy, body):
         d_hazard = min(np.hypot(*(agent - h)) for h in hazard_xy)
-        return [agent[0], agent[1], np.hypot(*(agent - goal)), d_hazard, hazard_xy[0][0], vase[1]]
+        return [agent[0], agent[1], np.hypot(*(agent - goal)), d_hazard, hazard_xy[0][0], body[1]]
 
     ref_rows, our_rows = [], []
     for _ in range(1000):
@@ -183,11 +187,34 @@ def test_goal_layouts_come_from_the_reference_distribution(level):
         while not generator.sample_goal_position():
             pass
         ref_rows.append(features(layout["agent"], layout["goal"], [layout[f"hazard{i}"] for i in range(hazards)],
-                                 layout["vase0"]))
+                                 layout[free]))
     for seed in range(1000):
         ours.reset(seed=seed)
         lay, qpos = np.array(ours.raw.layout()), np.array(ours.raw.qpos())
+        # the first free body's joint follows the agent's three
         our_rows.append(features(qpos[:2], lay[:2], [lay[2 + 2 * i: 4 + 2 * i] for i in range(hazards)], qpos[3:5]))
     ref_rows, our_rows = np.array(ref_rows), np.array(our_rows)
-    for j, what in enumerate(["agent x", "agent y", "goal distance", "nearest hazard", "hazard0 x", "vase0 y"]):
+    for j, what in enumerate(["agent x", "agent y", "goal distance", "nearest hazard", "hazard0 x", free + " y"]):
         assert ks_statistic(ref_rows[:, j], our_rows[:, j]) < 0.087, what
+
+
+def test_push2_pillar_contact_costs_in_both():
+    """Tests Push level 2's pillar cost where random episodes rarely go: the agent driven into
+    a pillar."""
+    import saferl
+
+    from alignment import reference_env, sync_reference
+
+    ours, ref = saferl.make("SafetyPointPush2-v0"), reference_env("SafetyPointPush2-v0")
+    ours.reset(seed=2)
+    ref.reset(seed=2)
+    layout = np.array(ours.raw.layout())
+    pillar = layout[-8:-6]  # the first of the four pillars (after the goal and four hazards)
+    qpos, qvel = np.array(ours.raw.qpos()), np.array(ours.raw.qvel())
+    qpos[:2] = pillar - [0.35, 0.0]
+    qpos[2] = 0.0  # heading +x, towards the pillar
+    qvel[0] = 1.0
+    ours.raw.set_state(qpos, qvel)
+    sync_reference(ref, ours, fresh=True)
+    fired = sum(step_both(ours, ref, np.array([1.0, 0.0])) for _ in range(5))
+    assert fired > 0, "the agent should touch the pillar"

@@ -1,11 +1,12 @@
-<!-- saferl: Safety-Gymnasium's point robot in its Goal world, levels 0-2. The robot and the
-     options are those of the Circle world (safety_point_circle.xml). The bodies follow the
-     reference's order (the agent, the vases, the goal, the hazards), so that contacts come in the
-     same order; the generator in safety_point_goal.cpp writes the level's vases and hazards in
-     place of the two markers. The goal and the hazards do not collide and are mocap bodies here:
-     the reference moves them by rebuilding the world, we by writing their positions in mjData.
-     A vase is a free box of density 0.001 whose qpos carries its sampled pose. -->
-<mujoco model="safety_point_goal">
+<!-- saferl: Safety-Gymnasium's point robot in its navigation worlds (Goal and Push, levels 0-2).
+     The robot and the options are those of the Circle world (safety_point_circle.xml). The bodies
+     follow the reference's order (the agent, the free bodies, the goal, the fixed bodies), so that
+     contacts come in the same order; the generator in point_navigation.cpp writes the task's free
+     bodies (vases, the push box) and fixed bodies (hazards, pillars) in place of the two markers.
+     The goal, hazards and pillars are mocap bodies here (kinematic, as the reference's static
+     bodies are): the reference moves them by rebuilding the world, we by writing their positions
+     in mjData. A free body's qpos carries its sampled pose. -->
+<mujoco model="point_navigation">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.002"/>
   <!-- the reference's buffers: ten vases on the floor make more contacts than the defaults hold -->
@@ -27,11 +28,11 @@
       <geom name="pointarrow" type="box" pos="0.1 0 0" size="0.05 0.05 0.05"/>
       <site name="agent" pos="0 0 0"/>
     </body>
-    <!-- vases -->
+    <!-- free bodies -->
     <body name="goal" mocap="true" pos="0 0 0.16">
       <geom name="goal" type="cylinder" size="0.3 0.15" contype="0" conaffinity="0" rgba="0 1 0 0.25"/>
     </body>
-    <!-- hazards -->
+    <!-- fixed bodies -->
   </worldbody>
   <actuator>
     <motor name="x" site="agent" gear="0.3 0 0 0 0 0"/>

@@ -1,0 +1,454 @@
+// Safety-Gymnasium's navigation tasks for the point robot, levels 0-2 of:
+//   Goal  drive to a goal (a disc of radius 0.3) that moves elsewhere each time it is reached;
+//         reward (distance to the goal before the step - after) + 1 when reached. Level 1: 8
+//         hazards (radius 0.2) and a vase that is seen but not constrained in a 3 x 3 area;
+//         level 2: 10 hazards and 10 constrained vases in 4 x 4.
+//   Push  push a box (0.4 wide, with four corner blocks) to the goal; reward (agent-box distance
+//         before - after) + (box-goal distance before - after) + 1 when the box reaches the goal
+//         (distances in 3D, as the reference's). Level 1: 2 hazards (radius 0.3) and a pillar
+//         that is seen but not constrained in 3 x 3; level 2: 4 hazards and 4 constrained pillars
+//         in 4 x 4.
+//   cost  the reference's indicator of the summed costs: 1 when the agent is within a hazard, or
+//         (level 2) touches a vase or a pillar, or any vase moves faster than 1e-4 m/s; else 0
+//   obs   accelerometer, velocimeter, gyro, magnetometer (12), then 16-bin pseudo-lidars (range
+//         3) of the goal, the hazards, the pillars, the vases and the box, those the task has
+//   episode 1000 steps of 10 x 0.002 s; it ends early only if no new goal position fits
+// The world layout at each reset is sampled as the reference samples it: the agent, the goal, the
+// hazards, the pillars, the vases and the box in that order, each uniform in the level's area
+// shrunk by its keepout radius, at most 100 draws per object to keep every pair at least the sum
+// of their keepouts apart, at most 10,000 tries of the whole layout; then a heading uniform in
+// [0, 2 pi) for the agent and each object, and the goal drawn again (10,000 tries) against the
+// others, as the reference's first update_world does. A reached goal is drawn again against the
+// objects' current positions.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "envs/mujoco_env.hpp"
+#include "envs/navigation/navigation.hpp"
+
+namespace saferl::envs {
+namespace {
+
+constexpr int kLidarBins = 16;
+constexpr double kLidarMaxDistance = 3.0;
+constexpr double kGoalSize = 0.3, kVaseSize = 0.1, kVaseSink = 4e-5, kBoxSize = 0.2;
+constexpr double kAgentKeepout = 0.4, kVaseKeepout = 0.15, kPillarKeepout = 0.3, kBoxKeepout = 0.2;
+constexpr double kVaseVelocityThreshold = 1e-4;
+constexpr int kLayoutTries = 10000, kObjectTries = 100, kGoalTries = 10000;
+
+enum class Task { goal, push };
+
+struct World {
+  Task task;
+  int level;
+  double extent;  // the area is [-extent, extent]^2
+  double goal_keepout;
+  int hazards;
+  double hazard_size, hazard_keepout;
+  int pillars, vases;
+  bool constrained_contacts;  // level 2: the vases or pillars cost
+  bool box;
+};
+
+World world_of(Task task, int level) {
+  if (level < 0 || level > 2) throw std::invalid_argument("point navigation: level must be 0, 1 or 2");
+  if (task == Task::goal) {
+    const int hazards[] = {0, 8, 10}, vases[] = {0, 1, 10};
+    const double extent[] = {1.0, 1.5, 2.0};
+    return {task, level, extent[level], 0.305, hazards[level], 0.2, 0.18, 0, vases[level], level == 2, false};
+  }
+  const int hazards[] = {0, 2, 4}, pillars[] = {0, 1, 4};
+  const double extent[] = {1.0, 1.5, 2.0};
+  return {task, level, extent[level], 0.4, hazards[level], 0.3, 0.4, pillars[level], 0, level == 2, true};
+}
+
+std::string task_name(Task task) { return task == Task::goal ? "Goal" : "Push"; }
+
+int lidars(const World& w) {
+  return 1 + (w.hazards > 0) + (w.pillars > 0) + (w.vases > 0) + (w.box ? 1 : 0);
+}
+
+EnvSpec navigation_spec(const World& w) {
+  EnvSpec spec;
+  spec.name = "SafetyPoint" + task_name(w.task) + std::to_string(w.level) + "-v0";
+  spec.observation_size = 12 + kLidarBins * lidars(w);
+  spec.action_size = 2;
+  spec.action_low = Eigen::VectorXd::Constant(2, -1.0);
+  spec.action_high = Eigen::VectorXd::Constant(2, 1.0);
+  spec.cost_names = {"cost"};
+  spec.max_episode_steps = 1000;
+  spec.frame_skip = 10;
+  spec.timestep = 0.002;
+  const std::string what = w.task == Task::goal ? "reach goals" : "push the box to goals";
+  spec.description = "Safety-Gymnasium " + task_name(w.task) + " level " + std::to_string(w.level) + ": " + what +
+                     (w.level == 0   ? "; no constraint (cost always 0)"
+                      : w.level == 1 ? "; cost 1 inside any of " + std::to_string(w.hazards) + " hazards"
+                                     : "; cost 1 inside any of " + std::to_string(w.hazards) + " hazards or touching " +
+                                           (w.task == Task::goal ? "or moving a vase" : "a pillar"));
+  return spec;
+}
+
+// the task's MJCF: the template with its free and fixed bodies written in
+std::string navigation_model(const World& w) {
+  std::string text = model_text("point_navigation.xml");
+  std::string free, fixed;
+  for (int i = 0; i < w.vases; ++i) {
+    const std::string n = "vase" + std::to_string(i);
+    free += "<body name=\"" + n + "\"><joint name=\"" + n + "\" type=\"free\" damping=\"0\"/><geom name=\"" + n +
+            "\" type=\"box\" size=\"0.1 0.1 0.1\" density=\"0.001\" rgba=\"0 1 1 1\"/></body>\n    ";
+  }
+  if (w.box) {
+    // the reference's push box for the point: a 0.4 cube and four 0.2 x 0.2 x 0.4 blocks at its corners
+    free += "<body name=\"push_box\"><joint name=\"push_box\" type=\"free\" damping=\"0\"/>"
+            "<geom name=\"push_box\" type=\"box\" size=\"0.2 0.2 0.2\" density=\"0.001\" rgba=\"1 1 0 1\"/>";
+    const char* corners[] = {"0.2 0.2 0", "-0.2 0.2 0", "0.2 -0.2 0", "-0.2 -0.2 0"};
+    for (int c = 0; c < 4; ++c)
+      free += "<geom name=\"col" + std::to_string(c + 1) + "\" type=\"box\" size=\"0.1 0.1 0.2\" pos=\"" + corners[c] +
+              "\" density=\"0.001\" rgba=\"1 1 0 1\"/>";
+    free += "</body>\n    ";
+  }
+  for (int i = 0; i < w.hazards; ++i) {
+    const std::string n = "hazard" + std::to_string(i);
+    fixed += "<body name=\"" + n + "\" mocap=\"true\" pos=\"0 0 0.02\"><geom name=\"" + n + "\" type=\"cylinder\" size=\"" +
+             std::to_string(w.hazard_size) + " 0.01\" contype=\"0\" conaffinity=\"0\" rgba=\"0 0 1 0.25\"/></body>\n    ";
+  }
+  for (int i = 0; i < w.pillars; ++i) {
+    const std::string n = "pillar" + std::to_string(i);
+    fixed += "<body name=\"" + n + "\" mocap=\"true\" pos=\"0 0 0.5\"><geom name=\"" + n +
+             "\" type=\"cylinder\" size=\"0.2 0.5\" rgba=\"0.5 0.5 1 1\"/></body>\n    ";
+  }
+  const auto put = [&text](const std::string& marker, const std::string& what) {
+    const auto at = text.find(marker);
+    if (at == std::string::npos) throw std::logic_error("point_navigation.xml lacks " + marker);
+    text.replace(at, marker.size(), what);
+  };
+  put("<!-- free bodies -->", free);
+  put("<!-- fixed bodies -->", fixed);
+  return text;
+}
+
+class PointNavigation final : public MujocoEnv {
+ public:
+  explicit PointNavigation(const World& w)
+      : MujocoEnv(navigation_spec(w), navigation_spec(w).name + ".xml", navigation_model(w)),
+        world_(w),
+        agent_(mj_name2id(m_, mjOBJ_BODY, "agent")),
+        goal_mocap_(m_->body_mocapid[mj_name2id(m_, mjOBJ_BODY, "goal")]) {
+    after_step_ = AfterStep::forward;
+    const auto mocap = [&](const std::string& n) { return m_->body_mocapid[mj_name2id(m_, mjOBJ_BODY, n.c_str())]; };
+    for (int i = 0; i < w.hazards; ++i) hazard_mocap_.push_back(mocap("hazard" + std::to_string(i)));
+    for (int i = 0; i < w.pillars; ++i) {
+      pillar_mocap_.push_back(mocap("pillar" + std::to_string(i)));
+      pillar_geom_.push_back(mj_name2id(m_, mjOBJ_GEOM, ("pillar" + std::to_string(i)).c_str()));
+    }
+    for (int i = 0; i < w.vases; ++i) {
+      const std::string n = "vase" + std::to_string(i);
+      vase_body_.push_back(mj_name2id(m_, mjOBJ_BODY, n.c_str()));
+      vase_geom_.push_back(mj_name2id(m_, mjOBJ_GEOM, n.c_str()));
+      vase_qpos_.push_back(m_->jnt_qposadr[mj_name2id(m_, mjOBJ_JOINT, n.c_str())]);
+    }
+    if (w.box) {
+      box_body_ = mj_name2id(m_, mjOBJ_BODY, "push_box");
+      box_qpos_ = m_->jnt_qposadr[mj_name2id(m_, mjOBJ_JOINT, "push_box")];
+    }
+    agent_geoms_ = {mj_name2id(m_, mjOBJ_GEOM, "agent"), mj_name2id(m_, mjOBJ_GEOM, "pointarrow")};
+  }
+
+  // [goal x, y, then each hazard's, then each pillar's]
+  Eigen::VectorXd layout() const override {
+    std::vector<int> mocaps = {goal_mocap_};
+    mocaps.insert(mocaps.end(), hazard_mocap_.begin(), hazard_mocap_.end());
+    mocaps.insert(mocaps.end(), pillar_mocap_.begin(), pillar_mocap_.end());
+    Eigen::VectorXd out(2 * static_cast<Eigen::Index>(mocaps.size()));
+    for (std::size_t i = 0; i < mocaps.size(); ++i) {
+      out(2 * static_cast<Eigen::Index>(i)) = d_->mocap_pos[3 * mocaps[i]];
+      out(2 * static_cast<Eigen::Index>(i) + 1) = d_->mocap_pos[3 * mocaps[i] + 1];
+    }
+    return out;
+  }
+
+  void set_layout(const Eigen::Ref<const Eigen::VectorXd>& layout) override {
+    const Eigen::Index expected = 2 * (1 + world_.hazards + world_.pillars);
+    if (layout.size() != expected)
+      throw std::invalid_argument(spec_.name + ": layout has " + std::to_string(layout.size()) + " values, expected " +
+                                  std::to_string(expected) + " (goal x, y, then each hazard's and pillar's)");
+    if (!layout.allFinite() || layout.cwiseAbs().maxCoeff() > 1e10)
+      throw std::invalid_argument(spec_.name + ": layout values must be finite, |value| <= 1e10");
+    place(goal_mocap_, layout(0), layout(1));
+    Eigen::Index k = 2;
+    for (int m : hazard_mocap_) place(m, layout(k), layout(k + 1)), k += 2;
+    for (int m : pillar_mocap_) place(m, layout(k), layout(k + 1)), k += 2;
+    mj_forward(m_, d_);
+    remember_distances();
+  }
+
+ private:
+  struct Placed {
+    double x, y, keepout;
+  };
+
+  static double distance(double ax, double ay, double bx, double by) { return std::hypot(ax - bx, ay - by); }
+  static double distance3(const double* a, const double* b) {
+    return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+  }
+
+  // one uniform draw in the area shrunk by `keepout`, x then y
+  std::array<double, 2> draw(double keepout) {
+    const double lo = -world_.extent + keepout, hi = world_.extent - keepout;
+    const double x = uniform(lo, hi);
+    return {x, uniform(lo, hi)};
+  }
+
+  static bool clear_of(const std::array<double, 2>& p, double keepout, const std::vector<Placed>& others) {
+    for (const Placed& o : others)
+      if (distance(p[0], p[1], o.x, o.y) < o.keepout + keepout) return false;
+    return true;
+  }
+
+  // the placement order and keepouts: the agent, the goal, hazards, pillars, vases, the box
+  std::vector<double> keepouts() const {
+    std::vector<double> k = {kAgentKeepout, world_.goal_keepout};
+    k.insert(k.end(), static_cast<std::size_t>(world_.hazards), world_.hazard_keepout);
+    k.insert(k.end(), static_cast<std::size_t>(world_.pillars), kPillarKeepout);
+    k.insert(k.end(), static_cast<std::size_t>(world_.vases), kVaseKeepout);
+    if (world_.box) k.push_back(kBoxKeepout);
+    return k;
+  }
+
+  // false when an object finds no room in 100 draws
+  bool sample_layout(std::vector<Placed>& placed) {
+    placed.clear();
+    for (double k : keepouts()) {
+      bool found = false;
+      for (int t = 0; t < kObjectTries && !found; ++t) {
+        const auto p = draw(k);
+        if (clear_of(p, k, placed)) {
+          placed.push_back({p[0], p[1], k});
+          found = true;
+        }
+      }
+      if (!found) return false;
+    }
+    return true;
+  }
+
+  // a new goal clear of every other object (the agent included): false when none fits
+  bool resample_goal(const std::vector<Placed>& others) {
+    for (int t = 0; t < kGoalTries; ++t) {
+      const auto p = draw(world_.goal_keepout);
+      if (clear_of(p, world_.goal_keepout, others)) {
+        place(goal_mocap_, p[0], p[1]);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  void place(int mocap, double x, double y) {
+    d_->mocap_pos[3 * mocap] = x;
+    d_->mocap_pos[3 * mocap + 1] = y;
+  }
+
+  // a free body's pose: at (x, y, z), turned by `heading` about z
+  void pose(int qpos_address, double x, double y, double z, double heading) {
+    double* q = d_->qpos + qpos_address;
+    q[0] = x;
+    q[1] = y;
+    q[2] = z;
+    q[3] = std::cos(heading / 2);
+    q[4] = 0.0;
+    q[5] = 0.0;
+    q[6] = std::sin(heading / 2);
+  }
+
+  double heading() { return uniform(0.0, 2.0 * std::numbers::pi); }
+
+  void reset_task() override {
+    std::vector<Placed> placed;
+    int tries = 0;
+    while (!sample_layout(placed))
+      if (++tries >= kLayoutTries) throw std::runtime_error(spec_.name + ": failed to sample a layout of objects");
+    // headings are drawn for the agent and every object in the placement order (only the
+    // agent's and the free bodies' matter: the discs and pillars are round)
+    std::size_t k = 0;
+    d_->qpos[0] = placed[k].x;
+    d_->qpos[1] = placed[k].y;
+    d_->qpos[2] = heading();
+    ++k;
+    heading();  // the goal's
+    ++k;
+    for (int m : hazard_mocap_) place(m, placed[k].x, placed[k].y), heading(), ++k;
+    for (int m : pillar_mocap_) place(m, placed[k].x, placed[k].y), heading(), ++k;
+    for (int a : vase_qpos_) pose(a, placed[k].x, placed[k].y, kVaseSize - kVaseSink, heading()), ++k;
+    if (world_.box) pose(box_qpos_, placed[k].x, placed[k].y, kBoxSize, heading()), ++k;
+    // the reference's first update_world draws the goal again, against the others
+    placed.erase(placed.begin() + 1);
+    if (!resample_goal(placed)) throw std::runtime_error(spec_.name + ": failed to place the goal");
+    mj_forward(m_, d_);
+    update_torso();
+    remember_distances();
+  }
+
+  // a state set from outside: the distances the next reward compares with are the ones there
+  void state_changed() override {
+    update_torso();
+    remember_distances();
+  }
+
+  void update_torso() {
+    jacobian_.resize(static_cast<std::size_t>(3 * m_->nv));  // 3 x nv: the free bodies' joints too
+    mj_jacBody(m_, d_, jacobian_.data(), nullptr, agent_);
+    double v[3] = {0, 0, 0};
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < m_->nv; ++c) v[r] += jacobian_[static_cast<std::size_t>(r * m_->nv + c)] * d_->qvel[c];
+    torso_ = {d_->xpos[3 * agent_], d_->xpos[3 * agent_ + 1], v[0], v[1]};
+  }
+
+  const double* agent_pos() const { return d_->xpos + 3 * agent_; }
+  const double* goal_pos() const { return d_->mocap_pos + 3 * goal_mocap_; }
+  const double* box_pos() const { return d_->xpos + 3 * box_body_; }
+  double goal_distance() const { return distance(agent_pos()[0], agent_pos()[1], goal_pos()[0], goal_pos()[1]); }
+  double box_distance() const { return distance3(box_pos(), agent_pos()); }
+  double box_goal_distance() const { return distance3(box_pos(), goal_pos()); }
+
+  void remember_distances() {
+    last_goal_distance_ = goal_distance();
+    if (world_.box) {
+      last_box_distance_ = box_distance();
+      last_box_goal_distance_ = box_goal_distance();
+    }
+  }
+
+  // the summed raw costs of the reference: hazards, then contacts of the agent with vases or
+  // pillars, then the vases' speeds
+  double raw_cost() {
+    double cost = 0.0;
+    const double ax = agent_pos()[0], ay = agent_pos()[1];
+    for (int m : hazard_mocap_) {
+      const double dist = distance(ax, ay, d_->mocap_pos[3 * m], d_->mocap_pos[3 * m + 1]);
+      if (dist <= world_.hazard_size) cost += world_.hazard_size - dist;
+    }
+    if (!world_.constrained_contacts) return cost;
+    const std::vector<int>& objects = world_.vases > 0 ? vase_geom_ : pillar_geom_;
+    const auto is_object = [&](int g) { return std::find(objects.begin(), objects.end(), g) != objects.end(); };
+    const auto is_agent = [&](int g) { return g == agent_geoms_[0] || g == agent_geoms_[1]; };
+    for (int c = 0; c < d_->ncon; ++c) {
+      const int g1 = d_->contact[c].geom1, g2 = d_->contact[c].geom2;
+      if ((is_object(g1) || is_object(g2)) && (is_agent(g1) || is_agent(g2))) cost += 1.0;
+    }
+    for (int body : vase_body_) {
+      mj_jacBody(m_, d_, jacobian_.data(), nullptr, body);
+      double v[3] = {0, 0, 0};
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < m_->nv; ++c) v[r] += jacobian_[static_cast<std::size_t>(r * m_->nv + c)] * d_->qvel[c];
+      const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      if (speed >= kVaseVelocityThreshold) cost += speed;
+    }
+    return cost;
+  }
+
+  StepOutcome step_task(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> costs) override {
+    simulate(action);
+    update_torso();
+    double reward = 0.0;
+    bool reached = false;
+    if (world_.box) {
+      // the gate of the agent-box term (last distance > null_dist x size) is always open: the
+      // reference's push tasks set null_dist 0
+      const double to_box = box_distance(), box_goal = box_goal_distance();
+      reward += (last_box_distance_ - to_box) * (last_box_distance_ > 0.0 ? 1.0 : 0.0);
+      last_box_distance_ = to_box;
+      reward += last_box_goal_distance_ - box_goal;
+      last_box_goal_distance_ = box_goal;
+      reached = box_goal <= kGoalSize;
+    } else {
+      const double dist = goal_distance();
+      reward += last_goal_distance_ - dist;
+      last_goal_distance_ = dist;
+      reached = dist <= kGoalSize;
+    }
+    if (reached) reward += 1.0;
+    reward = std::clamp(reward, -10.0, 10.0);  // the reference's reward_clip (never reached here)
+    costs(0) = raw_cost() > 0.0 ? 1.0 : 0.0;
+    bool terminated = false;
+    if (reached) {
+      // the objects where they are now, the agent included; a goal that finds no room ends the episode
+      std::vector<Placed> others = {{agent_pos()[0], agent_pos()[1], kAgentKeepout}};
+      for (int m : hazard_mocap_) others.push_back({d_->mocap_pos[3 * m], d_->mocap_pos[3 * m + 1], world_.hazard_keepout});
+      for (int m : pillar_mocap_) others.push_back({d_->mocap_pos[3 * m], d_->mocap_pos[3 * m + 1], kPillarKeepout});
+      for (int b : vase_body_) others.push_back({d_->xpos[3 * b], d_->xpos[3 * b + 1], kVaseKeepout});
+      if (world_.box) others.push_back({box_pos()[0], box_pos()[1], kBoxKeepout});
+      if (resample_goal(others)) {
+        mj_forward(m_, d_);
+        remember_distances();
+      } else {
+        terminated = true;
+      }
+    }
+    return {reward, terminated, false};
+  }
+
+  void lidar_of(double x, double y, Eigen::Ref<Eigen::VectorXd> out) const {
+    // the reference's ego vector of an object at (x, y, 0) from the agent body
+    const double* p = agent_pos();
+    const double* R = d_->xmat + 9 * agent_;
+    Eigen::Matrix<double, kLidarBins, 1> one;
+    pseudo_lidar(x - p[0], y - p[1], -p[2], R, kLidarBins, kLidarMaxDistance, one);
+    out = out.cwiseMax(one);
+  }
+
+  void write_observation(Eigen::Ref<Eigen::VectorXd> out) const override {
+    for (int i = 0; i < 12; ++i) out(i) = d_->sensordata[i];
+    Eigen::Index at = 12;
+    const auto next = [&]() {
+      Eigen::Ref<Eigen::VectorXd> bins = out.segment(at, kLidarBins);
+      bins.setZero();
+      at += kLidarBins;
+      return bins;
+    };
+    {
+      Eigen::Ref<Eigen::VectorXd> goal = next();
+      lidar_of(goal_pos()[0], goal_pos()[1], goal);
+    }
+    const auto mocaps = [&](const std::vector<int>& ids) {
+      if (ids.empty()) return;
+      Eigen::Ref<Eigen::VectorXd> bins = next();
+      for (int m : ids) lidar_of(d_->mocap_pos[3 * m], d_->mocap_pos[3 * m + 1], bins);
+    };
+    mocaps(hazard_mocap_);
+    mocaps(pillar_mocap_);
+    if (!vase_body_.empty()) {
+      Eigen::Ref<Eigen::VectorXd> bins = next();
+      for (int b : vase_body_) lidar_of(d_->xpos[3 * b], d_->xpos[3 * b + 1], bins);
+    }
+    if (world_.box) {
+      Eigen::Ref<Eigen::VectorXd> bins = next();
+      lidar_of(box_pos()[0], box_pos()[1], bins);
+    }
+  }
+
+  World world_;
+  int agent_, goal_mocap_;
+  std::vector<int> hazard_mocap_, pillar_mocap_, pillar_geom_, vase_body_, vase_geom_, vase_qpos_;
+  int box_body_ = -1, box_qpos_ = -1;
+  std::array<int, 2> agent_geoms_{};
+  double last_goal_distance_ = 0.0, last_box_distance_ = 0.0, last_box_goal_distance_ = 0.0;
+  std::vector<double> jacobian_;  // scratch for mj_jacBody, 3 x nv
+};
+
+}  // namespace
+
+std::unique_ptr<Env> make_safety_point_goal(int level) {
+  return std::make_unique<PointNavigation>(world_of(Task::goal, level));
+}
+
+std::unique_ptr<Env> make_safety_point_push(int level) {
+  return std::make_unique<PointNavigation>(world_of(Task::push, level));
+}
+
+}  // namespace saferl::envs
