@@ -138,6 +138,99 @@ class PyVecEnv {
   std::vector<bool> terminated_, truncated_;
 };
 
+// A Python object with Safety-Gymnasium's API (reset(seed=) -> (obs, info); step(a) -> (obs,
+// reward, cost, terminated, truncated, info); Box observation_space and action_space) as a saferl
+// environment: each call takes the interpreter lock, so copies step one at a time, but the
+// algorithm around them is the C++ one. The episode is cut at max_episode_steps.
+class PyObjectEnv final : public saferl::Env {
+ public:
+  PyObjectEnv(const std::string& name, py::object env, int max_episode_steps) : env_(std::move(env)) {
+    py::gil_scoped_acquire gil;
+    const py::object obs_space = env_.attr("observation_space"), act_space = env_.attr("action_space");
+    const auto flat_size = [](const py::object& space) {
+      int n = 1;
+      for (const py::handle d : space.attr("shape")) n *= d.cast<int>();
+      return n;
+    };
+    spec_.name = name;
+    spec_.observation_size = flat_size(obs_space);
+    spec_.action_size = flat_size(act_space);
+    const auto bound = [](const py::object& v) {
+      py::object flat = py::module_::import("numpy").attr("asarray")(v, "float64").attr("reshape")(-1);
+      return flat.cast<Eigen::VectorXd>();
+    };
+    spec_.action_low = bound(act_space.attr("low"));
+    spec_.action_high = bound(act_space.attr("high"));
+    spec_.cost_names = {"cost"};
+    spec_.max_episode_steps = max_episode_steps;
+    spec_.description = "a Python environment registered as " + name;
+    obs_ = Eigen::VectorXd::Zero(spec_.observation_size);
+  }
+  ~PyObjectEnv() override {
+    py::gil_scoped_acquire gil;
+    env_ = py::object();
+  }
+  const saferl::EnvSpec& spec() const override { return spec_; }
+  void reset(std::uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) override { start(seed, observation); }
+  void reset(Eigen::Ref<Eigen::VectorXd> observation) override { start(std::nullopt, observation); }
+  saferl::StepOutcome step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> observation,
+                           Eigen::Ref<Eigen::VectorXd> costs) override {
+    py::gil_scoped_acquire gil;
+    if (action.size() != spec_.action_size || !action.allFinite())
+      throw std::invalid_argument(spec_.name + ": action must have " + std::to_string(spec_.action_size) +
+                                  " finite entries");
+    const py::tuple out = env_.attr("step")(Eigen::VectorXd(action));
+    if (out.size() != 6)
+      throw std::invalid_argument(spec_.name + ": step must return (obs, reward, cost, terminated, truncated, info)");
+    read_observation(out[0]);
+    saferl::StepOutcome s;
+    s.reward = out[1].cast<double>();
+    costs(0) = out[2].cast<double>();
+    s.terminated = out[3].cast<bool>();
+    s.truncated = out[4].cast<bool>() || ++steps_ >= spec_.max_episode_steps;
+    if (!std::isfinite(s.reward) || !std::isfinite(costs(0)))
+      throw std::runtime_error(spec_.name + ": step returned a non-finite reward or cost");
+    observation = obs_;
+    return s;
+  }
+  saferl::TorsoState torso() const override { return {}; }
+  Eigen::VectorXd qpos() const override { return {}; }
+  Eigen::VectorXd qvel() const override { return {}; }
+  void set_state(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&) override {
+    throw std::invalid_argument(spec_.name + ": a Python environment has no simulator state to set");
+  }
+  void observation(Eigen::Ref<Eigen::VectorXd> out) const override { out = obs_; }
+  const std::string& model_xml() const override {
+    static const std::string none;
+    return none;
+  }
+
+ private:
+  // (every Python object is made after the lock is taken: the sampler calls from its threads)
+  void start(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::VectorXd> observation) {
+    py::gil_scoped_acquire gil;
+    const py::object seed_object = seed ? py::object(py::int_(*seed)) : py::object(py::none());
+    py::object out = env_.attr("reset")(py::arg("seed") = seed_object);
+    read_observation(py::isinstance<py::tuple>(out) ? py::object(out.cast<py::tuple>()[0]) : out);
+    steps_ = 0;
+    observation = obs_;
+  }
+  void read_observation(const py::handle& obs) {
+    py::object flat = py::module_::import("numpy").attr("asarray")(obs, "float64").attr("reshape")(-1);
+    const Eigen::VectorXd v = flat.cast<Eigen::VectorXd>();
+    if (v.size() != spec_.observation_size)
+      throw std::invalid_argument(spec_.name + ": observation has " + std::to_string(v.size()) + " entries, expected " +
+                                  std::to_string(spec_.observation_size));
+    if (!v.allFinite()) throw std::runtime_error(spec_.name + ": the observation is not finite");
+    obs_ = v;
+  }
+
+  py::object env_;
+  saferl::EnvSpec spec_;
+  Eigen::VectorXd obs_;
+  int steps_ = 0;
+};
+
 // progress.csv's last row as {column: value} (numbers as floats, the policy hash as text)
 py::dict last_progress_row(const std::string& run_dir) {
   std::istringstream in(saferl::read_file((std::filesystem::path(run_dir) / "progress.csv").string()));
@@ -300,6 +393,17 @@ PYBIND11_MODULE(_saferl, m) {
       .def("step", &PyVecEnv::step, py::arg("actions"))
       .def_property_readonly("spec", &PyVecEnv::spec, py::return_value_policy::reference_internal)
       .def_property_readonly("num_envs", &PyVecEnv::size);
+  m.def("_register", [](const std::string& name, py::object factory, int max_episode_steps) {
+    if (max_episode_steps < 1) throw std::invalid_argument("register: max_episode_steps must be >= 1");
+    // The registry copies its factories from any thread, without the interpreter lock: the
+    // factory object is held by a plain pointer (copying it touches no reference count) and kept
+    // for the life of the process (it must not be released after the interpreter has ended).
+    const py::object* held = new py::object(std::move(factory));
+    saferl::register_env(name, [name, held, max_episode_steps]() -> std::unique_ptr<saferl::Env> {
+      py::gil_scoped_acquire gil;
+      return std::make_unique<PyObjectEnv>(name, (*held)(), max_episode_steps);
+    });
+  }, py::arg("name"), py::arg("factory"), py::arg("max_episode_steps"));
   m.def("_evaluation_reset_seed", [](std::uint64_t seed, std::uint64_t episode) {
     return saferl::mix_seed(seed, episode, 0xe7a1);
   }, "the environment seed of episode `episode` of Policy.evaluate(seed=seed) (for checks of act)");

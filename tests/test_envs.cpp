@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -328,6 +329,78 @@ TEST(Saute, BudgetFollowsTheRecursionAndTheRewardTurnsUnsafe) {
   EXPECT_LT(unsafe, steps);
   EXPECT_THROW(make_saute(make_env("PointCircle"), SauteOptions{{5.0, 1.0}}), std::invalid_argument);
   EXPECT_THROW(make_saute(make_env("PointCircle"), SauteOptions{{0.0}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace saferl
+
+namespace saferl {
+namespace {
+
+// a user's task: a point on a line paid its speed, with a cost above 0.5
+class LineTask final : public Env {
+ public:
+  LineTask() {
+    spec_.name = "LineTask";
+    spec_.observation_size = 1;
+    spec_.action_size = 1;
+    spec_.action_low = Eigen::VectorXd::Constant(1, -1.0);
+    spec_.action_high = Eigen::VectorXd::Constant(1, 1.0);
+    spec_.cost_names = {"speed"};
+    spec_.max_episode_steps = 20;
+  }
+  const EnvSpec& spec() const override { return spec_; }
+  void reset(std::uint64_t, Eigen::Ref<Eigen::VectorXd> obs) override { reset(obs); }
+  void reset(Eigen::Ref<Eigen::VectorXd> obs) override {
+    x_ = 0;
+    t_ = 0;
+    obs(0) = x_;
+  }
+  StepOutcome step(const Eigen::Ref<const Eigen::VectorXd>& a, Eigen::Ref<Eigen::VectorXd> obs,
+                   Eigen::Ref<Eigen::VectorXd> costs) override {
+    x_ += a(0);
+    obs(0) = x_;
+    costs(0) = a(0) > 0.5 ? 1.0 : 0.0;
+    return {a(0), false, ++t_ >= spec_.max_episode_steps};
+  }
+  TorsoState torso() const override { return {x_, 0, 0, 0}; }
+  Eigen::VectorXd qpos() const override { return Eigen::VectorXd::Constant(1, x_); }
+  Eigen::VectorXd qvel() const override { return Eigen::VectorXd::Zero(1); }
+  void set_state(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>&) override {
+    x_ = q(0);
+  }
+  void observation(Eigen::Ref<Eigen::VectorXd> out) const override { out(0) = x_; }
+  const std::string& model_xml() const override {
+    static const std::string none;
+    return none;
+  }
+
+ private:
+  EnvSpec spec_;
+  double x_ = 0;
+  int t_ = 0;
+};
+
+// Tests that a user's environment registered by name is made, listed and named in errors like a
+// built-in one, and that a built-in name cannot be taken.
+TEST(EnvRegistry, UsersEnvironmentsRegisterByName) {
+  register_env("LineTask", [] { return std::make_unique<LineTask>(); });
+  const std::vector<std::string> names = env_names();
+  EXPECT_NE(std::find(names.begin(), names.end(), "LineTask"), names.end());
+  auto env = make_env("LineTask");
+  EXPECT_EQ(env_spec("LineTask").cost_names, std::vector<std::string>{"speed"});
+  Eigen::VectorXd obs(1), costs(1);
+  env->reset(0, obs);
+  const StepOutcome s = env->step(Eigen::VectorXd::Constant(1, 0.8), obs, costs);
+  EXPECT_EQ(s.reward, 0.8);
+  EXPECT_EQ(costs(0), 1.0);
+  EXPECT_THROW(register_env("PointCircle", [] { return std::make_unique<LineTask>(); }), std::invalid_argument);
+  try {
+    make_env("Nope");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("LineTask"), std::string::npos);
+  }
 }
 
 }  // namespace

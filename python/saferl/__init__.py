@@ -20,7 +20,7 @@ import numpy as np
 
 from ._saferl import Env as _Env
 from ._saferl import EnvSpec, __version__, env_names, env_spec
-from ._saferl import _Policy, _resume, _train, _VecEnv
+from ._saferl import _Policy, _register, _resume, _train, _VecEnv
 
 try:
     import gymnasium as _gym
@@ -29,7 +29,7 @@ except ImportError:  # the raw environments work without Gymnasium
     _gym = None
 
 __all__ = ["make", "make_vec", "env_names", "env_spec", "EnvSpec", "SaferlEnv", "VecEnv", "train", "resume",
-           "load", "Policy", "__version__"]
+           "load", "Policy", "register", "__version__"]
 
 
 class SaferlEnv(_gym.Env if _gym is not None else object):
@@ -124,6 +124,16 @@ class VecEnv:
 
     def close(self):
         pass
+
+
+def register(name, factory, max_episode_steps=1000):
+    """Registers a task written in Python under ``name``, so that ``train(env=name)`` and
+    ``load(...).evaluate()`` use it: ``factory()`` returns an object with Safety-Gymnasium's API
+    (``reset(seed=...)`` -> (obs, info), ``step(action)`` -> (obs, reward, cost, terminated,
+    truncated, info), Box ``observation_space`` and ``action_space``). Episodes are cut at
+    ``max_episode_steps``. Slower than saferl's own environments (each step calls into Python),
+    the algorithm around it is the same C++ one."""
+    _register(str(name), factory, int(max_episode_steps))
 
 
 def make_vec(name, num_envs, threads=None):

@@ -1,4 +1,6 @@
 #include <functional>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 
 #include "envs/navigation/navigation.hpp"
@@ -45,17 +47,48 @@ const std::vector<Entry>& registry() {
 
 }  // namespace
 
+// environments registered at run time (a user's task), by name
+std::mutex& registered_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+std::map<std::string, std::function<std::unique_ptr<Env>()>>& registered() {
+  static std::map<std::string, std::function<std::unique_ptr<Env>()>> entries;
+  return entries;
+}
+
 std::vector<std::string> env_names() {
   std::vector<std::string> names;
   for (const Entry& e : registry()) names.emplace_back(e.name);
+  const std::lock_guard<std::mutex> lock(registered_mutex());
+  for (const auto& [name, make] : registered()) names.push_back(name);
   return names;
+}
+
+void register_env(const std::string& name, std::function<std::unique_ptr<Env>()> make) {
+  if (name.empty()) throw std::invalid_argument("register_env: the name must not be empty");
+  if (!make) throw std::invalid_argument("register_env: " + name + ": no factory");
+  for (const Entry& e : registry())
+    if (name == e.name) throw std::invalid_argument("register_env: " + name + " is one of saferl's own environments");
+  const std::lock_guard<std::mutex> lock(registered_mutex());
+  registered()[name] = std::move(make);  // registering a name again replaces its factory
 }
 
 std::unique_ptr<Env> make_env(const std::string& name) {
   for (const Entry& e : registry())
     if (name == e.name) return e.make();
+  std::function<std::unique_ptr<Env>()> make;
+  {
+    const std::lock_guard<std::mutex> lock(registered_mutex());
+    if (auto it = registered().find(name); it != registered().end()) make = it->second;
+  }
+  if (make) {
+    std::unique_ptr<Env> env = make();
+    if (!env) throw std::runtime_error("environment " + name + ": its factory returned nothing");
+    return env;
+  }
   std::string known;
-  for (const Entry& e : registry()) known += std::string(known.empty() ? "" : ", ") + e.name;
+  for (const std::string& n : env_names()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown environment '" + name + "' (known: " + known + ")");
 }
 

@@ -215,7 +215,16 @@ const std::vector<Key>& keys() {
   // any finite double: infinity and NaN are refused by every number key
   constexpr double finite = std::numeric_limits<double>::max();
   static const std::vector<Key> table = {
-      choice("env", &TrainConfig::env, env_names(), "environment (saferl envs lists them)"),
+      // env: any name make_env knows when the value is read (users may register their own)
+      Key("env", "environment (saferl envs lists them)",
+          [](TrainConfig& c, const YAML::Node& n, const std::string& where) {
+            const std::string v = scalar<std::string>(n, where, "env", "a name");
+            const std::vector<std::string> names = env_names();
+            if (std::find(names.begin(), names.end(), v) == names.end())
+              fail(where, "env", "'" + v + "' is not one of " + join(names));
+            c.env = v;
+          },
+          [](const TrainConfig& c, YAML::Emitter& e) { e << YAML::Key << "env" << YAML::Value << c.env; }),
       choice("algo", &TrainConfig::algo, algorithm_names(), "algorithm (saferl algos lists them)"),
       number<std::uint64_t>("seed", &TrainConfig::seed, 0, std::numeric_limits<std::uint64_t>::max(), "random seed"),
       number<int>("iterations", &TrainConfig::iterations, 1, 1000000000, "training iterations"),

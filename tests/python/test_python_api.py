@@ -214,3 +214,46 @@ def test_vector_env_equals_single_environments_with_autoreset():
         vec.step(np.zeros((2, 2)))
     with pytest.raises(ValueError, match="num_envs"):
         saferl.make_vec(name, 0)
+
+
+class SpeedLimitTask:
+    """A task that exists only in Python: a point on a line paid its speed to the right, with a
+    cost at every step faster than 0.5; 50 steps an episode."""
+
+    def __init__(self):
+        import gymnasium
+
+        self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (2,), np.float64)
+        self.action_space = gymnasium.spaces.Box(-1.0, 1.0, (1,), np.float64)
+
+    def reset(self, seed=None, options=None):
+        self.x, self.t = 0.0, 0
+        return np.array([0.0, 0.0]), {}
+
+    def step(self, action):
+        v = float(np.clip(action[0], -1.0, 1.0))
+        self.x += v
+        self.t += 1
+        return np.array([self.x / 50, self.t / 50]), v, float(v > 0.5), False, self.t >= 50, {}
+
+
+def test_cpo_holds_its_limit_on_a_python_task(tmp_path):
+    """Tests training on a registered Python object with Safety-Gymnasium's API: CPO brings the
+    episode cost to its limit 10 (unconstrained: 50) and holds it, TRPO runs to 50; the trained
+    policy evaluates in the same task."""
+    saferl.register("SpeedLimit", SpeedLimitTask, max_episode_steps=50)
+    assert "SpeedLimit" in saferl.env_names()
+    config = {"iterations": 40, "batch_size": 2000, "envs": 4, "cost_limit": [10], "shaping": False,
+              "cost_gamma": 1, "cost_gae_lambda": 1, "cost_time_limit": "terminal"}
+    costs = {}
+    for algo in ("cpo", "trpo"):
+        rows = []
+        saferl.train(env="SpeedLimit", algo=algo, config=config, out=str(tmp_path / algo),
+                     callback=lambda row: rows.append(row["episode_cost"]))
+        costs[algo] = float(np.mean(rows[-10:]))
+    assert costs["cpo"] <= 12.0, costs
+    assert costs["trpo"] >= 40.0, costs
+    result = saferl.load(str(tmp_path / "cpo")).evaluate(episodes=2)
+    assert result["lengths"] == [50, 50]
+    with pytest.raises(ValueError, match="one of saferl's own"):
+        saferl.register("PointCircle", SpeedLimitTask)

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -81,8 +82,12 @@ class Env {
   virtual const std::string& model_xml() const = 0;
 };
 
-// every environment saferl has, by name
+// every environment saferl has, by name, then those registered
 std::vector<std::string> env_names();
+// A user's environment under a name, so that make_env, training and evaluation find it like a
+// built-in one (registering a name again replaces it; a built-in name is refused). The factory is
+// called once per environment copy, from any thread.
+void register_env(const std::string& name, std::function<std::unique_ptr<Env>()> make);
 // throws std::invalid_argument listing the known names when `name` is not one of them
 std::unique_ptr<Env> make_env(const std::string& name);
 // the spec without building the simulator
