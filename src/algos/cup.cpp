@@ -46,18 +46,8 @@ class Cup final : public Algorithm {
     stats.nu = nu;
     return stats;
   }
-  Eigen::VectorXd state() const override {
-    const Eigen::VectorXd a = update_.state(), b = nu_.state();
-    Eigen::VectorXd s(a.size() + b.size());
-    s << a, b;
-    return s;
-  }
-  void set_state(const Eigen::VectorXd& s) override {
-    const Eigen::Index a = update_.state().size();
-    if (s.size() != a + nu_.state().size()) throw std::invalid_argument("cup: state has the wrong size");
-    update_.set_state(s.head(a));
-    nu_.set_state(s.tail(s.size() - a));
-  }
+  Eigen::VectorXd state() const override { return joined_state(update_, nu_); }
+  void set_state(const Eigen::VectorXd& s) override { set_joined_state(update_, nu_, s, "cup"); }
 
  private:
   MinibatchPolicyUpdate update_;

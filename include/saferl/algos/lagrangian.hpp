@@ -72,6 +72,23 @@ class PidLagrangeMultiplier {
   std::deque<Eigen::VectorXd> history_;  // the last `delay` cost averages, oldest first
 };
 
+// An algorithm's checkpoint state made of two parts' states, one after the other (the
+// minibatch update's, then the multipliers'), and its restore; `who` names it in errors.
+template <class First, class Second>
+Eigen::VectorXd joined_state(const First& first, const Second& second) {
+  const Eigen::VectorXd a = first.state(), b = second.state();
+  Eigen::VectorXd s(a.size() + b.size());
+  s << a, b;
+  return s;
+}
+template <class First, class Second>
+void set_joined_state(First& first, Second& second, const Eigen::VectorXd& s, const std::string& who) {
+  const Eigen::Index a = first.state().size();
+  if (s.size() != a + second.state().size()) throw std::invalid_argument(who + ": state has the wrong size");
+  first.set_state(s.head(a));
+  second.set_state(s.tail(s.size() - a));
+}
+
 // A first-order update (PPO's clipped surrogate unless another objective is given) on the
 // penalised advantage, the multipliers from `Multiplier` (LagrangeMultiplier,
 // PidLagrangeMultiplier, ...) updated with J_C(pi_k) first: PPO-Lag, CPPO-PID, IPO, FOCOPS.
@@ -93,18 +110,8 @@ class PenalisedPpo final : public Algorithm {
     return stats;
   }
   // the clipped update's state, then the multipliers'
-  Eigen::VectorXd state() const override {
-    const Eigen::VectorXd a = update_.state(), b = multiplier_.state();
-    Eigen::VectorXd s(a.size() + b.size());
-    s << a, b;
-    return s;
-  }
-  void set_state(const Eigen::VectorXd& s) override {
-    const Eigen::Index a = update_.state().size();
-    if (s.size() != a + multiplier_.state().size()) throw std::invalid_argument(name_ + ": state has the wrong size");
-    update_.set_state(s.head(a));
-    multiplier_.set_state(s.tail(s.size() - a));
-  }
+  Eigen::VectorXd state() const override { return joined_state(update_, multiplier_); }
+  void set_state(const Eigen::VectorXd& s) override { set_joined_state(update_, multiplier_, s, name_); }
   // the clipped update's keys and the multiplier's
   static std::vector<AlgorithmParameter> parameters() {
     std::vector<AlgorithmParameter> p = minibatch_parameters();
