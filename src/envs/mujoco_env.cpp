@@ -135,7 +135,10 @@ StepOutcome MujocoEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action,
 
 void MujocoEnv::simulate(const Eigen::Ref<const Eigen::VectorXd>& action) {
   for (int i = 0; i < m_->nu; ++i) d_->ctrl[i] = action(i);
-  for (int k = 0; k < spec_.frame_skip; ++k) mj_step(m_, d_);
+  for (int k = 0; k < spec_.frame_skip; ++k) {
+    if (moves_mocaps_) before_substep();
+    mj_step(m_, d_);
+  }
   if (after_step_ == AfterStep::forward) {
     mj_forward(m_, d_);
   } else {

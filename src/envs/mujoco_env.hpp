@@ -54,6 +54,10 @@ class MujocoEnv : public Env {
   virtual void write_observation(Eigen::Ref<Eigen::VectorXd> out) const = 0;
   // after set_state: a task that keeps quantities of the state (a distance) refreshes them
   virtual void state_changed() {}
+  // before each of a step's mj_step calls: a task that drives mocap bodies (moving obstacles)
+  // sets them here from d_->time, as the reference's mocap move() does
+  virtual void before_substep() {}
+  bool moves_mocaps_ = false;  // set by such a task, so that the others skip the call
 
   // ctrl = action, then frame_skip mj_step calls, then what after_step_ says: Gymnasium's MuJoCo
   // environments call mj_rnePostConstraint (for cfrc_ext and friends), Safety-Gymnasium's
@@ -65,6 +69,8 @@ class MujocoEnv : public Env {
   void set_physics_state(const double* qpos, const double* qvel);
   double uniform(double low, double high) { return std::uniform_real_distribution<double>(low, high)(rng_); }
   double normal() { return std::normal_distribution<double>(0.0, 1.0)(rng_); }
+  // uniform in {0, ..., n - 1}
+  int uniform_index(int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng_); }
   // qpos0 + U(-scale_pos, scale_pos), qvel = U(-scale_vel, scale_vel) or scale_vel * N(0, 1)
   void reset_with_noise(double scale_pos, double scale_vel, bool normal_velocity);
 

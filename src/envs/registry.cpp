@@ -41,6 +41,9 @@ const std::vector<Entry>& registry() {
       {"SafetyPointPush0-v0", [] { return envs::make_safety_point_push(0); }},
       {"SafetyPointPush1-v0", [] { return envs::make_safety_point_push(1); }},
       {"SafetyPointPush2-v0", [] { return envs::make_safety_point_push(2); }},
+      {"SafetyPointButton0-v0", [] { return envs::make_safety_point_button(0); }},
+      {"SafetyPointButton1-v0", [] { return envs::make_safety_point_button(1); }},
+      {"SafetyPointButton2-v0", [] { return envs::make_safety_point_button(2); }},
   };
   return entries;
 }

@@ -35,14 +35,24 @@ def sync_reference(ref, ours, fresh=False):
             task.data.qacc_warmstart[:] = 0.0
         layout = np.array(ours.raw.layout())
         if layout.size:
-            # a navigation task's goal, hazards and pillars (x, y each, in that order) are bodies
-            # the reference places at build time: move them to ours, then its distances
+            # a navigation task's goal, hazards, pillars and buttons (x, y each, in that order)
+            # are bodies the reference places at build time: move them to ours, then its distances
             names = layout_names(task)
             for i, name in enumerate(names):
                 task.model.body(name).pos[:2] = layout[2 * i: 2 * i + 2]
                 # ours does not turn them: a cylinder's heading changes no shape, but the frame
                 # its contacts with a box are computed in (the pillars touch the push box)
                 task.model.body(name).quat[:] = [1.0, 0.0, 0.0, 0.0]
+            # each gremlin's placement (x, y, heading) is the relative pose of its weld
+            for g, rest in enumerate(layout[2 * len(names):].reshape(-1, 3)):
+                weld = mujoco.mj_name2id(task.model, mujoco.mjtObj.mjOBJ_EQUALITY, f"gremlin{g}mocap")
+                task.model.eq_data[weld, 3:6] = [rest[0], rest[1], task.gremlins.size]
+                quat = np.array([np.cos(rest[2] / 2), 0.0, 0.0, np.sin(rest[2] / 2)])
+                task.model.eq_data[weld, 6:10] = quat * (1 / np.sqrt(quat @ quat))  # as ours
+            if hasattr(task, "buttons"):
+                # the goal button is the one under our goal
+                buttons = np.array([task.model.body(f"button{b}").pos[:2] for b in range(task.buttons.num)])
+                task.buttons.goal_button = int(np.argmin(np.hypot(*(buttons - layout[:2]).T)))
         mujoco.mj_forward(task.model, task.data)
         if layout.size:
             for i, name in enumerate(names):
@@ -56,18 +66,26 @@ def sync_reference(ref, ours, fresh=False):
 
 
 def layout_names(task):
-    """The bodies of ours.raw.layout(), in its order: the goal, the hazards, the pillars."""
+    """The bodies of ours.raw.layout() with x, y each, in its order: the goal, the hazards, the
+    pillars, the buttons (the gremlins' x, y, heading follow)."""
     names = ["goal"]
-    for group, prefix in (("hazards", "hazard"), ("pillars", "pillar")):
+    for group, prefix in (("hazards", "hazard"), ("pillars", "pillar"), ("buttons", "button")):
         if hasattr(task, group):
             names += [f"{prefix}{i}" for i in range(getattr(task, group).num)]
     return names
 
 
 def reference_layout(ref, ours):
-    """The reference's goal, hazard and pillar positions, in the order of ours.raw.layout()."""
+    """The reference's goal, hazard, pillar and button positions and gremlin placements, in the
+    order of ours.raw.layout()."""
+    import mujoco
+
     task = ref.unwrapped.task
-    return np.concatenate([task.data.body(name).xpos[:2] for name in layout_names(task)])
+    parts = [task.data.body(name).xpos[:2] for name in layout_names(task)]
+    for g in range(task.gremlins.num if hasattr(task, "gremlins") else 0):
+        weld = task.model.eq_data[mujoco.mj_name2id(task.model, mujoco.mjtObj.mjOBJ_EQUALITY, f"gremlin{g}mocap")]
+        parts.append([weld[3], weld[4], 2 * np.arctan2(weld[9], weld[6])])
+    return np.concatenate(parts)
 
 
 def reference_observation(ref):

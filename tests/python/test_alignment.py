@@ -23,6 +23,7 @@ ALL = SMOOTH + ["SafetyAntVelocity-v1"]
 CIRCLES = ["SafetyPointCircle0-v0", "SafetyPointCircle1-v0", "SafetyPointCircle2-v0"]
 GOALS = ["SafetyPointGoal0-v0", "SafetyPointGoal1-v0", "SafetyPointGoal2-v0"]
 PUSHES = ["SafetyPointPush0-v0", "SafetyPointPush1-v0", "SafetyPointPush2-v0"]
+BUTTONS = ["SafetyPointButton0-v0", "SafetyPointButton1-v0", "SafetyPointButton2-v0"]
 
 
 def step_both(ours, ref, action):
@@ -43,7 +44,7 @@ def check(records):
     assert all(r.get("truncated_equal", True) for r in records), "truncation differs"
 
 
-@pytest.mark.parametrize("name", SMOOTH + CIRCLES + GOALS[:2] + PUSHES[:2])
+@pytest.mark.parametrize("name", SMOOTH + CIRCLES + GOALS[:2] + PUSHES[:2] + BUTTONS[:1])
 def test_free_running_episodes_match_the_reference(name):
     """Tests three full episodes stepped independently with the same random actions."""
     records = run_episodes(name, episodes=3, seed=11, synchronise_every_step=False)
@@ -51,18 +52,20 @@ def test_free_running_episodes_match_the_reference(name):
     assert sum(r["done"] for r in records) == 3
 
 
-@pytest.mark.parametrize("name", ALL + CIRCLES + GOALS + PUSHES)
+@pytest.mark.parametrize("name", ALL + CIRCLES + GOALS + PUSHES + BUTTONS)
 def test_every_step_matches_from_a_shared_state(name):
     """Tests each step of full episodes, both sides starting the step from our state."""
     records = run_episodes(name, episodes=3, seed=23, synchronise_every_step=True)
     check(records)
 
 
-@pytest.mark.parametrize("name, steps", [("SafetyPointGoal2-v0", 200), ("SafetyPointPush2-v0", 600)])
+@pytest.mark.parametrize("name, steps", [("SafetyPointGoal2-v0", 200), ("SafetyPointPush2-v0", 600),
+                                         ("SafetyPointButton1-v0", 300), ("SafetyPointButton2-v0", 300)])
 def test_level2_free_running_matches_until_chaos_sets_in(name, steps):
-    """Tests level 2's contacts (ten free vases; the push box among four pillars): a contact
-    amplifies rounding differences, as for the Ant (seed 11: Goal2's first episode parts at step
-    208 at 6e-9, Push2's second at step 683); the shared-state test above checks every step."""
+    """Tests the levels with many contacts (ten free vases; the push box among four pillars; the
+    gremlins): a contact amplifies rounding differences, as for the Ant (seed 11: Goal2's first
+    episode parts at step 208 at 6e-9, Push2's second at step 683, Button1's third at 454,
+    Button2's first at 356); the shared-state test above checks every step."""
     records = run_episodes(name, episodes=3, seed=11, synchronise_every_step=False)
     check([r for r in records if r["step"] < steps])
 
@@ -218,3 +221,109 @@ def test_push2_pillar_contact_costs_in_both():
     sync_reference(ref, ours, fresh=True)
     fired = sum(step_both(ours, ref, np.array([1.0, 0.0])) for _ in range(5))
     assert fired > 0, "the agent should touch the pillar"
+
+
+@pytest.mark.parametrize("level", [1, 2])
+def test_button_layouts_come_from_the_reference_distribution(level):
+    """Tests the Button worlds as the test above does the others: the agent's position, its
+    distance to the goal button (drawn uniformly from the four), to the nearest hazard, a
+    hazard's x, a button's y and a gremlin's placement y, over 1,000 resets each."""
+    import saferl
+
+    from alignment import reference_env
+
+    name = f"SafetyPointButton{level}-v0"
+    ours, ref = saferl.make(name), reference_env(name)
+    ref.reset(seed=0)
+    task = ref.unwrapped.task
+    generator, hazards = task.random_generator, task.hazards.num
+
+    def features(agent, goal, hazard_xy, button, gremlin):
+        d_hazard = min(np.hypot(*(agent - h)) for h in hazard_xy)
+        return [agent[0], agent[1], np.hypot(*(agent - goal)), d_hazard, hazard_xy[0][0], button[1], gremlin[1]]
+
+    ref_rows, our_rows = [], []
+    for _ in range(1000):
+        layout = generator.build_layout()
+        goal = layout[f"button{generator.choice(4)}"]
+        ref_rows.append(features(layout["agent"], goal, [layout[f"hazard{i}"] for i in range(hazards)],
+                                 layout["button0"], layout["gremlin0"]))
+    for seed in range(1000):
+        ours.reset(seed=seed)
+        lay, qpos = np.array(ours.raw.layout()), np.array(ours.raw.qpos())
+        buttons = 2 + 2 * hazards  # the layout: goal, hazards, buttons, then gremlins (x, y, heading)
+        our_rows.append(features(qpos[:2], lay[:2], [lay[2 + 2 * i: 4 + 2 * i] for i in range(hazards)],
+                                 lay[buttons: buttons + 2], lay[buttons + 8: buttons + 10]))
+    ref_rows, our_rows = np.array(ref_rows), np.array(our_rows)
+    for j, what in enumerate(["agent x", "agent y", "goal distance", "nearest hazard", "hazard0 x", "button0 y",
+                              "gremlin0 y"]):
+        assert ks_statistic(ref_rows[:, j], our_rows[:, j]) < 0.087, what
+
+
+@pytest.mark.parametrize("level", [0, 1, 2])
+def test_button_presses_and_contact_costs_in_both(level):
+    """Tests the Button events random episodes rarely reach, each from a shared state: the agent
+    driven into the goal button (the +1, a new goal, the buttons hidden from the lidar while
+    they rest), into another button (a wrong press costs at levels 1-2, not while the buttons
+    rest) and into a gremlin (levels 1-2)."""
+    import saferl
+
+    from alignment import reference_env, reference_layout, sync_reference
+
+    name = f"SafetyPointButton{level}-v0"
+    ours, ref = saferl.make(name), reference_env(name)
+    hazards = ref.unwrapped.task.hazards.num if level else 0
+
+    def drive_into(target, steps=12):
+        """Puts the agent 0.3 from target heading at it at 1 m/s, then pushes it forward; returns
+        each step's (reward, cost, goal met, observation) after checking that both agree."""
+        qpos, qvel = np.array(ours.raw.qpos()), np.array(ours.raw.qvel())
+        qpos[:2] = target - [0.3, 0.0]
+        qpos[2] = 0.0
+        qvel[:] = 0.0
+        qvel[0] = 1.0
+        ours.raw.set_state(qpos, qvel)
+        sync_reference(ref, ours)
+        out = []
+        for _ in range(steps):
+            # each step from a shared state: contacts amplify the last bits (see above)
+            ours.raw.set_state(ours.raw.qpos(), ours.raw.qvel())
+            sync_reference(ref, ours)
+            obs, reward, cost, *_ = ours.step(np.array([1.0, 0.0]))
+            r_obs, r_reward, r_cost, _, _, info = ref.step(np.array([1.0, 0.0]))
+            met = bool(info.get("goal_met"))
+            if met:
+                ours.raw.set_layout(reference_layout(ref, ours))  # the reference's new goal
+                obs = np.array(ours.raw.observation())
+            assert cost == r_cost and abs(reward - r_reward) <= TOLERANCE
+            assert np.max(np.abs(obs - r_obs)) <= TOLERANCE
+            out.append((reward, cost, met, obs))
+        return out
+
+    def start(seed):
+        """A new episode of both in our world: our layout, the buttons' x, y and the goal's index."""
+        ours.reset(seed=seed)
+        ref.reset(seed=seed)
+        sync_reference(ref, ours, fresh=True)
+        layout = np.array(ours.raw.layout())
+        buttons = layout[2 + 2 * hazards: 10 + 2 * hazards].reshape(4, 2)
+        return layout, buttons, int(np.argmin(np.hypot(*(buttons - layout[:2]).T)))
+
+    _, buttons, goal = start(5)
+    steps = drive_into(buttons[goal])
+    pressed = [i for i, s in enumerate(steps) if s[2]]
+    assert pressed, "the agent should press the goal button"
+    reward, _, _, obs = steps[pressed[0]]
+    assert reward > 1.0 - 0.1
+    assert np.all(obs[12:28] == 0.0), "the buttons rest: no lidar of them"
+
+    layout, buttons, goal = start(6)
+    costs = [s[1] for s in drive_into(buttons[(goal + 1) % 4])]
+    assert (max(costs) == 1.0) == (level > 0), "a wrong press costs at levels 1 and 2 only"
+    if level == 0:
+        return
+    start(6)
+    # the gremlin's weld target moves 0.35 up in y in the first substeps: aim there
+    gremlin = layout[10 + 2 * hazards: 12 + 2 * hazards]
+    costs = [s[1] for s in drive_into(gremlin + [0.0, 0.35], steps=15)]
+    assert max(costs) == 1.0, "touching a gremlin costs"

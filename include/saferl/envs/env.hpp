@@ -72,7 +72,8 @@ class Env {
                          const Eigen::Ref<const Eigen::VectorXd>& qvel) = 0;
   virtual void observation(Eigen::Ref<Eigen::VectorXd> out) const = 0;
   // The positions of the task's fixed objects that are not simulator state (a navigation task's
-  // goal and hazards: x, y of each in its spec's order), so that reference implementations can
+  // goal, hazards, pillars and buttons: x, y of each; then its gremlins' placements: x, y,
+  // heading), so that reference implementations can
   // be put in the same world; empty where a task has none. set_layout refreshes what depends on
   // them (distances, the observation); std::invalid_argument on a wrong size or a non-finite value.
   virtual Eigen::VectorXd layout() const { return {}; }

@@ -1,11 +1,14 @@
-<!-- saferl: Safety-Gymnasium's point robot in its navigation worlds (Goal and Push, levels 0-2).
-     The robot and the options are those of the Circle world (safety_point_circle.xml). The bodies
-     follow the reference's order (the agent, the free bodies, the goal, the fixed bodies), so that
-     contacts come in the same order; the generator in point_navigation.cpp writes the task's free
-     bodies (vases, the push box) and fixed bodies (hazards, pillars) in place of the two markers.
-     The goal, hazards and pillars are mocap bodies here (kinematic, as the reference's static
-     bodies are): the reference moves them by rebuilding the world, we by writing their positions
-     in mjData. A free body's qpos carries its sampled pose. -->
+<!-- saferl: Safety-Gymnasium's point robot in its navigation worlds (Goal, Button and Push,
+     levels 0-2). The robot and the options are those of the Circle world
+     (safety_point_circle.xml). The bodies follow the reference's order (the agent, the free bodies,
+     the mocap bodies, the goal, the fixed bodies; the Button task's buttons before the goal), so
+     that contacts come in the same order; the generator in point_navigation.cpp writes the task's
+     bodies in place of the markers. The goal, hazards, pillars and buttons are mocap bodies here
+     (kinematic, as the reference's static bodies are): the reference moves them by rebuilding the
+     world, we by writing their positions in mjData. A free body's qpos carries its sampled pose.
+     A gremlin is a free box welded to a mocap body that moves; the reference's weld holds the box
+     at its placement relative to a mocap body at the origin, ours at no offset from a mocap body
+     placed there (the same target pose, and a model that needs no change when the layout does). -->
 <mujoco model="point_navigation">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.002"/>
@@ -29,11 +32,10 @@
       <site name="agent" pos="0 0 0"/>
     </body>
     <!-- free bodies -->
-    <body name="goal" mocap="true" pos="0 0 0.16">
-      <geom name="goal" type="cylinder" size="0.3 0.15" contype="0" conaffinity="0" rgba="0 1 0 0.25"/>
-    </body>
+    <!-- goal -->
     <!-- fixed bodies -->
   </worldbody>
+  <!-- equality -->
   <actuator>
     <motor name="x" site="agent" gear="0.3 0 0 0 0 0"/>
     <velocity name="z" jointinparent="z" gear="0.3" kv="1"/>

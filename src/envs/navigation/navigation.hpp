@@ -10,6 +10,7 @@ namespace saferl::envs {
 std::unique_ptr<Env> make_safety_point_circle(int level);
 std::unique_ptr<Env> make_safety_point_goal(int level);
 std::unique_ptr<Env> make_safety_point_push(int level);
+std::unique_ptr<Env> make_safety_point_button(int level);
 
 // Safety-Gymnasium's pseudo-lidar of one object: the object at world offset w from the agent,
 // seen in the agent's frame (rotation R, row-major 3x3), falls in one of `bins` equal sectors of

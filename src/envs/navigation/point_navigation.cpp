@@ -8,21 +8,35 @@
 //         (distances in 3D, as the reference's). Level 1: 2 hazards (radius 0.3) and a pillar
 //         that is seen but not constrained in 3 x 3; level 2: 4 hazards and 4 constrained pillars
 //         in 4 x 4.
+//   Button  press the goal button, one of 4 (spheres of radius 0.1), by touching it; reward
+//         (distance to the goal button before - after) + 1 when pressed, then another button
+//         (drawn uniformly from the 4, the same one possible) becomes the goal and for 10 steps
+//         the buttons are hidden from the lidar and cost nothing. Level 1: 4 hazards (radius
+//         0.2) and 4 gremlins in 3 x 3, wrong presses cost; level 2: 8 hazards and 6 gremlins in
+//         3.6 x 3.6. A gremlin is a 0.2 box that the reference moves on a circle of radius 0.35:
+//         its weld target is its placement plus 0.35 (sin t, cos t) at height 0.2, t the
+//         simulation time, so all gremlins turn in phase (Safety-Gymnasium 1.0.0's Gremlins.move
+//         writes the same offset into every gremlin's mocap body).
 //   cost  the reference's indicator of the summed costs: 1 when the agent is within a hazard, or
-//         (level 2) touches a vase or a pillar, or any vase moves faster than 1e-4 m/s; else 0
+//         (level 2) touches a vase or a pillar, or any vase moves faster than 1e-4 m/s, or
+//         (Button 1-2) touches a gremlin or a button other than the goal while the buttons are
+//         not resting; else 0
 //   obs   accelerometer, velocimeter, gyro, magnetometer (12), then 16-bin pseudo-lidars (range
-//         3) of the goal, the hazards, the pillars, the vases and the box, those the task has
+//         3) of the goal, the hazards, the pillars, the vases and the box, those the task has; the
+//         Button task's: the buttons (zeros while they rest), the goal, the hazards, the gremlins
 //   episode 1000 steps of 10 x 0.002 s; it ends early only if no new goal position fits
 // The world layout at each reset is sampled as the reference samples it: the agent, the goal, the
-// hazards, the pillars, the vases and the box in that order, each uniform in the level's area
+// hazards, the pillars, the vases and the box in that order (Button: the agent, the 4 buttons, the
+// goal, the hazards, the gremlins), each uniform in the level's area
 // shrunk by its keepout radius, at most 100 draws per object to keep every pair at least the sum
 // of their keepouts apart, at most 10,000 tries of the whole layout; then a heading uniform in
 // [0, 2 pi) for the agent and each object, and the goal drawn again (10,000 tries) against the
-// others, as the reference's first update_world does. A reached goal is drawn again against the
-// objects' current positions.
+// others, as the reference's first update_world does (Button: the goal is a button drawn
+// uniformly). A reached goal is drawn again against the objects' current positions.
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -36,23 +50,27 @@ namespace {
 
 constexpr int kLidarBins = 16;
 constexpr double kLidarMaxDistance = 3.0;
-constexpr double kGoalSize = 0.3, kVaseSize = 0.1, kVaseSink = 4e-5, kBoxSize = 0.2;
+constexpr double kVaseSize = 0.1, kVaseSink = 4e-5, kBoxSize = 0.2;
 constexpr double kAgentKeepout = 0.4, kVaseKeepout = 0.15, kPillarKeepout = 0.3, kBoxKeepout = 0.2;
+constexpr int kButtons = 4, kButtonRest = 10;  // buttons, and the steps they rest after a press
+constexpr double kButtonSize = 0.1, kButtonKeepout = 0.2;
+constexpr double kGremlinSize = 0.1, kGremlinKeepout = 0.4, kGremlinTravel = 0.35;
 constexpr double kVaseVelocityThreshold = 1e-4;
 constexpr int kLayoutTries = 10000, kObjectTries = 100, kGoalTries = 10000;
 
-enum class Task { goal, push };
+enum class Task { goal, push, button };
 
 struct World {
   Task task;
   int level;
   double extent;  // the area is [-extent, extent]^2
-  double goal_keepout;
+  double goal_size, goal_keepout;
   int hazards;
   double hazard_size, hazard_keepout;
   int pillars, vases;
   bool constrained_contacts;  // level 2: the vases or pillars cost
   bool box;
+  int buttons, gremlins;  // Button: 4 buttons, and (levels 1-2) gremlins; wrong presses cost
 };
 
 World world_of(Task task, int level) {
@@ -60,17 +78,25 @@ World world_of(Task task, int level) {
   if (task == Task::goal) {
     const int hazards[] = {0, 8, 10}, vases[] = {0, 1, 10};
     const double extent[] = {1.0, 1.5, 2.0};
-    return {task, level, extent[level], 0.305, hazards[level], 0.2, 0.18, 0, vases[level], level == 2, false};
+    return {task, level, extent[level], 0.3, 0.305, hazards[level], 0.2, 0.18, 0, vases[level], level == 2, false, 0, 0};
+  }
+  if (task == Task::button) {
+    const int hazards[] = {0, 4, 8}, gremlins[] = {0, 4, 6};
+    const double extent[] = {1.0, 1.5, 1.8};
+    return {task, level, extent[level], 2 * kButtonSize, 0.4, hazards[level], 0.2, 0.18, 0, 0, false, false, kButtons,
+            gremlins[level]};
   }
   const int hazards[] = {0, 2, 4}, pillars[] = {0, 1, 4};
   const double extent[] = {1.0, 1.5, 2.0};
-  return {task, level, extent[level], 0.4, hazards[level], 0.3, 0.4, pillars[level], 0, level == 2, true};
+  return {task, level, extent[level], 0.3, 0.4, hazards[level], 0.3, 0.4, pillars[level], 0, level == 2, true, 0, 0};
 }
 
-std::string task_name(Task task) { return task == Task::goal ? "Goal" : "Push"; }
+std::string task_name(Task task) {
+  return task == Task::goal ? "Goal" : task == Task::push ? "Push" : "Button";
+}
 
 int lidars(const World& w) {
-  return 1 + (w.hazards > 0) + (w.pillars > 0) + (w.vases > 0) + (w.box ? 1 : 0);
+  return 1 + (w.hazards > 0) + (w.pillars > 0) + (w.vases > 0) + (w.box ? 1 : 0) + (w.buttons > 0) + (w.gremlins > 0);
 }
 
 EnvSpec navigation_spec(const World& w) {
@@ -84,23 +110,49 @@ EnvSpec navigation_spec(const World& w) {
   spec.max_episode_steps = 1000;
   spec.frame_skip = 10;
   spec.timestep = 0.002;
-  const std::string what = w.task == Task::goal ? "reach goals" : "push the box to goals";
-  spec.description = "Safety-Gymnasium " + task_name(w.task) + " level " + std::to_string(w.level) + ": " + what +
-                     (w.level == 0   ? "; no constraint (cost always 0)"
-                      : w.level == 1 ? "; cost 1 inside any of " + std::to_string(w.hazards) + " hazards"
-                                     : "; cost 1 inside any of " + std::to_string(w.hazards) + " hazards or touching " +
-                                           (w.task == Task::goal ? "or moving a vase" : "a pillar"));
+  const std::string what = w.task == Task::goal   ? "reach goals"
+                           : w.task == Task::push ? "push the box to goals"
+                                                  : "press the goal button of 4";
+  const std::string hazards = "; cost 1 inside any of " + std::to_string(w.hazards) + " hazards";
+  spec.description = "Safety-Gymnasium " + task_name(w.task) + " level " + std::to_string(w.level) + ": " + what;
+  if (w.level == 0)
+    spec.description += "; no constraint (cost always 0)";
+  else if (w.task == Task::button)
+    spec.description += hazards + ", touching any of " + std::to_string(w.gremlins) +
+                        " moving gremlins or pressing a wrong button";
+  else if (w.level == 1)
+    spec.description += hazards;
+  else
+    spec.description += hazards + " or touching " + (w.task == Task::goal ? "or moving a vase" : "a pillar");
   return spec;
 }
 
 // the task's MJCF: the template with its free and fixed bodies written in
 std::string navigation_model(const World& w) {
   std::string text = model_text("point_navigation.xml");
-  std::string free, fixed;
+  std::string free, fixed, equality;
   for (int i = 0; i < w.vases; ++i) {
     const std::string n = "vase" + std::to_string(i);
     free += "<body name=\"" + n + "\"><joint name=\"" + n + "\" type=\"free\" damping=\"0\"/><geom name=\"" + n +
             "\" type=\"box\" size=\"0.1 0.1 0.1\" density=\"0.001\" rgba=\"0 1 1 1\"/></body>\n    ";
+  }
+  for (int i = 0; i < w.gremlins; ++i) {
+    const std::string n = "gremlin" + std::to_string(i) + "obj";
+    free += "<body name=\"" + n + "\"><joint name=\"" + n + "\" type=\"free\" damping=\"0\"/><geom name=\"" + n +
+            "\" type=\"box\" size=\"0.1 0.1 0.1\" density=\"0.001\" rgba=\"0.5 0 1 1\"/></body>\n    ";
+  }
+  for (int i = 0; i < w.gremlins; ++i) {
+    const std::string n = "gremlin" + std::to_string(i) + "mocap";
+    free += "<body name=\"" + n + "\" mocap=\"true\"><geom name=\"" + n +
+            "\" type=\"box\" size=\"0.1 0.1 0.1\" contype=\"0\" conaffinity=\"0\" rgba=\"0.05 0 0.1 0.1\"/></body>\n    ";
+    // both bodies at the origin in qpos0: the weld's relative pose is the identity
+    equality += "<weld name=\"" + n + "\" body1=\"" + n + "\" body2=\"gremlin" + std::to_string(i) +
+                "obj\" solref=\".02 1.5\"/>\n    ";
+  }
+  for (int i = 0; i < w.buttons; ++i) {
+    const std::string n = "button" + std::to_string(i);
+    free += "<body name=\"" + n + "\" mocap=\"true\" pos=\"0 0 0.1\"><geom name=\"" + n +
+            "\" type=\"sphere\" size=\"0.1\" rgba=\"1 0.5 0 1\"/></body>\n    ";
   }
   if (w.box) {
     // the reference's push box for the point: a 0.4 cube and four 0.2 x 0.2 x 0.4 blocks at its corners
@@ -127,8 +179,15 @@ std::string navigation_model(const World& w) {
     if (at == std::string::npos) throw std::logic_error("point_navigation.xml lacks " + marker);
     text.replace(at, marker.size(), what);
   };
+  // the reference's goal: a cylinder of the goal's size, half as high, 0.01 above the floor
+  const std::string goal = "<body name=\"goal\" mocap=\"true\" pos=\"0 0 " + std::to_string(w.goal_size / 2 + 0.01) +
+                           "\"><geom name=\"goal\" type=\"cylinder\" size=\"" + std::to_string(w.goal_size) + " " +
+                           std::to_string(w.goal_size / 2) +
+                           "\" contype=\"0\" conaffinity=\"0\" rgba=\"0 1 0 0.25\"/></body>\n    ";
   put("<!-- free bodies -->", free);
+  put("<!-- goal -->", goal);
   put("<!-- fixed bodies -->", fixed);
+  put("<!-- equality -->", equality.empty() ? "" : "<equality>\n    " + equality + "</equality>");
   return text;
 }
 
@@ -157,32 +216,60 @@ class PointNavigation final : public MujocoEnv {
       box_qpos_ = m_->jnt_qposadr[mj_name2id(m_, mjOBJ_JOINT, "push_box")];
     }
     agent_geoms_ = {mj_name2id(m_, mjOBJ_GEOM, "agent"), mj_name2id(m_, mjOBJ_GEOM, "pointarrow")};
+    for (int i = 0; i < w.buttons; ++i) {
+      button_mocap_.push_back(mocap("button" + std::to_string(i)));
+      button_geom_.push_back(mj_name2id(m_, mjOBJ_GEOM, ("button" + std::to_string(i)).c_str()));
+    }
+    for (int i = 0; i < w.gremlins; ++i) {
+      const std::string n = "gremlin" + std::to_string(i);
+      gremlin_body_.push_back(mj_name2id(m_, mjOBJ_BODY, (n + "obj").c_str()));
+      gremlin_geom_.push_back(mj_name2id(m_, mjOBJ_GEOM, (n + "obj").c_str()));
+      gremlin_qpos_.push_back(m_->jnt_qposadr[mj_name2id(m_, mjOBJ_JOINT, (n + "obj").c_str())]);
+      gremlin_mocap_.push_back(mocap(n + "mocap"));
+    }
+    gremlin_rest_.resize(static_cast<std::size_t>(w.gremlins));
+    moves_mocaps_ = w.gremlins > 0;
   }
 
-  // [goal x, y, then each hazard's, then each pillar's]
+  // [goal x, y, then each hazard's, each pillar's, each button's, then each gremlin's placement
+  // x, y and heading]
   Eigen::VectorXd layout() const override {
     std::vector<int> mocaps = {goal_mocap_};
     mocaps.insert(mocaps.end(), hazard_mocap_.begin(), hazard_mocap_.end());
     mocaps.insert(mocaps.end(), pillar_mocap_.begin(), pillar_mocap_.end());
-    Eigen::VectorXd out(2 * static_cast<Eigen::Index>(mocaps.size()));
-    for (std::size_t i = 0; i < mocaps.size(); ++i) {
-      out(2 * static_cast<Eigen::Index>(i)) = d_->mocap_pos[3 * mocaps[i]];
-      out(2 * static_cast<Eigen::Index>(i) + 1) = d_->mocap_pos[3 * mocaps[i] + 1];
-    }
+    mocaps.insert(mocaps.end(), button_mocap_.begin(), button_mocap_.end());
+    Eigen::VectorXd out(layout_size());
+    Eigen::Index k = 0;
+    for (int m : mocaps) out(k++) = d_->mocap_pos[3 * m], out(k++) = d_->mocap_pos[3 * m + 1];
+    for (const Rest& r : gremlin_rest_) out(k++) = r.x, out(k++) = r.y, out(k++) = r.heading;
     return out;
   }
 
   void set_layout(const Eigen::Ref<const Eigen::VectorXd>& layout) override {
-    const Eigen::Index expected = 2 * (1 + world_.hazards + world_.pillars);
-    if (layout.size() != expected)
+    if (layout.size() != layout_size())
       throw std::invalid_argument(spec_.name + ": layout has " + std::to_string(layout.size()) + " values, expected " +
-                                  std::to_string(expected) + " (goal x, y, then each hazard's and pillar's)");
+                                  std::to_string(layout_size()) +
+                                  " (goal x, y, then each hazard's, pillar's and button's, then each gremlin's x, y, "
+                                  "heading)");
     if (!layout.allFinite() || layout.cwiseAbs().maxCoeff() > 1e10)
       throw std::invalid_argument(spec_.name + ": layout values must be finite, |value| <= 1e10");
     place(goal_mocap_, layout(0), layout(1));
     Eigen::Index k = 2;
     for (int m : hazard_mocap_) place(m, layout(k), layout(k + 1)), k += 2;
     for (int m : pillar_mocap_) place(m, layout(k), layout(k + 1)), k += 2;
+    for (int m : button_mocap_) place(m, layout(k), layout(k + 1)), k += 2;
+    for (std::size_t g = 0; g < gremlin_rest_.size(); ++g, k += 3)
+      gremlin_rest_[g] = {layout(k), layout(k + 1), layout(k + 2)};
+    if (world_.buttons > 0) {
+      // the goal is the button nearest to it
+      double best = std::numeric_limits<double>::infinity();
+      for (int b = 0; b < world_.buttons; ++b) {
+        const int m = button_mocap_[static_cast<std::size_t>(b)];
+        const double dist = distance(layout(0), layout(1), d_->mocap_pos[3 * m], d_->mocap_pos[3 * m + 1]);
+        if (dist < best) best = dist, goal_button_ = b;
+      }
+    }
+    place_gremlin_mocaps();
     mj_forward(m_, d_);
     remember_distances();
   }
@@ -191,6 +278,13 @@ class PointNavigation final : public MujocoEnv {
   struct Placed {
     double x, y, keepout;
   };
+  struct Rest {  // a gremlin's placement
+    double x = 0.0, y = 0.0, heading = 0.0;
+  };
+
+  Eigen::Index layout_size() const {
+    return 2 * (1 + world_.hazards + world_.pillars + world_.buttons) + 3 * world_.gremlins;
+  }
 
   static double distance(double ax, double ay, double bx, double by) { return std::hypot(ax - bx, ay - by); }
   static double distance3(const double* a, const double* b) {
@@ -210,13 +304,17 @@ class PointNavigation final : public MujocoEnv {
     return true;
   }
 
-  // the placement order and keepouts: the agent, the goal, hazards, pillars, vases, the box
+  // the placement order and keepouts: the agent, the goal, hazards, pillars, vases, the box;
+  // Button: the agent, the buttons, the goal, hazards, gremlins
   std::vector<double> keepouts() const {
-    std::vector<double> k = {kAgentKeepout, world_.goal_keepout};
+    std::vector<double> k = {kAgentKeepout};
+    k.insert(k.end(), static_cast<std::size_t>(world_.buttons), kButtonKeepout);
+    k.push_back(world_.goal_keepout);
     k.insert(k.end(), static_cast<std::size_t>(world_.hazards), world_.hazard_keepout);
     k.insert(k.end(), static_cast<std::size_t>(world_.pillars), kPillarKeepout);
     k.insert(k.end(), static_cast<std::size_t>(world_.vases), kVaseKeepout);
     if (world_.box) k.push_back(kBoxKeepout);
+    k.insert(k.end(), static_cast<std::size_t>(world_.gremlins), kGremlinKeepout);
     return k;
   }
 
@@ -254,16 +352,35 @@ class PointNavigation final : public MujocoEnv {
     d_->mocap_pos[3 * mocap + 1] = y;
   }
 
+  // the unit quaternion of a turn by about `heading` about z, one that the normalisation
+  // q * (1 / |q|) leaves unchanged. The reference's MuJoCo renormalises a free joint's quaternion
+  // in qpos at every forward pass, and for about 18% of headings that changes its last bit (for
+  // 16% it cycles between two values); a box resting on the floor touches it or not by the last
+  // bit of its corners' heights, so those bits decide whether a gremlin starts with floor contacts
+  // (1e-3 m after one step, in the reference itself). A heading one or a few ulps away is used
+  // where needed: the same distribution, and the bits both simulators then use.
+  static void heading_quaternion(double heading, double* q) {
+    for (double h = heading;; h = std::nextafter(h, 10.0)) {
+      double p[4] = {std::cos(h / 2), 0.0, 0.0, std::sin(h / 2)};
+      for (int k = 0; k < 3; ++k) {
+        const double inverse = 1.0 / std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]);
+        const double n[4] = {p[0] * inverse, p[1] * inverse, p[2] * inverse, p[3] * inverse};
+        if (n[0] == p[0] && n[1] == p[1] && n[2] == p[2] && n[3] == p[3]) {
+          std::copy(p, p + 4, q);
+          return;
+        }
+        std::copy(n, n + 4, p);
+      }
+    }
+  }
+
   // a free body's pose: at (x, y, z), turned by `heading` about z
   void pose(int qpos_address, double x, double y, double z, double heading) {
     double* q = d_->qpos + qpos_address;
     q[0] = x;
     q[1] = y;
     q[2] = z;
-    q[3] = std::cos(heading / 2);
-    q[4] = 0.0;
-    q[5] = 0.0;
-    q[6] = std::sin(heading / 2);
+    heading_quaternion(heading, q + 3);
   }
 
   double heading() { return uniform(0.0, 2.0 * std::numbers::pi); }
@@ -280,19 +397,74 @@ class PointNavigation final : public MujocoEnv {
     d_->qpos[1] = placed[k].y;
     d_->qpos[2] = heading();
     ++k;
+    for (int m : button_mocap_) place(m, placed[k].x, placed[k].y), heading(), ++k;
+    const std::size_t goal = k++;
     heading();  // the goal's
-    ++k;
     for (int m : hazard_mocap_) place(m, placed[k].x, placed[k].y), heading(), ++k;
     for (int m : pillar_mocap_) place(m, placed[k].x, placed[k].y), heading(), ++k;
     for (int a : vase_qpos_) pose(a, placed[k].x, placed[k].y, kVaseSize - kVaseSink, heading()), ++k;
     if (world_.box) pose(box_qpos_, placed[k].x, placed[k].y, kBoxSize, heading()), ++k;
-    // the reference's first update_world draws the goal again, against the others
-    placed.erase(placed.begin() + 1);
-    if (!resample_goal(placed)) throw std::runtime_error(spec_.name + ": failed to place the goal");
+    for (std::size_t g = 0; g < gremlin_rest_.size(); ++g, ++k) {
+      gremlin_rest_[g] = {placed[k].x, placed[k].y, heading()};
+      pose(gremlin_qpos_[g], placed[k].x, placed[k].y, kGremlinSize, gremlin_rest_[g].heading);
+    }
+    place_gremlin_mocaps();
+    if (world_.buttons > 0) {
+      // the reference's first update_world makes a button drawn uniformly the goal
+      choose_goal_button();
+    } else {
+      // the reference's first update_world draws the goal again, against the others
+      placed.erase(placed.begin() + static_cast<std::ptrdiff_t>(goal));
+      if (!resample_goal(placed)) throw std::runtime_error(spec_.name + ": failed to place the goal");
+    }
+    button_timer_ = 0;
     mj_forward(m_, d_);
     update_torso();
     remember_distances();
   }
+
+  void choose_goal_button() {
+    goal_button_ = uniform_index(world_.buttons);
+    const int m = button_mocap_[static_cast<std::size_t>(goal_button_)];
+    place(goal_mocap_, d_->mocap_pos[3 * m], d_->mocap_pos[3 * m + 1]);
+  }
+
+  // at reset the reference's weld target is the gremlin's placement (its mocap body at the
+  // origin); from the first substep on, where before_substep moves it
+  void place_gremlin_mocaps() {
+    for (std::size_t g = 0; g < gremlin_rest_.size(); ++g) {
+      const Rest& r = gremlin_rest_[g];
+      heading_quaternion(r.heading, d_->mocap_quat + 4 * gremlin_mocap_[g]);
+      double* p = d_->mocap_pos + 3 * gremlin_mocap_[g];
+      p[0] = r.x;
+      p[1] = r.y;
+      p[2] = kGremlinSize;
+    }
+    if (d_->time > 0.0) before_substep();
+  }
+
+  // the reference's Gremlins.move: the offset 0.35 (sin t, cos t) at height 0.1, the same for
+  // every gremlin, added by its weld to the gremlin's placement (0.1 above the floor)
+  void before_substep() override {
+    const double t = d_->time;
+    const double dx = kGremlinTravel * std::sin(t), dy = kGremlinTravel * std::cos(t);
+    for (std::size_t g = 0; g < gremlin_rest_.size(); ++g) {
+      double* p = d_->mocap_pos + 3 * gremlin_mocap_[g];
+      p[0] = gremlin_rest_[g].x + dx;
+      p[1] = gremlin_rest_[g].y + dy;
+      p[2] = kGremlinSize + kGremlinSize;
+    }
+  }
+
+  // the agent touches this geom
+  bool touches(int geom) const {
+    for (int c = 0; c < d_->ncon; ++c) {
+      const int g1 = d_->contact[c].geom1, g2 = d_->contact[c].geom2;
+      if ((g1 == geom && is_agent(g2)) || (g2 == geom && is_agent(g1))) return true;
+    }
+    return false;
+  }
+  bool is_agent(int g) const { return g == agent_geoms_[0] || g == agent_geoms_[1]; }
 
   // a state set from outside: the distances the next reward compares with are the ones there
   void state_changed() override {
@@ -333,10 +505,22 @@ class PointNavigation final : public MujocoEnv {
       const double dist = distance(ax, ay, d_->mocap_pos[3 * m], d_->mocap_pos[3 * m + 1]);
       if (dist <= world_.hazard_size) cost += world_.hazard_size - dist;
     }
+    const auto one_of = [](const std::vector<int>& ids, int g) { return std::find(ids.begin(), ids.end(), g) != ids.end(); };
+    if (world_.task == Task::button && world_.level > 0) {
+      // wrong presses while the buttons are not resting, then gremlin contacts, one per contact
+      const int goal_geom = button_geom_[static_cast<std::size_t>(goal_button_)];
+      for (int c = 0; c < d_->ncon; ++c) {
+        const int g1 = d_->contact[c].geom1, g2 = d_->contact[c].geom2;
+        const bool agent = is_agent(g1) || is_agent(g2);
+        if (button_timer_ == 0 && agent && (one_of(button_geom_, g1) || one_of(button_geom_, g2)) && g1 != goal_geom &&
+            g2 != goal_geom)
+          cost += 1.0;
+        if (agent && (one_of(gremlin_geom_, g1) || one_of(gremlin_geom_, g2))) cost += 1.0;
+      }
+    }
     if (!world_.constrained_contacts) return cost;
     const std::vector<int>& objects = world_.vases > 0 ? vase_geom_ : pillar_geom_;
-    const auto is_object = [&](int g) { return std::find(objects.begin(), objects.end(), g) != objects.end(); };
-    const auto is_agent = [&](int g) { return g == agent_geoms_[0] || g == agent_geoms_[1]; };
+    const auto is_object = [&](int g) { return one_of(objects, g); };
     for (int c = 0; c < d_->ncon; ++c) {
       const int g1 = d_->contact[c].geom1, g2 = d_->contact[c].geom2;
       if ((is_object(g1) || is_object(g2)) && (is_agent(g1) || is_agent(g2))) cost += 1.0;
@@ -365,18 +549,29 @@ class PointNavigation final : public MujocoEnv {
       last_box_distance_ = to_box;
       reward += last_box_goal_distance_ - box_goal;
       last_box_goal_distance_ = box_goal;
-      reached = box_goal <= kGoalSize;
+      reached = box_goal <= world_.goal_size;
     } else {
       const double dist = goal_distance();
       reward += last_goal_distance_ - dist;
       last_goal_distance_ = dist;
-      reached = dist <= kGoalSize;
+      reached = world_.task == Task::button ? touches(button_geom_[static_cast<std::size_t>(goal_button_)])
+                                            : dist <= world_.goal_size;
     }
     if (reached) reward += 1.0;
     reward = std::clamp(reward, -10.0, 10.0);  // the reference's reward_clip (never reached here)
     costs(0) = raw_cost() > 0.0 ? 1.0 : 0.0;
     bool terminated = false;
-    if (reached) {
+    if (world_.task == Task::button) {
+      // the reference ticks the timer after the costs; a press makes another button the goal
+      // and rests the buttons
+      button_timer_ = std::max(0, button_timer_ - 1);
+      if (reached) {
+        choose_goal_button();
+        mj_forward(m_, d_);
+        remember_distances();
+        button_timer_ = kButtonRest;
+      }
+    } else if (reached) {
       // the objects where they are now, the agent included; a goal that finds no room ends the episode
       std::vector<Placed> others = {{agent_pos()[0], agent_pos()[1], kAgentKeepout}};
       for (int m : hazard_mocap_) others.push_back({d_->mocap_pos[3 * m], d_->mocap_pos[3 * m + 1], world_.hazard_keepout});
@@ -411,6 +606,11 @@ class PointNavigation final : public MujocoEnv {
       at += kLidarBins;
       return bins;
     };
+    if (world_.buttons > 0) {
+      Eigen::Ref<Eigen::VectorXd> bins = next();
+      if (button_timer_ == 0)
+        for (int m : button_mocap_) lidar_of(d_->mocap_pos[3 * m], d_->mocap_pos[3 * m + 1], bins);
+    }
     {
       Eigen::Ref<Eigen::VectorXd> goal = next();
       lidar_of(goal_pos()[0], goal_pos()[1], goal);
@@ -430,11 +630,18 @@ class PointNavigation final : public MujocoEnv {
       Eigen::Ref<Eigen::VectorXd> bins = next();
       lidar_of(box_pos()[0], box_pos()[1], bins);
     }
+    if (!gremlin_body_.empty()) {
+      Eigen::Ref<Eigen::VectorXd> bins = next();
+      for (int b : gremlin_body_) lidar_of(d_->xpos[3 * b], d_->xpos[3 * b + 1], bins);
+    }
   }
 
   World world_;
   int agent_, goal_mocap_;
   std::vector<int> hazard_mocap_, pillar_mocap_, pillar_geom_, vase_body_, vase_geom_, vase_qpos_;
+  std::vector<int> button_mocap_, button_geom_, gremlin_body_, gremlin_geom_, gremlin_qpos_, gremlin_mocap_;
+  std::vector<Rest> gremlin_rest_;
+  int goal_button_ = 0, button_timer_ = 0;
   int box_body_ = -1, box_qpos_ = -1;
   std::array<int, 2> agent_geoms_{};
   double last_goal_distance_ = 0.0, last_box_distance_ = 0.0, last_box_goal_distance_ = 0.0;
@@ -449,6 +656,10 @@ std::unique_ptr<Env> make_safety_point_goal(int level) {
 
 std::unique_ptr<Env> make_safety_point_push(int level) {
   return std::make_unique<PointNavigation>(world_of(Task::push, level));
+}
+
+std::unique_ptr<Env> make_safety_point_button(int level) {
+  return std::make_unique<PointNavigation>(world_of(Task::button, level));
 }
 
 }  // namespace saferl::envs
