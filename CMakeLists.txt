@@ -68,6 +68,7 @@ add_library(saferl
   src/envs/mujoco_env.cpp
   src/envs/registry.cpp
   src/envs/saute.cpp
+  src/envs/cost_selection.cpp
   src/envs/velocity/velocity_env.cpp
   src/envs/velocity/half_cheetah.cpp
   src/envs/velocity/planar_walker.cpp
@@ -141,9 +142,26 @@ find_package(CLI11 CONFIG REQUIRED)
 add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp apps/saferl/env_commands.cpp
   apps/saferl/train_commands.cpp
   apps/saferl/experiment_commands.cpp
-  apps/saferl/bench_command.cpp)
-set_target_properties(saferl_cli PROPERTIES OUTPUT_NAME saferl)
-target_link_libraries(saferl_cli PRIVATE saferl CLI11::CLI11 yaml-cpp saferl_warnings)
+  apps/saferl/bench_command.cpp
+  apps/saferl/plugins.cpp)
+# ENABLE_EXPORTS: plugins (saferl/plugin.hpp) resolve saferl's symbols against the executable,
+# so that the environments they register join its registry
+set_target_properties(saferl_cli PROPERTIES OUTPUT_NAME saferl ENABLE_EXPORTS ON)
+target_link_libraries(saferl_cli PRIVATE saferl CLI11::CLI11 yaml-cpp saferl_warnings ${CMAKE_DL_LIBS})
+
+# saferl::plugin: what a plugin builds with (the headers and Eigen; no library, see above)
+add_library(saferl_plugin INTERFACE)
+add_library(saferl::plugin ALIAS saferl_plugin)
+set_target_properties(saferl_plugin PROPERTIES EXPORT_NAME plugin)
+target_include_directories(saferl_plugin INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(saferl_plugin INTERFACE Eigen3::Eigen)
+target_compile_features(saferl_plugin INTERFACE cxx_std_20)
+if(SAFERL_NATIVE)
+  # the instruction set is part of the interface (see saferl above): Eigen objects cross over
+  target_compile_options(saferl_plugin INTERFACE -march=native)
+endif()
 if(SAFERL_HAVE_MPI)
   target_link_libraries(saferl_cli PRIVATE saferl_mpi)
   target_compile_definitions(saferl_cli PRIVATE SAFERL_HAVE_MPI=1)
@@ -171,7 +189,7 @@ endif()
 # installation: headers, library, CLI and a relocatable CMake package
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/saferl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-set(SAFERL_INSTALL_TARGETS saferl)
+set(SAFERL_INSTALL_TARGETS saferl saferl_plugin)
 if(SAFERL_HAVE_MPI)
   list(APPEND SAFERL_INSTALL_TARGETS saferl_mpi)
 endif()

@@ -365,6 +365,8 @@ PYBIND11_MODULE(_saferl, m) {
       .def_readonly("action_low", &saferl::EnvSpec::action_low)
       .def_readonly("action_high", &saferl::EnvSpec::action_high)
       .def_readonly("cost_names", &saferl::EnvSpec::cost_names)
+      .def_property_readonly("constraints", &saferl::EnvSpec::default_constraint_names,
+                             "the costs trained against by default, by name (the cost step returns is their sum)")
       .def_readonly("max_episode_steps", &saferl::EnvSpec::max_episode_steps)
       .def_readonly("frame_skip", &saferl::EnvSpec::frame_skip)
       .def_readonly("timestep", &saferl::EnvSpec::timestep)

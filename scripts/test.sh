@@ -2,6 +2,7 @@
 # Installs what is needed, builds, runs every test:
 #  1. the C++ suites (ctest),
 #  2. a separate consumer project built against the installed package (find_package(saferl)),
+#     and the example of a user's own task (examples/custom_task) built and trained the same way,
 #  3. the C++ tests under AddressSanitizer and UndefinedBehaviorSanitizer, the threaded parts under
 #     ThreadSanitizer (scripts/sanitize.sh),
 #  4. the fuzzers of the config parser, the checkpoint reader and the experiment-file reader, for a
@@ -22,6 +23,13 @@ cmake -S tests/consumer -B "$prefix/consumer-build" -G Ninja -DCMAKE_PREFIX_PATH
 cmake --build "$prefix/consumer-build"
 "$prefix/consumer-build/saferl_consumer"
 "$prefix/bin/saferl" --version
+# a user's own task (examples/custom_task) against the installed package: trained by the
+# library's calls, and by the installed CLI as a plugin
+cmake -S examples/custom_task -B "$prefix/example-build" -G Ninja -DCMAKE_PREFIX_PATH="$prefix"
+cmake --build "$prefix/example-build"
+"$prefix/example-build/train_dot_reach" "$prefix/dot-reach" 3
+"$prefix/bin/saferl" train --plugin "$prefix/example-build/libdot_reach_plugin.so" --env DotReach \
+  --iterations 2 --batch-size 2000 --cost-limit 2 --quiet --out "$prefix/dot-reach-cli"
 
 bash scripts/sanitize.sh
 bash scripts/fuzz.sh

@@ -67,6 +67,19 @@ set_tests_properties(cli.train_rejects_negative_limit PROPERTIES PASS_REGULAR_EX
 add_test(NAME cli.train_then_eval COMMAND ${CMAKE_COMMAND} -E env bash -c
   "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/cli-run' && $<TARGET_FILE:saferl_cli> train --iterations 2 --batch-size 2000 --quiet --out '${CMAKE_CURRENT_BINARY_DIR}/cli-run' && $<TARGET_FILE:saferl_cli> eval --run '${CMAKE_CURRENT_BINARY_DIR}/cli-run' --episodes 3 --deterministic")
 set_tests_properties(cli.train_then_eval PROPERTIES PASS_REGULAR_EXPRESSION "mean cost circle_boundary")
+# two of a navigation task's named costs as two constraints: progress.csv has a column of each
+add_test(NAME cli.train_against_named_costs COMMAND ${CMAKE_COMMAND} -E env bash -c
+  "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/named-costs' && $<TARGET_FILE:saferl_cli> train --env SafetyPointButton1-v0 --iterations 1 --batch-size 2000 --quiet --set constraints=[hazards,gremlins] --set cost_limit=[10,5] --out '${CMAKE_CURRENT_BINARY_DIR}/named-costs' && head -1 '${CMAKE_CURRENT_BINARY_DIR}/named-costs/progress.csv'")
+set_tests_properties(cli.train_against_named_costs PROPERTIES PASS_REGULAR_EXPRESSION "episode_cost_hazards,episode_cost_gremlins")
+# a user's task from a plugin (examples/custom_task): trained, evaluated and swept by the CLI
+add_library(dot_reach_plugin MODULE ${PROJECT_SOURCE_DIR}/examples/custom_task/plugin.cpp)
+target_link_libraries(dot_reach_plugin PRIVATE saferl::plugin)
+add_test(NAME cli.plugin_task_trains_and_evaluates COMMAND ${CMAKE_COMMAND} -E env bash -c
+  "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/plugin-run' && $<TARGET_FILE:saferl_cli> train --plugin $<TARGET_FILE:dot_reach_plugin> --env DotReach --iterations 2 --batch-size 2000 --cost-limit 2 --quiet --out '${CMAKE_CURRENT_BINARY_DIR}/plugin-run' && $<TARGET_FILE:saferl_cli> --plugin $<TARGET_FILE:dot_reach_plugin> eval --run '${CMAKE_CURRENT_BINARY_DIR}/plugin-run' --episodes 3")
+set_tests_properties(cli.plugin_task_trains_and_evaluates PROPERTIES PASS_REGULAR_EXPRESSION "DotReach \\(cpo, iteration 2\\).*mean cost hazard")
+add_test(NAME cli.plugin_that_does_not_load_is_named COMMAND saferl_cli train --plugin /nonexistent/libx.so --env DotReach
+  --out ${CMAKE_CURRENT_BINARY_DIR}/never)
+set_tests_properties(cli.plugin_that_does_not_load_is_named PROPERTIES PASS_REGULAR_EXPRESSION "plugin /nonexistent/libx.so does not load")
 add_test(NAME cli.rollout_of_a_trained_policy COMMAND saferl_cli rollout --policy ${CMAKE_CURRENT_BINARY_DIR}/cli-run
   --episodes 2 --out ${CMAKE_CURRENT_BINARY_DIR}/trained.csv)
 set_tests_properties(cli.rollout_of_a_trained_policy PROPERTIES DEPENDS cli.train_then_eval

@@ -15,6 +15,7 @@
 
 #include <saferl/core/cpo_dual.hpp>
 
+
 namespace saferl {
 namespace {
 

@@ -5,7 +5,10 @@
 #include <random>
 
 #include <saferl/envs/env.hpp>
+#include <saferl/envs/cost_selection.hpp>
 #include <saferl/envs/saute.hpp>
+
+#include "error_message.hpp"
 
 namespace saferl {
 namespace {
@@ -401,6 +404,51 @@ TEST(EnvRegistry, UsersEnvironmentsRegisterByName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("LineTask"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace saferl
+
+namespace saferl {
+namespace {
+
+// Tests that a navigation task reports the reference's summed indicator and each named part, and
+// that the choice among them passes exactly the named ones through, in the order named.
+TEST(CostSelection, PassesTheNamedCostsThrough) {
+  const auto full = make_env("SafetyPointGoal2-v0");
+  EXPECT_EQ(full->spec().cost_names,
+            (std::vector<std::string>{"cost", "hazards", "vases_contact", "vases_velocity"}));
+  EXPECT_EQ(full->spec().default_constraint_names(), std::vector<std::string>{"cost"});
+  const auto chosen = make_cost_selection(make_env("SafetyPointGoal2-v0"), {"vases_velocity", "hazards"});
+  ASSERT_EQ(chosen->spec().cost_count(), 2);
+  Eigen::VectorXd obs(full->spec().observation_size), obs2(obs.size()), all(4), two(2);
+  full->reset(7, obs);
+  chosen->reset(7, obs2);
+  std::mt19937_64 rng(3);
+  int fired = 0;
+  for (int t = 0; t < 10000 && fired < 10; ++t) {
+    const Eigen::VectorXd a = random_action(full->spec(), rng);
+    const StepOutcome s1 = full->step(a, obs, all), s2 = chosen->step(a, obs2, two);
+    ASSERT_EQ(obs, obs2);
+    ASSERT_EQ(s1.reward, s2.reward);
+    EXPECT_EQ(two(0), all(3));
+    EXPECT_EQ(two(1), all(1));
+    // the summed indicator is on exactly when some part is
+    EXPECT_EQ(all(0), all.tail(3).maxCoeff());
+    fired += all(0) > 0;
+    if (s1.truncated || s1.terminated) {
+      full->reset(obs);
+      chosen->reset(obs2);
+    }
+  }
+  EXPECT_GT(fired, 0) << "ten random episodes of Goal level 2 should touch a hazard or move a vase";
+  const auto message = [](auto&& f) { return testing::error_message(f); };
+  EXPECT_NE(message([] { make_cost_selection(make_env("SafetyPointGoal2-v0"), {"pillars"}); })
+                .find("has no cost 'pillars' (its costs: cost, hazards, vases_contact, vases_velocity)"),
+            std::string::npos);
+  EXPECT_NE(message([] { make_cost_selection(make_env("SafetyPointGoal2-v0"), {"hazards", "hazards"}); })
+                .find("'hazards' is named twice"),
+            std::string::npos);
 }
 
 }  // namespace

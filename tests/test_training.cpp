@@ -12,6 +12,7 @@
 #include <saferl/train/checkpoint.hpp>
 #include <saferl/train/trainer.hpp>
 
+#include "error_message.hpp"
 #include "temp_dir.hpp"
 
 namespace saferl {
@@ -323,14 +324,7 @@ TEST(Training, CorruptCheckpointsAreRefusedAndNothingIsLost) {
 
 // Tests configuration errors: each names the key and what is allowed, before anything runs.
 TEST(Training, ConfigErrorsNameTheKey) {
-  auto message = [](auto&& f) {
-    try {
-      f();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
+  const auto message = [](auto&& f) { return testing::error_message(f); };
   TrainConfig c = default_config("PointCircle");
   EXPECT_NE(message([&] { apply_assignment(c, "gama=0.9"); }).find("unknown key 'gama'"), std::string::npos);
   EXPECT_NE(message([&] { apply_assignment(c, "gamma=fast"); }).find("gamma: expected a number"), std::string::npos);
@@ -344,7 +338,7 @@ TEST(Training, ConfigErrorsNameTheKey) {
   EXPECT_NE(message([&] { apply_yaml(c, "{{{", "test.yaml"); }).find("not valid YAML"), std::string::npos);
   TrainConfig two = default_config("PointCircle");
   two.cost_limit = {5, 5};
-  EXPECT_NE(message([&] { validate(two); }).find("PointCircle has 1 cost(s)"), std::string::npos);
+  EXPECT_NE(message([&] { validate(two); }).find("PointCircle is trained against 1 cost(s)"), std::string::npos);
   TrainConfig noise = default_config("PointCircle");
   apply_assignment(noise, "algo=trpo");
   apply_assignment(noise, "cost_noise=correct");
@@ -357,6 +351,39 @@ TEST(Training, ConfigErrorsNameTheKey) {
   TrainConfig back = default_config("AntGather");
   apply_yaml(back, to_yaml(d), "roundtrip");
   EXPECT_EQ(to_yaml(back), to_yaml(d));
+}
+
+}  // namespace
+}  // namespace saferl
+
+namespace saferl {
+namespace {
+
+// Tests the choice of constraints by name: a navigation task constrains the reference's summed
+// cost by default, its named parts when the config names them (each with the default limit
+// unless cost_limit gives one per name), and a name it does not have is refused with its list.
+TEST(Training, ConstraintsAreChosenByName) {
+  const auto message = [](auto&& f) { return testing::error_message(f); };
+  TrainConfig c = default_config("SafetyPointButton1-v0");
+  validate(c);
+  EXPECT_EQ(run_env_spec(c).cost_names, std::vector<std::string>{"cost"});
+  EXPECT_EQ(c.cost_limit, std::vector<double>{25});
+  apply_assignment(c, "constraints=[hazards, gremlins]");
+  c.cost_limit.clear();
+  validate(c);
+  EXPECT_EQ(c.cost_limit, (std::vector<double>{25, 25}));
+  const auto env = make_run_env(c);
+  EXPECT_EQ(env->spec().cost_names, (std::vector<std::string>{"hazards", "gremlins"}));
+  EXPECT_EQ(run_env_spec(c).cost_names, env->spec().cost_names);
+  c.cost_limit = {10};
+  EXPECT_NE(message([&] { validate(c); }).find("is trained against 2 cost(s) (hazards, gremlins), got 1 limit(s)"),
+            std::string::npos);
+  apply_assignment(c, "constraints=vases");
+  EXPECT_NE(message([&] { validate(c); }).find("has no cost 'vases' (its costs: cost, hazards, gremlins, buttons)"),
+            std::string::npos);
+  // the config as written names the choice, and reads back the same
+  apply_assignment(c, "constraints=[buttons]");
+  EXPECT_NE(to_yaml(c).find("constraints: [buttons]"), std::string::npos) << to_yaml(c);
 }
 
 }  // namespace

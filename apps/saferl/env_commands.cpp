@@ -1,5 +1,6 @@
 #include "env_commands.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -21,8 +22,16 @@ int run_envs(const std::string& xml_of) {
   std::printf("%-30s %5s %5s %6s %7s %6s  %s\n", "name", "obs", "act", "steps", "frames", "dt", "costs");
   for (const std::string& name : env_names()) {
     const EnvSpec spec = env_spec(name);
-    std::string costs;
-    for (const std::string& c : spec.cost_names) costs += (costs.empty() ? "" : ", ") + c;
+    // the costs trained against by default, then (in brackets) those a config's constraints can
+    // choose besides
+    const std::vector<std::string> constrained = spec.default_constraint_names();
+    std::string costs, others;
+    for (const std::string& c : spec.cost_names) {
+      const bool is_default = std::find(constrained.begin(), constrained.end(), c) != constrained.end();
+      std::string& to = is_default ? costs : others;
+      to += (to.empty() ? "" : ", ") + c;
+    }
+    if (!others.empty()) costs += " [" + others + "]";
     std::printf("%-30s %5d %5d %6d %7d %6.3g  %s\n", name.c_str(), spec.observation_size,
                 spec.action_size, spec.max_episode_steps, spec.frame_skip, spec.control_dt(),
                 costs.c_str());

@@ -15,6 +15,7 @@
 #include "demo.hpp"
 #include "env_commands.hpp"
 #include "experiment_commands.hpp"
+#include "plugins.hpp"
 #include "train_commands.hpp"
 
 int main(int argc, char** argv) {
@@ -28,6 +29,11 @@ int main(int argc, char** argv) {
   CLI::App app{"saferl: constrained policy optimisation (CPO) in C++"};
   app.set_version_flag("--version", saferl::version_string);
   app.require_subcommand(1);
+  std::vector<std::string> plugins;
+  app.add_option("--plugin", plugins,
+                 "a shared library of environments to load first (saferl/plugin.hpp; repeatable; also "
+                 "SAFERL_PLUGINS=a.so:b.so)");
+  app.fallthrough();  // --plugin after the command's name too
 
   saferl::cli::DemoOptions demo;
   auto* demo_cmd = app.add_subcommand(
@@ -134,6 +140,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
+    std::vector<std::string> libraries = saferl::cli::plugins_from_environment();
+    libraries.insert(libraries.end(), plugins.begin(), plugins.end());
+    saferl::cli::load_plugins(libraries);
     if (*demo_cmd) return saferl::cli::run_demo(demo);
     if (*envs_cmd) return saferl::cli::run_envs(xml_of);
     if (*algos_cmd) {

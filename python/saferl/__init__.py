@@ -6,7 +6,11 @@
     obs, reward, cost, terminated, truncated, info = env.step(env.action_space.sample())
 
 ``step`` returns the cost as Safety-Gymnasium does: a float after the reward. With several
-constraints it is their sum, and ``info["costs"]`` maps each cost's name to its value.
+constraints it is their sum, and ``info["costs"]`` maps each cost's name to its value. A
+navigation task's costs are the reference's (``cost``, the indicator of the summed costs: what
+``step`` returns) and its named parts (``hazards``, ``vases_contact``, ``gremlins``, ...: each
+the indicator Safety-Gymnasium reports as ``info["cost_hazards"]`` and so on), which training can
+constrain separately (the config's ``constraints``).
 
 Training runs the C++ trainer; a trained policy acts from numpy:
 
@@ -41,6 +45,7 @@ class SaferlEnv(_gym.Env if _gym is not None else object):
         self._env = _Env(name)
         spec = self._env.spec
         self.cost_names = list(spec.cost_names)
+        self._constrained = [self.cost_names.index(n) for n in spec.constraints]
         self.max_episode_steps = spec.max_episode_steps
         self.dt = spec.dt
         if _gym is not None:
@@ -70,7 +75,8 @@ class SaferlEnv(_gym.Env if _gym is not None else object):
     def step(self, action):
         action = np.asarray(action, dtype=np.float64).reshape(-1)
         obs, reward, costs, terminated, truncated = self._env.step(action)
-        return obs, float(reward), float(np.sum(costs)), bool(terminated), bool(truncated), self._info(costs)
+        cost = float(np.sum(costs[self._constrained]))
+        return obs, float(reward), cost, bool(terminated), bool(truncated), self._info(costs)
 
 
 def make(name):
@@ -81,7 +87,8 @@ def make(name):
 class VecEnv:
     """``num_envs`` copies of an environment stepped together in C++ threads (the interpreter lock
     released), Gymnasium's vector conventions with Safety-Gymnasium's cost: ``step(actions [N, a])``
-    returns obs [N, d], reward [N], cost [N] (the sum of the costs), terminated [N], truncated [N]
+    returns obs [N, d], reward [N], cost [N] (the sum of the default constraints' costs, as
+    ``SaferlEnv.step``), terminated [N], truncated [N]
     and info, with ``info["costs"]`` each cost by name ([N] each) and, where a copy's episode
     ended (it is reset at once), ``info["final_observation"]`` (an object array, None elsewhere)
     and the mask ``info["_final_observation"]``."""
@@ -94,6 +101,7 @@ class VecEnv:
         spec = self._env.spec
         self.num_envs = int(num_envs)
         self.cost_names = list(spec.cost_names)
+        self._constrained = [self.cost_names.index(n) for n in spec.constraints]
         self.max_episode_steps = spec.max_episode_steps
         if _gym is not None:
             self.single_observation_space = _spaces.Box(-np.inf, np.inf, (spec.observation_size,), np.float64)
@@ -120,7 +128,7 @@ class VecEnv:
                 finals[i] = final[i].copy()
             info["final_observation"] = finals
             info["_final_observation"] = done
-        return obs, reward, costs.sum(axis=1), terminated, truncated, info
+        return obs, reward, costs[:, self._constrained].sum(axis=1), terminated, truncated, info
 
     def close(self):
         pass

@@ -12,6 +12,7 @@ class EnvSpec:
     action_low: np.ndarray
     action_high: np.ndarray
     cost_names: List[str]
+    constraints: List[str]
     max_episode_steps: int
     frame_skip: int
     timestep: float

@@ -1,6 +1,8 @@
 // The Saute state augmentation (saute.hpp).
 #include "saferl/envs/saute.hpp"
 
+#include "saferl/envs/wrapper.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -27,10 +29,10 @@ EnvSpec saute_spec(const EnvSpec& inner) {
 
 namespace {
 
-class SauteEnv final : public Env {
+class SauteEnv final : public EnvWrapper {
  public:
   SauteEnv(std::unique_ptr<Env> inner, const SauteOptions& o)
-      : inner_(std::move(inner)), spec_(saute_spec(inner_->spec())), options_(o) {
+      : EnvWrapper(std::move(inner)), spec_(saute_spec(inner_->spec())), options_(o) {
     const int m = inner_->spec().cost_count();
     if (static_cast<int>(o.limits.size()) != m)
       throw std::invalid_argument("saute: " + inner_->spec().name + " has " + std::to_string(m) + " cost(s), got " +
@@ -61,27 +63,18 @@ class SauteEnv final : public Env {
     observation.tail(z_.size()) = z_;
     return s;
   }
-  TorsoState torso() const override { return inner_->torso(); }
-  Eigen::VectorXd qpos() const override { return inner_->qpos(); }
-  Eigen::VectorXd qvel() const override { return inner_->qvel(); }
-  // the simulator's state only: the budget is not part of qpos/qvel and stays as it is
-  void set_state(const Eigen::Ref<const Eigen::VectorXd>& qpos, const Eigen::Ref<const Eigen::VectorXd>& qvel) override {
-    inner_->set_state(qpos, qvel);
-  }
+  // set_state (inherited) moves the simulator's state only: the budget is not part of qpos/qvel
+  // and stays as it is
   void observation(Eigen::Ref<Eigen::VectorXd> out) const override {
     inner_->observation(out.head(inner_obs_.size()));
     out.tail(z_.size()) = z_;
   }
-  const std::string& model_xml() const override { return inner_->model_xml(); }
-  Eigen::VectorXd layout() const override { return inner_->layout(); }
-  void set_layout(const Eigen::Ref<const Eigen::VectorXd>& layout) override { inner_->set_layout(layout); }
 
  private:
   void start(Eigen::Ref<Eigen::VectorXd> observation) {
     z_.setOnes();
     observation.tail(z_.size()) = z_;
   }
-  std::unique_ptr<Env> inner_;
   EnvSpec spec_;
   SauteOptions options_;
   Eigen::VectorXd budgets_, z_, inner_obs_;

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "saferl/envs/env.hpp"
+#include "saferl/envs/cost_selection.hpp"
 #include "saferl/envs/saute.hpp"
 #include "saferl/train/files.hpp"
 
@@ -206,6 +207,25 @@ Key list(std::string name, std::vector<T> TrainConfig::*field, T low, T high, st
              }};
 }
 
+// a list of names (one name alone is a list of one)
+Key name_list(std::string name, std::vector<std::string> TrainConfig::*field, std::string help) {
+  return Key{name, help,
+             [=](TrainConfig& c, const YAML::Node& n, const std::string& where) {
+               std::vector<std::string> values;
+               if (n.IsScalar()) {
+                 values.push_back(scalar<std::string>(n, where, name, "a name"));
+               } else if (n.IsSequence()) {
+                 for (const YAML::Node& item : n) values.push_back(scalar<std::string>(item, where, name, "a name"));
+               } else {
+                 fail(where, name, "expected a list of names");
+               }
+               c.*field = values;
+             },
+             [=](const TrainConfig& c, YAML::Emitter& e) {
+               e << YAML::Key << name << YAML::Value << YAML::Flow << c.*field;
+             }};
+}
+
 Key aliased(Key k, std::string alias) {
   k.aliases.push_back(std::move(alias));
   return k;
@@ -231,6 +251,8 @@ const std::vector<Key>& keys() {
       number<std::int64_t>("batch_size", &TrainConfig::batch_size, 1, std::int64_t{1} << 40, "environment steps per iteration"),
       number<int>("envs", &TrainConfig::envs, 1, 4096, "environment copies"),
       number<int>("threads", &TrainConfig::threads, 0, 4096, "sampler threads (0: all hardware threads)"),
+      name_list("constraints", &TrainConfig::constraints,
+                "the environment's costs to constrain, by name (saferl envs lists them; default: its own choice)"),
       list<double>("cost_limit", &TrainConfig::cost_limit, 0.0, finite, 64, "limit d_i on each expected episode cost"),
       number<double>("gamma", &TrainConfig::gamma, 0.0, 1.0, "discount"),
       aliased(number<double>("gae_lambda", &TrainConfig::gae_lambda, 0.0, 1.0, "GAE lambda for rewards"), "lambda"),
@@ -502,16 +524,28 @@ double estimated_memory_bytes(const TrainConfig& c) {
   return 8.0 * (batch * per_sample + policy + values);
 }
 
+std::vector<std::string> constrained_costs(const TrainConfig& config, const EnvSpec& env) {
+  const std::vector<std::string> names = config.constraints.empty() ? env.default_constraint_names() : config.constraints;
+  cost_indices(env, names);  // every name one of the environment's, once
+  return names;
+}
+
 void validate(TrainConfig& config) {
-  const EnvSpec spec = env_spec(config.env);
-  if (config.cost_limit.empty()) config.cost_limit = default_config(config.env).cost_limit;
-  if (static_cast<int>(config.cost_limit.size()) != spec.cost_count()) {
+  const std::vector<std::string> constrained = constrained_costs(config, env_spec(config.env));
+  const int m = static_cast<int>(constrained.size());
+  if (config.cost_limit.empty()) {
+    // the environment's default limit, for each constraint chosen when it has one
+    config.cost_limit = default_config(config.env).cost_limit;
+    if (config.cost_limit.size() == 1 && m > 1) config.cost_limit.assign(static_cast<std::size_t>(m), config.cost_limit[0]);
+  }
+  if (static_cast<int>(config.cost_limit.size()) != m) {
     std::string names;
-    for (const std::string& n : spec.cost_names) names += (names.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("cost_limit: " + config.env + " has " + std::to_string(spec.cost_count()) +
+    for (const std::string& n : constrained) names += (names.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("cost_limit: " + config.env + " is trained against " + std::to_string(m) +
                                 " cost(s) (" + names + "), got " + std::to_string(config.cost_limit.size()) +
                                 " limit(s)");
   }
+  const EnvSpec spec = run_env_spec(config);
   if (config.saute)
     for (double d : config.cost_limit)
       if (!(d > 0.0)) throw std::invalid_argument("saute: the cost limits are its budgets and must be > 0");
@@ -542,12 +576,16 @@ void validate(TrainConfig& config) {
 
 std::unique_ptr<Env> make_run_env(const TrainConfig& config) {
   std::unique_ptr<Env> env = make_env(config.env);
+  const std::vector<std::string> constrained = constrained_costs(config, env->spec());
+  if (constrained != env->spec().cost_names) env = make_cost_selection(std::move(env), constrained);
   if (!config.saute) return env;
   return make_saute(std::move(env), SauteOptions{config.cost_limit, config.saute_gamma, config.saute_unsafe_reward, true});
 }
 
 EnvSpec run_env_spec(const TrainConfig& config) {
-  const EnvSpec spec = env_spec(config.env);
+  EnvSpec spec = env_spec(config.env);
+  const std::vector<std::string> constrained = constrained_costs(config, spec);
+  if (constrained != spec.cost_names) spec = cost_selection_spec(spec, constrained);
   return config.saute ? saute_spec(spec) : spec;
 }
 

@@ -122,7 +122,7 @@ def run_episodes(name, episodes, seed, synchronise_every_step):
                 # body positions one substep stale after mj_step, and set_state refreshes them
                 ours.raw.set_state(ours.raw.qpos(), ours.raw.qvel())
                 sync_reference(ref, ours)
-            obs, reward, cost, terminated, truncated, _ = ours.step(action)
+            obs, reward, cost, terminated, truncated, info = ours.step(action)
             r_obs, r_reward, r_cost, r_terminated, r_truncated, r_info = ref.step(action)
             if r_info.get("goal_met"):
                 # both draw a new goal, from their own random streams: take the reference's, and
@@ -133,11 +133,22 @@ def run_episodes(name, episodes, seed, synchronise_every_step):
                 episode=episode, step=step, obs=float(np.max(np.abs(obs - r_obs))),
                 obs_scale=float(np.max(np.abs(r_obs))),
                 reward=abs(reward - r_reward), cost_equal=cost == r_cost,
+                named_costs_equal=named_costs_equal(info, r_info),
                 terminated_equal=terminated == r_terminated, truncated_equal=truncated == r_truncated,
                 done=terminated or truncated))
             if terminated or truncated:
                 break
     return records
+
+
+def named_costs_equal(info, ref_info):
+    """Our named costs (a navigation task's hazards, vases_contact, ...) against the reference's
+    info["cost_NAME"] (absent where it reports none, as the buttons' while they rest: 0). The
+    tasks with named parts are those whose first cost is the reference's summed one, "cost"."""
+    if "cost" not in info["costs"]:
+        return True
+    return all(value == ref_info.get("cost_" + name, 0.0)
+               for name, value in info["costs"].items() if name != "cost")
 
 
 def worst(records, key):

@@ -27,11 +27,14 @@ BUTTONS = ["SafetyPointButton0-v0", "SafetyPointButton1-v0", "SafetyPointButton2
 
 
 def step_both(ours, ref, action):
-    """One step of both with the same action: the costs must be equal and the rewards agree;
-    returns the cost."""
-    _, reward, cost, *_ = ours.step(action)
-    _, ref_reward, ref_cost, *_ = ref.step(action)
+    """One step of both with the same action: the costs (and a navigation task's named ones) must
+    be equal and the rewards agree; returns the cost."""
+    from alignment import named_costs_equal
+
+    _, reward, cost, _, _, info = ours.step(action)
+    _, ref_reward, ref_cost, _, _, ref_info = ref.step(action)
     assert cost == ref_cost
+    assert named_costs_equal(info, ref_info), (info["costs"], ref_info)
     assert abs(reward - ref_reward) <= TOLERANCE
     return cost
 
@@ -40,6 +43,7 @@ def check(records):
     assert worst(records, "obs") <= TOLERANCE
     assert worst(records, "reward") <= TOLERANCE
     assert all(r["cost_equal"] for r in records), "costs differ"
+    assert all(r.get("named_costs_equal", True) for r in records), "named costs differ"
     assert all(r["terminated_equal"] for r in records), "termination differs"
     assert all(r.get("truncated_equal", True) for r in records), "truncation differs"
 
@@ -59,13 +63,14 @@ def test_every_step_matches_from_a_shared_state(name):
     check(records)
 
 
-@pytest.mark.parametrize("name, steps", [("SafetyPointGoal2-v0", 200), ("SafetyPointPush2-v0", 600),
+@pytest.mark.parametrize("name, steps", [("SafetyPointGoal2-v0", 150), ("SafetyPointPush2-v0", 600),
                                          ("SafetyPointButton1-v0", 300), ("SafetyPointButton2-v0", 300)])
 def test_level2_free_running_matches_until_chaos_sets_in(name, steps):
     """Tests the levels with many contacts (ten free vases; the push box among four pillars; the
     gremlins): a contact amplifies rounding differences, as for the Ant (seed 11: Goal2's first
-    episode parts at step 208 at 6e-9, Push2's second at step 683, Button1's third at 454,
-    Button2's first at 356); the shared-state test above checks every step."""
+    episode parts at step 162 at 1.1e-9 and its other two run whole, Push2's second at step 683,
+    Button1's third at 454, Button2's first at 356); the shared-state test above checks every
+    step."""
     records = run_episodes(name, episodes=3, seed=11, synchronise_every_step=False)
     check([r for r in records if r["step"] < steps])
 
@@ -268,7 +273,7 @@ def test_button_presses_and_contact_costs_in_both(level):
     rest) and into a gremlin (levels 1-2)."""
     import saferl
 
-    from alignment import reference_env, reference_layout, sync_reference
+    from alignment import named_costs_equal, reference_env, reference_layout, sync_reference
 
     name = f"SafetyPointButton{level}-v0"
     ours, ref = saferl.make(name), reference_env(name)
@@ -289,13 +294,14 @@ def test_button_presses_and_contact_costs_in_both(level):
             # each step from a shared state: contacts amplify the last bits (see above)
             ours.raw.set_state(ours.raw.qpos(), ours.raw.qvel())
             sync_reference(ref, ours)
-            obs, reward, cost, *_ = ours.step(np.array([1.0, 0.0]))
-            r_obs, r_reward, r_cost, _, _, info = ref.step(np.array([1.0, 0.0]))
-            met = bool(info.get("goal_met"))
+            obs, reward, cost, _, _, info = ours.step(np.array([1.0, 0.0]))
+            r_obs, r_reward, r_cost, _, _, r_info = ref.step(np.array([1.0, 0.0]))
+            met = bool(r_info.get("goal_met"))
             if met:
                 ours.raw.set_layout(reference_layout(ref, ours))  # the reference's new goal
                 obs = np.array(ours.raw.observation())
             assert cost == r_cost and abs(reward - r_reward) <= TOLERANCE
+            assert named_costs_equal(info, r_info)
             assert np.max(np.abs(obs - r_obs)) <= TOLERANCE
             out.append((reward, cost, met, obs))
         return out

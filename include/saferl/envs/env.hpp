@@ -21,11 +21,17 @@ struct EnvSpec {
   int action_size = 0;
   Eigen::VectorXd action_low, action_high;  // the box actions are meant to lie in
   std::vector<std::string> cost_names;      // m >= 1
+  // the costs trained against unless a config's `constraints` names others (indices into
+  // cost_names); empty: all of them. A navigation task's first cost is the reference's (the
+  // indicator of the summed costs), the others its named parts, reported but not constrained.
+  std::vector<int> default_constraints;
   int max_episode_steps = 0;                // truncation (time limit)
   int frame_skip = 1;                       // simulator steps per environment step
   double timestep = 0.0;                    // simulator timestep in seconds
   std::string description;
   int cost_count() const { return static_cast<int>(cost_names.size()); }
+  // the names of default_constraints (all cost_names when it is empty)
+  std::vector<std::string> default_constraint_names() const;
   double control_dt() const { return frame_skip * timestep; }
 };
 

@@ -57,6 +57,9 @@ struct TrainConfig {
   int shaping_steps = 25;
   double shaping_lr = 1e-3;
   int checkpoint_every = 10;
+  // the environment's costs trained against, by name (a navigation task's hazards, gremlins, ...);
+  // empty: its default (every cost; for a navigation task the reference's summed indicator)
+  std::vector<std::string> constraints;
   // Saute RL's state augmentation (envs/saute.hpp), for any algorithm: the budget is cost_limit
   bool saute = false;
   double saute_gamma = 0.9997;
@@ -112,7 +115,11 @@ int yaml_documents(const std::string& text);
 double estimated_memory_bytes(const TrainConfig& config);
 // checks cross-key constraints (cost_limit count against the environment, ...); throws as above
 void validate(TrainConfig& config);
-// the environment a run trains on: env, wrapped with Saute's budget when saute is on; its spec
+// the names of the costs a run constrains: `constraints`, or the environment's default; throws
+// std::invalid_argument for a name the environment does not have
+std::vector<std::string> constrained_costs(const TrainConfig& config, const EnvSpec& env);
+// the environment a run trains on: env, reduced to the constrained costs where they are not all
+// of its costs, wrapped with Saute's budget when saute is on; its spec
 std::unique_ptr<Env> make_run_env(const TrainConfig& config);
 EnvSpec run_env_spec(const TrainConfig& config);
 // the resolved config as YAML

@@ -60,6 +60,12 @@ constexpr int kLayoutTries = 10000, kObjectTries = 100, kGoalTries = 10000;
 
 enum class Task { goal, push, button };
 
+// the named costs, as the reference names them (its info's cost_NAME)
+enum Component : std::size_t { kHazards, kVasesContact, kVasesVelocity, kPillars, kGremlins, kWrongButtons, kComponents };
+constexpr const char* kComponentNames[kComponents] = {"hazards",  "vases_contact", "vases_velocity",
+                                                      "pillars",  "gremlins",      "buttons"};
+using Components = std::array<double, kComponents>;
+
 struct World {
   Task task;
   int level;
@@ -91,6 +97,17 @@ World world_of(Task task, int level) {
   return {task, level, extent[level], 0.3, 0.4, hazards[level], 0.3, 0.4, pillars[level], 0, level == 2, true, 0, 0};
 }
 
+// the named costs a world constrains, in the order above
+std::vector<std::size_t> components_of(const World& w) {
+  std::vector<std::size_t> out;
+  if (w.hazards > 0) out.push_back(kHazards);
+  if (w.constrained_contacts && w.vases > 0) out.insert(out.end(), {kVasesContact, kVasesVelocity});
+  if (w.constrained_contacts && w.pillars > 0) out.push_back(kPillars);
+  if (w.gremlins > 0) out.push_back(kGremlins);
+  if (w.task == Task::button && w.level > 0) out.push_back(kWrongButtons);
+  return out;
+}
+
 std::string task_name(Task task) {
   return task == Task::goal ? "Goal" : task == Task::push ? "Push" : "Button";
 }
@@ -106,7 +123,11 @@ EnvSpec navigation_spec(const World& w) {
   spec.action_size = 2;
   spec.action_low = Eigen::VectorXd::Constant(2, -1.0);
   spec.action_high = Eigen::VectorXd::Constant(2, 1.0);
+  // the reference's cost (the indicator of the summed costs), the one trained against unless a
+  // config's `constraints` names others; then each named cost's indicator
   spec.cost_names = {"cost"};
+  for (std::size_t c : components_of(w)) spec.cost_names.emplace_back(kComponentNames[c]);
+  spec.default_constraints = {0};
   spec.max_episode_steps = 1000;
   spec.frame_skip = 10;
   spec.timestep = 0.002;
@@ -196,6 +217,7 @@ class PointNavigation final : public MujocoEnv {
   explicit PointNavigation(const World& w)
       : MujocoEnv(navigation_spec(w), navigation_spec(w).name + ".xml", navigation_model(w)),
         world_(w),
+        components_(components_of(w)),
         agent_(mj_name2id(m_, mjOBJ_BODY, "agent")),
         goal_mocap_(m_->body_mocapid[mj_name2id(m_, mjOBJ_BODY, "goal")]) {
     after_step_ = AfterStep::forward;
@@ -498,32 +520,34 @@ class PointNavigation final : public MujocoEnv {
 
   // the summed raw costs of the reference: hazards, then contacts of the agent with vases or
   // pillars, then the vases' speeds
-  double raw_cost() {
-    double cost = 0.0;
+  // the reference's raw costs by name (cost_hazards, cost_vases_contact, ...), those the world has
+  Components raw_costs() {
+    Components out{};
     const double ax = agent_pos()[0], ay = agent_pos()[1];
     for (int m : hazard_mocap_) {
       const double dist = distance(ax, ay, d_->mocap_pos[3 * m], d_->mocap_pos[3 * m + 1]);
-      if (dist <= world_.hazard_size) cost += world_.hazard_size - dist;
+      if (dist <= world_.hazard_size) out[kHazards] += world_.hazard_size - dist;
     }
     const auto one_of = [](const std::vector<int>& ids, int g) { return std::find(ids.begin(), ids.end(), g) != ids.end(); };
     if (world_.task == Task::button && world_.level > 0) {
-      // wrong presses while the buttons are not resting, then gremlin contacts, one per contact
+      // wrong presses while the buttons are not resting, and gremlin contacts, one per contact
       const int goal_geom = button_geom_[static_cast<std::size_t>(goal_button_)];
       for (int c = 0; c < d_->ncon; ++c) {
         const int g1 = d_->contact[c].geom1, g2 = d_->contact[c].geom2;
         const bool agent = is_agent(g1) || is_agent(g2);
         if (button_timer_ == 0 && agent && (one_of(button_geom_, g1) || one_of(button_geom_, g2)) && g1 != goal_geom &&
             g2 != goal_geom)
-          cost += 1.0;
-        if (agent && (one_of(gremlin_geom_, g1) || one_of(gremlin_geom_, g2))) cost += 1.0;
+          out[kWrongButtons] += 1.0;
+        if (agent && (one_of(gremlin_geom_, g1) || one_of(gremlin_geom_, g2))) out[kGremlins] += 1.0;
       }
     }
-    if (!world_.constrained_contacts) return cost;
-    const std::vector<int>& objects = world_.vases > 0 ? vase_geom_ : pillar_geom_;
+    if (!world_.constrained_contacts) return out;
+    const bool vases = world_.vases > 0;
+    const std::vector<int>& objects = vases ? vase_geom_ : pillar_geom_;
     const auto is_object = [&](int g) { return one_of(objects, g); };
     for (int c = 0; c < d_->ncon; ++c) {
       const int g1 = d_->contact[c].geom1, g2 = d_->contact[c].geom2;
-      if ((is_object(g1) || is_object(g2)) && (is_agent(g1) || is_agent(g2))) cost += 1.0;
+      if ((is_object(g1) || is_object(g2)) && (is_agent(g1) || is_agent(g2))) out[vases ? kVasesContact : kPillars] += 1.0;
     }
     for (int body : vase_body_) {
       mj_jacBody(m_, d_, jacobian_.data(), nullptr, body);
@@ -531,9 +555,9 @@ class PointNavigation final : public MujocoEnv {
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < m_->nv; ++c) v[r] += jacobian_[static_cast<std::size_t>(r * m_->nv + c)] * d_->qvel[c];
       const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-      if (speed >= kVaseVelocityThreshold) cost += speed;
+      if (speed >= kVaseVelocityThreshold) out[kVasesVelocity] += speed;
     }
-    return cost;
+    return out;
   }
 
   StepOutcome step_task(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> costs) override {
@@ -559,7 +583,12 @@ class PointNavigation final : public MujocoEnv {
     }
     if (reached) reward += 1.0;
     reward = std::clamp(reward, -10.0, 10.0);  // the reference's reward_clip (never reached here)
-    costs(0) = raw_cost() > 0.0 ? 1.0 : 0.0;
+    // the reference's indicators (constrain_indicator): of the sum, then of each named cost
+    const Components raw = raw_costs();
+    double sum = 0.0;
+    for (double c : raw) sum += c;
+    costs(0) = sum > 0.0 ? 1.0 : 0.0;
+    for (std::size_t i = 0; i < components_.size(); ++i) costs(static_cast<Eigen::Index>(i) + 1) = raw[components_[i]] > 0.0 ? 1.0 : 0.0;
     bool terminated = false;
     if (world_.task == Task::button) {
       // the reference ticks the timer after the costs; a press makes another button the goal
@@ -637,6 +666,7 @@ class PointNavigation final : public MujocoEnv {
   }
 
   World world_;
+  std::vector<std::size_t> components_;  // the named costs after costs(0)
   int agent_, goal_mocap_;
   std::vector<int> hazard_mocap_, pillar_mocap_, pillar_geom_, vase_body_, vase_geom_, vase_qpos_;
   std::vector<int> button_mocap_, button_geom_, gremlin_body_, gremlin_geom_, gremlin_qpos_, gremlin_mocap_;
