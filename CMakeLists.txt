@@ -91,6 +91,7 @@ add_library(saferl
   src/train/files.cpp
   src/train/experiment.cpp
   src/train/trainer.cpp
+  src/train/export.cpp
   src/train/bench.cpp
   ${SAFERL_EMBEDDED_MODELS}
 )

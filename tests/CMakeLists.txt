@@ -58,6 +58,8 @@ set_tests_properties(cli.unknown_env_is_named PROPERTIES PASS_REGULAR_EXPRESSION
 
 saferl_test(test_training test_training.cpp)
 saferl_test(test_files test_files.cpp)
+saferl_test(test_export test_export.cpp)
+target_compile_definitions(test_export PRIVATE SAFERL_CXX_COMPILER="${CMAKE_CXX_COMPILER}")
 saferl_test(test_sampler test_sampler.cpp)
 saferl_test(test_parallel test_parallel.cpp)
 add_test(NAME cli.train_rejects_unknown_key COMMAND saferl_cli train --set gama=0.9 --out ${CMAKE_CURRENT_BINARY_DIR}/never)
@@ -80,6 +82,10 @@ set_tests_properties(cli.plugin_task_trains_and_evaluates PROPERTIES PASS_REGULA
 add_test(NAME cli.plugin_that_does_not_load_is_named COMMAND saferl_cli train --plugin /nonexistent/libx.so --env DotReach
   --out ${CMAKE_CURRENT_BINARY_DIR}/never)
 set_tests_properties(cli.plugin_that_does_not_load_is_named PROPERTIES PASS_REGULAR_EXPRESSION "plugin /nonexistent/libx.so does not load")
+add_test(NAME cli.export_a_trained_policy COMMAND saferl_cli export --run ${CMAKE_CURRENT_BINARY_DIR}/cli-run
+  --out ${CMAKE_CURRENT_BINARY_DIR}/cli-policy.hpp --namespace point_circle)
+set_tests_properties(cli.export_a_trained_policy PROPERTIES DEPENDS cli.train_then_eval
+  PASS_REGULAR_EXPRESSION "wrote .*cli-policy.hpp: the mean action of cpo on PointCircle \\(iteration 2\\), 9 -> 2")
 add_test(NAME cli.rollout_of_a_trained_policy COMMAND saferl_cli rollout --policy ${CMAKE_CURRENT_BINARY_DIR}/cli-run
   --episodes 2 --out ${CMAKE_CURRENT_BINARY_DIR}/trained.csv)
 set_tests_properties(cli.rollout_of_a_trained_policy PROPERTIES DEPENDS cli.train_then_eval

@@ -101,6 +101,13 @@ int main(int argc, char** argv) {
   eval_cmd->add_flag("--deterministic", eval.deterministic, "act with the policy mean");
   eval_cmd->add_option("--seed", eval.seed, "seed of the evaluation episodes")->capture_default_str();
 
+  std::string export_run, export_out, export_namespace = "saferl_policy";
+  auto* export_cmd = app.add_subcommand(
+      "export", "write a trained policy's mean action (normaliser included) as a C++ header with no dependencies");
+  export_cmd->add_option("--run", export_run, "run directory")->required();
+  export_cmd->add_option("--out", export_out, "the header to write (policy.hpp)")->required();
+  export_cmd->add_option("--namespace", export_namespace, "its namespace")->capture_default_str();
+
   saferl::cli::SweepOptions sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "run every algorithm x seed of an experiment file, as many at once "
                                                 "as there are cores; finished runs are skipped, interrupted ones resumed");
@@ -161,6 +168,7 @@ int main(int argc, char** argv) {
     if (*train_cmd) return saferl::cli::run_train(train, world);
     if (*bench_cmd) return saferl::cli::run_bench(bench, world);
     if (*eval_cmd) return saferl::cli::run_eval(eval);
+    if (*export_cmd) return saferl::cli::run_export(export_run, export_out, export_namespace);
     if (*sweep_cmd) return saferl::cli::run_sweep(sweep);
     if (*plot_cmd) return saferl::cli::run_plot(plot);
   } catch (const std::exception& e) {

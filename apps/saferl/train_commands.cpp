@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <saferl/train/export.hpp>
+#include <saferl/train/files.hpp>
 #include <saferl/train/trainer.hpp>
 
 #include <signal.h>
@@ -136,6 +138,16 @@ int run_eval(const EvalOptions& o) {
   for (int i = 0; i < spec.cost_count(); ++i)
     std::printf("  mean cost %-16s %.4f (limit %g)\n", spec.cost_names[static_cast<std::size_t>(i)].c_str(), cost(i) / n,
                 trained.config.cost_limit[static_cast<std::size_t>(i)]);
+  return 0;
+}
+
+int run_export(const std::string& run, const std::string& out, const std::string& name) {
+  const TrainedPolicy trained = load_trained_policy(run);
+  const std::string text = policy_header(trained, name, run);
+  write_file_atomically(out, text);
+  std::printf("wrote %s: the mean action of %s on %s (iteration %d), %d -> %d, namespace %s\n", out.c_str(),
+              trained.config.algo.c_str(), trained.config.env.c_str(), trained.iteration,
+              trained.policy->observation_size(), trained.policy->action_size(), name.c_str());
   return 0;
 }
 

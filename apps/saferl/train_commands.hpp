@@ -36,5 +36,7 @@ struct EvalOptions {
   std::uint64_t seed = 12345;
 };
 int run_eval(const EvalOptions& options);
+// saferl export: the policy of `run` as a header (saferl/train/export.hpp), written whole or not at all
+int run_export(const std::string& run, const std::string& out, const std::string& name);
 
 }  // namespace saferl::cli

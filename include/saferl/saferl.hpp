@@ -22,6 +22,7 @@
 #include "saferl/train/checkpoint.hpp"
 #include "saferl/train/config.hpp"
 #include "saferl/train/trainer.hpp"
+#include "saferl/train/export.hpp"
 
 #include "saferl/nn/activation.hpp"
 #include "saferl/nn/adam.hpp"

@@ -23,6 +23,8 @@ class ObservationNormalizer {
   double count() const { return count_; }
   const Eigen::VectorXd& mean() const { return mean_; }
   const Eigen::VectorXd& variance() const { return variance_; }
+  // what apply multiplies by: 1 / sqrt(variance + 1e-8)
+  const Eigen::VectorXd& inverse_std() const { return inverse_std_; }
   double clip() const { return clip_; }
   void set_state(const Eigen::VectorXd& mean, const Eigen::VectorXd& variance, double count);
 

@@ -1,0 +1,19 @@
+#pragma once
+// A trained policy for deployment: its mean network with the observation normaliser, as a C++
+// header of its own (no saferl, no Eigen, no allocation: a struct of constant weights and one
+// function), for a robot's controller.
+#include <string>
+
+#include "saferl/train/trainer.hpp"
+
+namespace saferl {
+
+// The header's text: namespace `name` with kObservationSize, kActionSize and
+//   void act(const double* observation, double* action)
+// computing the policy's mean action exactly as the library does (the normaliser's
+// (x - mean) / sqrt(var + eps) clipped, then each layer W x + b and its activation), up to the
+// rounding of a different summation order. `source` is named in its comment (the run directory).
+// Throws std::invalid_argument for a name that is not a C++ identifier.
+std::string policy_header(const TrainedPolicy& policy, const std::string& name, const std::string& source);
+
+}  // namespace saferl
