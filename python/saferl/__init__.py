@@ -144,6 +144,51 @@ def register(name, factory, max_episode_steps=1000):
     _register(str(name), factory, int(max_episode_steps))
 
 
+class WithCost:
+    """A plain Gymnasium environment with a cost: ``step`` returns Safety-Gymnasium's 6-tuple
+    (obs, reward, cost, terminated, truncated, info), so that ``register`` can train on it.
+
+    ``cost`` is a callable ``cost(obs, action, next_obs, reward, info) -> float`` or the name of
+    an ``info`` entry the environment already reports (``"cost"``, say). The cost limit is the
+    training config's ``cost_limit``::
+
+        saferl.register("Pendulum-Fast", lambda: saferl.WithCost(
+            gymnasium.make("Pendulum-v1"), lambda o, a, o2, r, i: float(abs(o2[2]) > 4.0)),
+            max_episode_steps=200)
+        saferl.train(env="Pendulum-Fast", algo="cpo", config={"cost_limit": [10]})
+
+    The wrapped environment's own time limit, if any, still truncates; ``register``'s
+    ``max_episode_steps`` cuts at its own count too."""
+
+    def __init__(self, env, cost):
+        if not (callable(cost) or isinstance(cost, str)):
+            raise TypeError("WithCost: cost must be a callable (obs, action, next_obs, reward, info) or an info key")
+        self.env = env
+        self.cost = cost
+        self.observation_space = env.observation_space
+        self.action_space = env.action_space
+        self._obs = None
+
+    def reset(self, *, seed=None, options=None):
+        obs, info = self.env.reset(seed=seed, options=options)
+        self._obs = obs
+        return obs, info
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        if isinstance(self.cost, str):
+            if self.cost not in info:
+                raise KeyError(f"WithCost: the environment's info has no {self.cost!r} (it has {sorted(info)})")
+            cost = float(info[self.cost])
+        else:
+            cost = float(self.cost(self._obs, action, obs, reward, info))
+        self._obs = obs
+        return obs, reward, cost, terminated, truncated, info
+
+    def close(self):
+        self.env.close()
+
+
 def make_vec(name, num_envs, threads=None):
     """``num_envs`` copies of a saferl environment stepped in C++ threads (see ``VecEnv``)."""
     return VecEnv(name, num_envs, threads)

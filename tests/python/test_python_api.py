@@ -257,3 +257,48 @@ def test_cpo_holds_its_limit_on_a_python_task(tmp_path):
     assert result["lengths"] == [50, 50]
     with pytest.raises(ValueError, match="one of saferl's own"):
         saferl.register("PointCircle", SpeedLimitTask)
+
+
+def test_a_plain_gymnasium_environment_trains_with_a_cost_added(tmp_path):
+    """Tests WithCost: Gymnasium's Pendulum with a cost function (1 on every step whose next
+    angular velocity exceeds 0.5 rad/s in size): the wrapper's costs are the function's values
+    step by step, CPO trains on it through register (whole 200-step episodes, costs in [0, 200]),
+    and a cost read from an info key, or a key the info lacks (named in the error)."""
+    import gymnasium
+
+    def fast(obs, action, next_obs, reward, info):
+        return float(abs(next_obs[2]) > 0.5)
+
+    wrapped = saferl.WithCost(gymnasium.make("Pendulum-v1"), fast)
+    obs, _ = wrapped.reset(seed=3)
+    total, mine = 0.0, 0.0
+    for _ in range(200):
+        action = np.array([2.0], np.float32)
+        obs2, reward, cost, terminated, truncated, info = wrapped.step(action)
+        mine += fast(obs, action, obs2, reward, info)
+        total += cost
+        obs = obs2
+        if terminated or truncated:
+            break
+    assert total == mine and total > 0
+
+    saferl.register("PendulumFast", lambda: saferl.WithCost(gymnasium.make("Pendulum-v1"), fast),
+                    max_episode_steps=200)
+    rows = []
+    saferl.train(env="PendulumFast", algo="cpo", out=str(tmp_path / "p"), callback=rows.append,
+                 config={"iterations": 2, "batch_size": 2000, "envs": 2, "cost_limit": [20], "shaping": False})
+    assert len(rows) == 2 and all(0.0 <= r["episode_cost"] <= 200.0 for r in rows)
+    assert rows[0]["episode_length"] == 200.0
+
+    class Reporting(gymnasium.Wrapper):
+        def step(self, action):
+            obs, reward, terminated, truncated, info = self.env.step(action)
+            return obs, reward, terminated, truncated, {**info, "cost": 0.5}
+
+    by_key = saferl.WithCost(Reporting(gymnasium.make("Pendulum-v1")), "cost")
+    by_key.reset(seed=0)
+    assert by_key.step(np.zeros(1, np.float32))[2] == 0.5
+    missing = saferl.WithCost(gymnasium.make("Pendulum-v1"), "danger")
+    missing.reset(seed=0)
+    with pytest.raises(KeyError, match="no 'danger'"):
+        missing.step(np.zeros(1, np.float32))
