@@ -144,7 +144,8 @@ add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp apps/saferl/
   apps/saferl/train_commands.cpp
   apps/saferl/experiment_commands.cpp
   apps/saferl/bench_command.cpp
-  apps/saferl/plugins.cpp)
+  apps/saferl/plugins.cpp
+  apps/saferl/progress_bar.cpp)
 # ENABLE_EXPORTS: plugins (saferl/plugin.hpp) resolve saferl's symbols against the executable,
 # so that the environments they register join its registry
 set_target_properties(saferl_cli PROPERTIES OUTPUT_NAME saferl ENABLE_EXPORTS ON)

@@ -86,6 +86,15 @@ add_test(NAME cli.export_a_trained_policy COMMAND saferl_cli export --run ${CMAK
   --out ${CMAKE_CURRENT_BINARY_DIR}/cli-policy.hpp --namespace point_circle)
 set_tests_properties(cli.export_a_trained_policy PROPERTIES DEPENDS cli.train_then_eval
   PASS_REGULAR_EXPRESSION "wrote .*cli-policy.hpp: the mean action of cpo on PointCircle \\(iteration 2\\), 9 -> 2")
+# on a terminal (script gives the command one) a redrawn progress line in place of the log lines
+find_program(SAFERL_SCRIPT script)
+if(SAFERL_SCRIPT)
+  add_test(NAME cli.progress_bar_on_a_terminal COMMAND ${SAFERL_SCRIPT} -qec
+    "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/bar-run' && $<TARGET_FILE:saferl_cli> train --iterations 3 --batch-size 2000 --out '${CMAKE_CURRENT_BINARY_DIR}/bar-run'" /dev/null)
+  set_tests_properties(cli.progress_bar_on_a_terminal PROPERTIES
+    PASS_REGULAR_EXPRESSION "\\[============\\] 100% 6000 steps [^ ]+/s [0-9:]+ elapsed, 0:00 left  return [^ ]+  cost [^ ]+/5"
+    FAIL_REGULAR_EXPRESSION "iter    1")
+endif()
 add_test(NAME cli.rollout_of_a_trained_policy COMMAND saferl_cli rollout --policy ${CMAKE_CURRENT_BINARY_DIR}/cli-run
   --episodes 2 --out ${CMAKE_CURRENT_BINARY_DIR}/trained.csv)
 set_tests_properties(cli.rollout_of_a_trained_policy PROPERTIES DEPENDS cli.train_then_eval

@@ -1,11 +1,15 @@
 #include "train_commands.hpp"
 
+#include "progress_bar.hpp"
+
 #include <atomic>
 #include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -40,7 +44,16 @@ void install_stop_handlers() {
 
 int finish(Trainer& trainer, std::ostream* log, const Communicator& comm) {
   install_stop_handlers();
-  const bool done = trainer.run(log, &stop_flag);
+  // on a terminal one redrawn line in place of a line per iteration
+  std::optional<ProgressBar> bar;
+  if (log != nullptr && stdout_is_terminal()) {
+    double limit = 0.0;
+    for (double d : trainer.config().cost_limit) limit += d;
+    bar.emplace(trainer.run_dir() + "/progress.csv", trainer.iteration(), trainer.config().iterations, limit);
+    log = nullptr;
+  }
+  const bool done = trainer.run(log, &stop_flag, bar ? std::function<void()>([&] { bar->update(); }) : nullptr);
+  if (bar) bar->finish();
   if (!comm.is_root()) return done ? 0 : 130;
   const std::string dir = trainer.run_dir();
   if (!done) {

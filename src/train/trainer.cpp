@@ -266,9 +266,10 @@ void Trainer::build() {
   normalizer_ = ObservationNormalizer(spec_.observation_size);
 }
 
-bool Trainer::run(std::ostream* log, const std::atomic<bool>* stop) {
+bool Trainer::run(std::ostream* log, const std::atomic<bool>* stop, const std::function<void()>& after_iteration) {
   while (iteration_ < config_.iterations) {
     iterate(log);
+    if (after_iteration) after_iteration();
     // every rank stops after the same iteration: the ranks' requests are summed
     double requested = stop != nullptr && stop->load() ? 1.0 : 0.0;
     if (comm_.distributed()) requested = comm_.sum(requested);

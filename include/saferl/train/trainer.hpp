@@ -11,6 +11,7 @@
 // on resume it reads the files and broadcasts them, so the other ranks need no shared disk.
 
 #include <atomic>
+#include <functional>
 #include <iosfwd>
 #include <memory>
 #include <random>
@@ -59,7 +60,9 @@ class Trainer {
   // Trains until config().iterations, printing one line per iteration to `log` when non-null.
   // When *stop becomes true (a signal handler may set it) the iteration under way finishes, a
   // checkpoint is written and run returns false; true when the target was reached.
-  bool run(std::ostream* log, const std::atomic<bool>* stop = nullptr);
+  // after_iteration, when set, is called after each iteration's row is written (a progress bar).
+  bool run(std::ostream* log, const std::atomic<bool>* stop = nullptr,
+           const std::function<void()>& after_iteration = {});
   // one iteration (sample, update, log, checkpoint when due)
   void iterate(std::ostream* log);
 

@@ -1,0 +1,118 @@
+// The live progress of a training run (progress_bar.hpp).
+#include "progress_bar.hpp"
+
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+namespace saferl::cli {
+namespace {
+
+std::string duration(double seconds) {
+  if (!(seconds >= 0) || !std::isfinite(seconds)) return "?";
+  const long s = std::lround(seconds);
+  char text[32];
+  if (s >= 3600)
+    std::snprintf(text, sizeof text, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  else
+    std::snprintf(text, sizeof text, "%ld:%02ld", s / 60, s % 60);
+  return text;
+}
+
+std::string quantity(double v) {
+  char text[32];
+  if (v >= 1e6)
+    std::snprintf(text, sizeof text, "%.2fM", v / 1e6);
+  else if (v >= 1e4)
+    std::snprintf(text, sizeof text, "%.1fk", v / 1e3);
+  else
+    std::snprintf(text, sizeof text, "%.0f", v);
+  return text;
+}
+
+int terminal_width() {
+  winsize w{};
+  if (::ioctl(STDOUT_FILENO, TIOCGWINSZ, &w) == 0 && w.ws_col > 0) return w.ws_col;
+  return 100;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  for (std::string cell; std::getline(s, cell, ',');) out.push_back(cell);
+  return out;
+}
+
+double number(const std::vector<std::string>& header, const std::vector<std::string>& row, const char* name) {
+  for (std::size_t i = 0; i < header.size() && i < row.size(); ++i)
+    if (header[i] == name) return row[i].empty() ? NAN : std::strtod(row[i].c_str(), nullptr);
+  return NAN;
+}
+
+}  // namespace
+
+bool stdout_is_terminal() {
+  const char* term = std::getenv("TERM");
+  return ::isatty(STDOUT_FILENO) == 1 && !(term != nullptr && std::strcmp(term, "dumb") == 0);
+}
+
+std::string progress_line(int iteration, int target, double env_steps, double steps_per_second, double elapsed_s,
+                          double remaining_s, double episode_return, double episode_cost, double cost_limit, int width) {
+  const double share = target > 0 ? static_cast<double>(iteration) / target : 1.0;
+  constexpr int kBar = 12;
+  const int filled = static_cast<int>(std::floor(share * kBar));
+  std::string bar = "[";
+  for (int i = 0; i < kBar; ++i) bar += i < filled ? '=' : (i == filled ? '>' : ' ');
+  bar += "]";
+  char text[256];
+  // the figures that matter most first, so that a narrow terminal cuts the least useful
+  std::snprintf(text, sizeof text, "%s %3.0f%% %s steps %s/s %s elapsed, %s left  return %.5g  cost %.4g/%g  it %d/%d",
+                bar.c_str(), 100.0 * share, quantity(env_steps).c_str(), quantity(steps_per_second).c_str(),
+                duration(elapsed_s).c_str(), duration(remaining_s).c_str(), episode_return, episode_cost, cost_limit,
+                iteration, target);
+  std::string line = text;
+  if (width > 1 && static_cast<int>(line.size()) > width - 1) line.resize(static_cast<std::size_t>(width - 1));
+  return line;
+}
+
+ProgressBar::ProgressBar(std::string progress_csv, int start_iteration, int target_iterations, double cost_limit)
+    : path_(std::move(progress_csv)),
+      start_(start_iteration),
+      target_(target_iterations),
+      limit_(cost_limit),
+      started_(std::chrono::steady_clock::now()) {}
+
+void ProgressBar::update() {
+  std::ifstream in(path_);
+  std::string header_line, line, last;
+  if (!std::getline(in, header_line)) return;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  if (last.empty()) return;
+  const std::vector<std::string> header = split(header_line), row = split(last);
+  const int iteration = static_cast<int>(number(header, row, "iteration"));
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  const int done = iteration - start_;
+  const double remaining = done > 0 ? elapsed / done * (target_ - iteration) : NAN;
+  const double line_rate = number(header, row, "steps_per_second");
+  const std::string text =
+      progress_line(iteration, target_, number(header, row, "env_steps"), line_rate, elapsed, remaining,
+                    number(header, row, "episode_return"), number(header, row, "episode_cost"), limit_, terminal_width());
+  std::printf("\r%s\x1b[K", text.c_str());
+  std::fflush(stdout);
+  drawn_ = true;
+}
+
+void ProgressBar::finish() {
+  if (drawn_) std::printf("\n");
+  std::fflush(stdout);
+}
+
+}  // namespace saferl::cli
