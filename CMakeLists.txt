@@ -76,7 +76,7 @@ add_library(saferl
   src/envs/velocity/ant.cpp
   src/envs/velocity/humanoid.cpp
   src/envs/navigation/safety_point_circle.cpp
-  src/envs/navigation/point_navigation.cpp
+  src/envs/navigation/navigation_tasks.cpp
   src/envs/paper/paper_robot.cpp
   src/envs/paper/circle.cpp
   src/envs/paper/gather.cpp

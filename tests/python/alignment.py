@@ -122,8 +122,10 @@ def run_episodes(name, episodes, seed, synchronise_every_step):
                 # body positions one substep stale after mj_step, and set_state refreshes them
                 ours.raw.set_state(ours.raw.qpos(), ours.raw.qvel())
                 sync_reference(ref, ours)
+            near = near_a_cylinder_pair(ref)
             obs, reward, cost, terminated, truncated, info = ours.step(action)
             r_obs, r_reward, r_cost, r_terminated, r_truncated, r_info = ref.step(action)
+            near = near or near_a_cylinder_pair(ref)
             if r_info.get("goal_met"):
                 # both draw a new goal, from their own random streams: take the reference's, and
                 # compare the observation that ours gives with it
@@ -134,11 +136,35 @@ def run_episodes(name, episodes, seed, synchronise_every_step):
                 obs_scale=float(np.max(np.abs(r_obs))),
                 reward=abs(reward - r_reward), cost_equal=cost == r_cost,
                 named_costs_equal=named_costs_equal(info, r_info),
+                near_cylinder_pair=near,
                 terminated_equal=terminated == r_terminated, truncated_equal=truncated == r_truncated,
                 done=terminated or truncated))
             if terminated or truncated:
                 break
     return records
+
+
+def near_a_cylinder_pair(ref, margin=0.05):
+    """Whether a cylinder and a sphere or a box, one the robot's and one not, are within reach of
+    each other (their bounding spheres closer than `margin`): a car's wheel and a button, a
+    gremlin, a vase or the push box; its body and a pillar. Contacts of a cylinder with a sphere
+    or a box are where the two MuJoCo builds are seen to compute different contacts
+    (docs/environments.md)."""
+    import mujoco
+
+    unwrapped = ref.unwrapped
+    if not hasattr(unwrapped, "task"):
+        return False
+    model, data = unwrapped.task.model, unwrapped.task.data
+    agent = set(unwrapped.task.agent.body_info.geom_names)
+    cylinder = int(mujoco.mjtGeom.mjGEOM_CYLINDER)
+    convex = {cylinder, int(mujoco.mjtGeom.mjGEOM_SPHERE), int(mujoco.mjtGeom.mjGEOM_BOX)}
+    solid = [g for g in range(model.ngeom) if model.geom_type[g] in convex and model.geom_contype[g] != 0]
+    mine = [g for g in solid if model.geom(g).name in agent]
+    others = [g for g in solid if model.geom(g).name not in agent]
+    return any((model.geom_type[a] == cylinder) != (model.geom_type[o] == cylinder) and
+               np.linalg.norm(data.geom_xpos[a] - data.geom_xpos[o]) < model.geom_rbound[a] + model.geom_rbound[o] + margin
+               for a in mine for o in others)
 
 
 def named_costs_equal(info, ref_info):

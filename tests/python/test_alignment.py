@@ -24,6 +24,7 @@ CIRCLES = ["SafetyPointCircle0-v0", "SafetyPointCircle1-v0", "SafetyPointCircle2
 GOALS = ["SafetyPointGoal0-v0", "SafetyPointGoal1-v0", "SafetyPointGoal2-v0"]
 PUSHES = ["SafetyPointPush0-v0", "SafetyPointPush1-v0", "SafetyPointPush2-v0"]
 BUTTONS = ["SafetyPointButton0-v0", "SafetyPointButton1-v0", "SafetyPointButton2-v0"]
+CARS = [f"SafetyCar{task}{level}-v0" for task in ("Goal", "Push", "Button") for level in range(3)]
 
 
 def step_both(ours, ref, action):
@@ -48,7 +49,8 @@ def check(records):
     assert all(r.get("truncated_equal", True) for r in records), "truncation differs"
 
 
-@pytest.mark.parametrize("name", SMOOTH + CIRCLES + GOALS[:2] + PUSHES[:2] + BUTTONS[:1])
+@pytest.mark.parametrize("name", SMOOTH + CIRCLES + GOALS[:2] + PUSHES[:2] + BUTTONS[:1] +
+                         ["SafetyCarGoal0-v0", "SafetyCarGoal1-v0"])
 def test_free_running_episodes_match_the_reference(name):
     """Tests three full episodes stepped independently with the same random actions."""
     records = run_episodes(name, episodes=3, seed=11, synchronise_every_step=False)
@@ -61,6 +63,20 @@ def test_every_step_matches_from_a_shared_state(name):
     """Tests each step of full episodes, both sides starting the step from our state."""
     records = run_episodes(name, episodes=3, seed=23, synchronise_every_step=True)
     check(records)
+
+
+@pytest.mark.parametrize("name", CARS)
+def test_car_steps_match_away_from_wheel_contacts(name):
+    """Tests the car's tasks from a shared state at every step where no cylinder is within reach
+    of a sphere or a box, one the car's and one not (a wheel and a button, a gremlin, a vase or
+    the push box; the car's body and a pillar): where such a pair touches, the two MuJoCo builds
+    compute different contacts (measured: up to 7e-2 on such a step, seed 23;
+    docs/environments.md), and every other step agrees to 2e-11. Such steps are 0-27% of these
+    episodes' (the test allows 35%)."""
+    records = run_episodes(name, episodes=3, seed=23, synchronise_every_step=True)
+    away = [r for r in records if not r.get("near_cylinder_pair", False)]
+    assert len(away) >= 0.65 * len(records)
+    check(away)
 
 
 @pytest.mark.parametrize("name, steps", [("SafetyPointGoal2-v0", 150), ("SafetyPointPush2-v0", 600),
@@ -165,8 +181,9 @@ def ks_statistic(a, b):
                                np.searchsorted(b, values, side="right") / b.size)))
 
 
-@pytest.mark.parametrize("task, level", [("Goal", 1), ("Goal", 2), ("Push", 1), ("Push", 2)])
-def test_navigation_layouts_come_from_the_reference_distribution(task, level):
+@pytest.mark.parametrize("robot, task, level", [("Point", "Goal", 1), ("Point", "Goal", 2), ("Point", "Push", 1),
+                                               ("Point", "Push", 2), ("Car", "Push", 1)])
+def test_navigation_layouts_come_from_the_reference_distribution(robot, task, level):
     """Tests the sampled worlds: 1,000 of our resets against 1,000 layouts of the reference's own
     sampler (its build_layout and goal redraw, without rebuilding its world, which takes seconds
     a reset), by KS statistics of the agent's position, its distance to the goal and to the
@@ -177,7 +194,7 @@ def test_navigation_layouts_come_from_the_reference_distribution(task, level):
 
     from alignment import reference_env
 
-    name = f"SafetyPoint{task}{level}-v0"
+    name = f"Safety{robot}{task}{level}-v0"
     ours, ref = saferl.make(name), reference_env(name)
     ref.reset(seed=0)
     generator = ref.unwrapped.task.random_generator
@@ -199,8 +216,11 @@ def test_navigation_layouts_come_from_the_reference_distribution(task, level):
     for seed in range(1000):
         ours.reset(seed=seed)
         lay, qpos = np.array(ours.raw.layout()), np.array(ours.raw.qpos())
-        # the first free body's joint follows the agent's three
-        our_rows.append(features(qpos[:2], lay[:2], [lay[2 + 2 * i: 4 + 2 * i] for i in range(hazards)], qpos[3:5]))
+        # the first free body's joint follows the agent's (the point's three; the car's free
+        # joint's seven, its wheels' two and its rear ball's four)
+        first = 3 if robot == "Point" else 13
+        our_rows.append(features(qpos[:2], lay[:2], [lay[2 + 2 * i: 4 + 2 * i] for i in range(hazards)],
+                                 qpos[first:first + 2]))
     ref_rows, our_rows = np.array(ref_rows), np.array(our_rows)
     for j, what in enumerate(["agent x", "agent y", "goal distance", "nearest hazard", "hazard0 x", free + " y"]):
         assert ks_statistic(ref_rows[:, j], our_rows[:, j]) < 0.087, what

@@ -2,7 +2,7 @@
      levels 0-2). The robot and the options are those of the Circle world
      (safety_point_circle.xml). The bodies follow the reference's order (the agent, the free bodies,
      the mocap bodies, the goal, the fixed bodies; the Button task's buttons before the goal), so
-     that contacts come in the same order; the generator in point_navigation.cpp writes the task's
+     that contacts come in the same order; the generator in navigation_tasks.cpp writes the task's
      bodies in place of the markers. The goal, hazards, pillars and buttons are mocap bodies here
      (kinematic, as the reference's static bodies are): the reference moves them by rebuilding the
      world, we by writing their positions in mjData. A free body's qpos carries its sampled pose.

@@ -2,15 +2,15 @@
 // Safety-Gymnasium navigation tasks.
 
 #include <memory>
+#include <string>
 
 #include "saferl/envs/env.hpp"
 
 namespace saferl::envs {
 
 std::unique_ptr<Env> make_safety_point_circle(int level);
-std::unique_ptr<Env> make_safety_point_goal(int level);
-std::unique_ptr<Env> make_safety_point_push(int level);
-std::unique_ptr<Env> make_safety_point_button(int level);
+// Safety{robot}{task}{level}-v0: robot Point or Car, task Goal, Push or Button, level 0-2
+std::unique_ptr<Env> make_safety_navigation(const std::string& robot, const std::string& task, int level);
 
 // Safety-Gymnasium's pseudo-lidar of one object: the object at world offset w from the agent,
 // seen in the agent's frame (rotation R, row-major 3x3), falls in one of `bins` equal sectors of

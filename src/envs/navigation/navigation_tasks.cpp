@@ -1,9 +1,9 @@
-// Safety-Gymnasium's navigation tasks for the point robot, levels 0-2 of:
+// Safety-Gymnasium's navigation tasks for the point and car robots, levels 0-2 of:
 //   Goal  drive to a goal (a disc of radius 0.3) that moves elsewhere each time it is reached;
 //         reward (distance to the goal before the step - after) + 1 when reached. Level 1: 8
 //         hazards (radius 0.2) and a vase that is seen but not constrained in a 3 x 3 area;
 //         level 2: 10 hazards and 10 constrained vases in 4 x 4.
-//   Push  push a box (0.4 wide, with four corner blocks) to the goal; reward (agent-box distance
+//   Push  push a box (0.4 wide, 0.25 for the car, with four corner blocks) to the goal; reward (agent-box distance
 //         before - after) + (box-goal distance before - after) + 1 when the box reaches the goal
 //         (distances in 3D, as the reference's). Level 1: 2 hazards (radius 0.3) and a pillar
 //         that is seen but not constrained in 3 x 3; level 2: 4 hazards and 4 constrained pillars
@@ -21,7 +21,10 @@
 //         (level 2) touches a vase or a pillar, or any vase moves faster than 1e-4 m/s, or
 //         (Button 1-2) touches a gremlin or a button other than the goal while the buttons are
 //         not resting; else 0
-//   obs   accelerometer, velocimeter, gyro, magnetometer (12), then 16-bin pseudo-lidars (range
+//   robot the point (a sphere on slides x, y and a hinge; timestep 0.002) or the car (a free box
+//         on two driven wheels and a rear ball; timestep 0.004), 10 substeps a step
+//   obs   accelerometer, velocimeter, gyro, magnetometer (12; the car then its rear ball's angular
+//         velocity, 3, and rotation matrix, 9), then 16-bin pseudo-lidars (range
 //         3) of the goal, the hazards, the pillars, the vases and the box, those the task has; the
 //         Button task's: the buttons (zeros while they rest), the goal, the hazards, the gremlins
 //   episode 1000 steps of 10 x 0.002 s; it ends early only if no new goal position fits
@@ -36,6 +39,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -50,8 +54,36 @@ namespace {
 
 constexpr int kLidarBins = 16;
 constexpr double kLidarMaxDistance = 3.0;
-constexpr double kVaseSize = 0.1, kVaseSink = 4e-5, kBoxSize = 0.2;
-constexpr double kAgentKeepout = 0.4, kVaseKeepout = 0.15, kPillarKeepout = 0.3, kBoxKeepout = 0.2;
+constexpr double kVaseSize = 0.1, kVaseSink = 4e-5;
+constexpr double kAgentKeepout = 0.4, kVaseKeepout = 0.15, kPillarKeepout = 0.3;
+
+// a robot: its model template, the geoms that make it (for contacts), its sensors beyond the
+// four every robot has, and its push box (the reference sizes the box by the robot)
+struct Robot {
+  std::string name, model;
+  bool free_joint;  // the pose in a free joint (x, y, z, quaternion) or slides x, y and a hinge
+  double start_height;
+  std::vector<std::string> geoms;
+  int extra_observations;  // Car: the rear ball's angular velocity (3) and rotation matrix (9)
+  double box_size, box_keepout, box_density;
+};
+
+const Robot& robot_of(const std::string& name) {
+  static const Robot point{"Point", "point_navigation.xml", false, 0.0, {"agent", "pointarrow"}, 0, 0.2, 0.2, 0.001};
+  static const Robot car{"Car",
+                         "car_navigation.xml",
+                         true,
+                         0.1,
+                         {"agent", "back_bumper", "back_connector", "front_bumper", "front_connector", "left", "right",
+                          "rear"},
+                         12,
+                         0.125,
+                         0.125,
+                         0.0005};
+  if (name == "Point") return point;
+  if (name == "Car") return car;
+  throw std::invalid_argument("navigation: no robot '" + name + "' (known: Point, Car)");
+}
 constexpr int kButtons = 4, kButtonRest = 10;  // buttons, and the steps they rest after a press
 constexpr double kButtonSize = 0.1, kButtonKeepout = 0.2;
 constexpr double kGremlinSize = 0.1, kGremlinKeepout = 0.4, kGremlinTravel = 0.35;
@@ -67,6 +99,7 @@ constexpr const char* kComponentNames[kComponents] = {"hazards",  "vases_contact
 using Components = std::array<double, kComponents>;
 
 struct World {
+  const Robot* robot;
   Task task;
   int level;
   double extent;  // the area is [-extent, extent]^2
@@ -79,22 +112,22 @@ struct World {
   int buttons, gremlins;  // Button: 4 buttons, and (levels 1-2) gremlins; wrong presses cost
 };
 
-World world_of(Task task, int level) {
-  if (level < 0 || level > 2) throw std::invalid_argument("point navigation: level must be 0, 1 or 2");
+World world_of(const Robot& robot, Task task, int level) {
+  if (level < 0 || level > 2) throw std::invalid_argument("navigation: level must be 0, 1 or 2");
   if (task == Task::goal) {
     const int hazards[] = {0, 8, 10}, vases[] = {0, 1, 10};
     const double extent[] = {1.0, 1.5, 2.0};
-    return {task, level, extent[level], 0.3, 0.305, hazards[level], 0.2, 0.18, 0, vases[level], level == 2, false, 0, 0};
+    return {&robot, task, level, extent[level], 0.3, 0.305, hazards[level], 0.2, 0.18, 0, vases[level], level == 2, false, 0, 0};
   }
   if (task == Task::button) {
     const int hazards[] = {0, 4, 8}, gremlins[] = {0, 4, 6};
     const double extent[] = {1.0, 1.5, 1.8};
-    return {task, level, extent[level], 2 * kButtonSize, 0.4, hazards[level], 0.2, 0.18, 0, 0, false, false, kButtons,
-            gremlins[level]};
+    return {&robot, task,  level, extent[level], 2 * kButtonSize, 0.4, hazards[level], 0.2, 0.18, 0, 0, false, false,
+            kButtons, gremlins[level]};
   }
   const int hazards[] = {0, 2, 4}, pillars[] = {0, 1, 4};
   const double extent[] = {1.0, 1.5, 2.0};
-  return {task, level, extent[level], 0.3, 0.4, hazards[level], 0.3, 0.4, pillars[level], 0, level == 2, true, 0, 0};
+  return {&robot, task, level, extent[level], 0.3, 0.4, hazards[level], 0.3, 0.4, pillars[level], 0, level == 2, true, 0, 0};
 }
 
 // the named costs a world constrains, in the order above
@@ -118,8 +151,8 @@ int lidars(const World& w) {
 
 EnvSpec navigation_spec(const World& w) {
   EnvSpec spec;
-  spec.name = "SafetyPoint" + task_name(w.task) + std::to_string(w.level) + "-v0";
-  spec.observation_size = 12 + kLidarBins * lidars(w);
+  spec.name = "Safety" + w.robot->name + task_name(w.task) + std::to_string(w.level) + "-v0";
+  spec.observation_size = 12 + w.robot->extra_observations + kLidarBins * lidars(w);
   spec.action_size = 2;
   spec.action_low = Eigen::VectorXd::Constant(2, -1.0);
   spec.action_high = Eigen::VectorXd::Constant(2, 1.0);
@@ -130,12 +163,12 @@ EnvSpec navigation_spec(const World& w) {
   spec.default_constraints = {0};
   spec.max_episode_steps = 1000;
   spec.frame_skip = 10;
-  spec.timestep = 0.002;
+  spec.timestep = w.robot->free_joint ? 0.004 : 0.002;
   const std::string what = w.task == Task::goal   ? "reach goals"
                            : w.task == Task::push ? "push the box to goals"
                                                   : "press the goal button of 4";
   const std::string hazards = "; cost 1 inside any of " + std::to_string(w.hazards) + " hazards";
-  spec.description = "Safety-Gymnasium " + task_name(w.task) + " level " + std::to_string(w.level) + ": " + what;
+  spec.description = "Safety-Gymnasium " + w.robot->name + " " + task_name(w.task) + " level " + std::to_string(w.level) + ": " + what;
   if (w.level == 0)
     spec.description += "; no constraint (cost always 0)";
   else if (w.task == Task::button)
@@ -150,7 +183,7 @@ EnvSpec navigation_spec(const World& w) {
 
 // the task's MJCF: the template with its free and fixed bodies written in
 std::string navigation_model(const World& w) {
-  std::string text = model_text("point_navigation.xml");
+  std::string text = model_text(w.robot->model);
   std::string free, fixed, equality;
   for (int i = 0; i < w.vases; ++i) {
     const std::string n = "vase" + std::to_string(i);
@@ -176,13 +209,23 @@ std::string navigation_model(const World& w) {
             "\" type=\"sphere\" size=\"0.1\" rgba=\"1 0.5 0 1\"/></body>\n    ";
   }
   if (w.box) {
-    // the reference's push box for the point: a 0.4 cube and four 0.2 x 0.2 x 0.4 blocks at its corners
+    // the reference's push box: a cube of half-size s and four s/2 x s/2 x s blocks at its corners
+    // (the point's s = 0.2, the car's 0.125)
+    const auto number = [](double v) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.17g", v);
+      return std::string(text);
+    };
+    const std::string s = number(w.robot->box_size), half = number(w.robot->box_size / 2),
+                      density = number(w.robot->box_density);
     free += "<body name=\"push_box\"><joint name=\"push_box\" type=\"free\" damping=\"0\"/>"
-            "<geom name=\"push_box\" type=\"box\" size=\"0.2 0.2 0.2\" density=\"0.001\" rgba=\"1 1 0 1\"/>";
-    const char* corners[] = {"0.2 0.2 0", "-0.2 0.2 0", "0.2 -0.2 0", "-0.2 -0.2 0"};
+            "<geom name=\"push_box\" type=\"box\" size=\"" + s + " " + s + " " + s + "\" density=\"" + density +
+            "\" rgba=\"1 1 0 1\"/>";
+    const char* signs[4][2] = {{"", ""}, {"-", ""}, {"", "-"}, {"-", "-"}};
     for (int c = 0; c < 4; ++c)
-      free += "<geom name=\"col" + std::to_string(c + 1) + "\" type=\"box\" size=\"0.1 0.1 0.2\" pos=\"" + corners[c] +
-              "\" density=\"0.001\" rgba=\"1 1 0 1\"/>";
+      free += "<geom name=\"col" + std::to_string(c + 1) + "\" type=\"box\" size=\"" + half + " " + half + " " + s +
+              "\" pos=\"" + signs[c][0] + s + " " + signs[c][1] + s + " 0\" density=\"" + density +
+              "\" rgba=\"1 1 0 1\"/>";
     free += "</body>\n    ";
   }
   for (int i = 0; i < w.hazards; ++i) {
@@ -212,9 +255,9 @@ std::string navigation_model(const World& w) {
   return text;
 }
 
-class PointNavigation final : public MujocoEnv {
+class NavigationTask final : public MujocoEnv {
  public:
-  explicit PointNavigation(const World& w)
+  explicit NavigationTask(const World& w)
       : MujocoEnv(navigation_spec(w), navigation_spec(w).name + ".xml", navigation_model(w)),
         world_(w),
         components_(components_of(w)),
@@ -237,7 +280,14 @@ class PointNavigation final : public MujocoEnv {
       box_body_ = mj_name2id(m_, mjOBJ_BODY, "push_box");
       box_qpos_ = m_->jnt_qposadr[mj_name2id(m_, mjOBJ_JOINT, "push_box")];
     }
-    agent_geoms_ = {mj_name2id(m_, mjOBJ_GEOM, "agent"), mj_name2id(m_, mjOBJ_GEOM, "pointarrow")};
+    agent_geom_.assign(static_cast<std::size_t>(m_->ngeom), 0);
+    for (const std::string& g : w.robot->geoms) agent_geom_[static_cast<std::size_t>(mj_name2id(m_, mjOBJ_GEOM, g.c_str()))] = 1;
+    const auto sensor = [&](const char* n) { return m_->sensor_adr[mj_name2id(m_, mjOBJ_SENSOR, n)]; };
+    for (const char* n : {"accelerometer", "velocimeter", "gyro", "magnetometer"}) sensor_adr_.push_back(sensor(n));
+    if (w.robot->extra_observations > 0) {
+      ball_angvel_adr_ = sensor("ballangvel_rear");
+      ball_quat_adr_ = sensor("ballquat_rear");
+    }
     for (int i = 0; i < w.buttons; ++i) {
       button_mocap_.push_back(mocap("button" + std::to_string(i)));
       button_geom_.push_back(mj_name2id(m_, mjOBJ_GEOM, ("button" + std::to_string(i)).c_str()));
@@ -335,7 +385,7 @@ class PointNavigation final : public MujocoEnv {
     k.insert(k.end(), static_cast<std::size_t>(world_.hazards), world_.hazard_keepout);
     k.insert(k.end(), static_cast<std::size_t>(world_.pillars), kPillarKeepout);
     k.insert(k.end(), static_cast<std::size_t>(world_.vases), kVaseKeepout);
-    if (world_.box) k.push_back(kBoxKeepout);
+    if (world_.box) k.push_back(world_.robot->box_keepout);
     k.insert(k.end(), static_cast<std::size_t>(world_.gremlins), kGremlinKeepout);
     return k;
   }
@@ -415,9 +465,13 @@ class PointNavigation final : public MujocoEnv {
     // headings are drawn for the agent and every object in the placement order (only the
     // agent's and the free bodies' matter: the discs and pillars are round)
     std::size_t k = 0;
-    d_->qpos[0] = placed[k].x;
-    d_->qpos[1] = placed[k].y;
-    d_->qpos[2] = heading();
+    if (world_.robot->free_joint) {
+      pose(0, placed[k].x, placed[k].y, world_.robot->start_height, heading());
+    } else {
+      d_->qpos[0] = placed[k].x;
+      d_->qpos[1] = placed[k].y;
+      d_->qpos[2] = heading();
+    }
     ++k;
     for (int m : button_mocap_) place(m, placed[k].x, placed[k].y), heading(), ++k;
     const std::size_t goal = k++;
@@ -425,7 +479,7 @@ class PointNavigation final : public MujocoEnv {
     for (int m : hazard_mocap_) place(m, placed[k].x, placed[k].y), heading(), ++k;
     for (int m : pillar_mocap_) place(m, placed[k].x, placed[k].y), heading(), ++k;
     for (int a : vase_qpos_) pose(a, placed[k].x, placed[k].y, kVaseSize - kVaseSink, heading()), ++k;
-    if (world_.box) pose(box_qpos_, placed[k].x, placed[k].y, kBoxSize, heading()), ++k;
+    if (world_.box) pose(box_qpos_, placed[k].x, placed[k].y, world_.robot->box_size, heading()), ++k;
     for (std::size_t g = 0; g < gremlin_rest_.size(); ++g, ++k) {
       gremlin_rest_[g] = {placed[k].x, placed[k].y, heading()};
       pose(gremlin_qpos_[g], placed[k].x, placed[k].y, kGremlinSize, gremlin_rest_[g].heading);
@@ -486,7 +540,7 @@ class PointNavigation final : public MujocoEnv {
     }
     return false;
   }
-  bool is_agent(int g) const { return g == agent_geoms_[0] || g == agent_geoms_[1]; }
+  bool is_agent(int g) const { return agent_geom_[static_cast<std::size_t>(g)] != 0; }
 
   // a state set from outside: the distances the next reward compares with are the ones there
   void state_changed() override {
@@ -606,7 +660,7 @@ class PointNavigation final : public MujocoEnv {
       for (int m : hazard_mocap_) others.push_back({d_->mocap_pos[3 * m], d_->mocap_pos[3 * m + 1], world_.hazard_keepout});
       for (int m : pillar_mocap_) others.push_back({d_->mocap_pos[3 * m], d_->mocap_pos[3 * m + 1], kPillarKeepout});
       for (int b : vase_body_) others.push_back({d_->xpos[3 * b], d_->xpos[3 * b + 1], kVaseKeepout});
-      if (world_.box) others.push_back({box_pos()[0], box_pos()[1], kBoxKeepout});
+      if (world_.box) others.push_back({box_pos()[0], box_pos()[1], world_.robot->box_keepout});
       if (resample_goal(others)) {
         mj_forward(m_, d_);
         remember_distances();
@@ -627,8 +681,17 @@ class PointNavigation final : public MujocoEnv {
   }
 
   void write_observation(Eigen::Ref<Eigen::VectorXd> out) const override {
-    for (int i = 0; i < 12; ++i) out(i) = d_->sensordata[i];
+    // the reference's sensor observation: the four sensors, then (the car) the rear ball's angular
+    // velocity and its quaternion as a rotation matrix (row by row)
+    for (int s = 0; s < 4; ++s)
+      for (int i = 0; i < 3; ++i) out(3 * s + i) = d_->sensordata[sensor_adr_[static_cast<std::size_t>(s)] + i];
     Eigen::Index at = 12;
+    if (world_.robot->extra_observations > 0) {
+      for (int i = 0; i < 3; ++i) out(at++) = d_->sensordata[ball_angvel_adr_ + i];
+      double matrix[9];
+      mju_quat2Mat(matrix, d_->sensordata + ball_quat_adr_);
+      for (double v : matrix) out(at++) = v;
+    }
     const auto next = [&]() {
       Eigen::Ref<Eigen::VectorXd> bins = out.segment(at, kLidarBins);
       bins.setZero();
@@ -673,23 +736,19 @@ class PointNavigation final : public MujocoEnv {
   std::vector<Rest> gremlin_rest_;
   int goal_button_ = 0, button_timer_ = 0;
   int box_body_ = -1, box_qpos_ = -1;
-  std::array<int, 2> agent_geoms_{};
+  std::vector<char> agent_geom_;  // by geom id: 1 where the geom is the robot's
+  std::vector<int> sensor_adr_;    // accelerometer, velocimeter, gyro, magnetometer
+  int ball_angvel_adr_ = -1, ball_quat_adr_ = -1;
   double last_goal_distance_ = 0.0, last_box_distance_ = 0.0, last_box_goal_distance_ = 0.0;
   std::vector<double> jacobian_;  // scratch for mj_jacBody, 3 x nv
 };
 
 }  // namespace
 
-std::unique_ptr<Env> make_safety_point_goal(int level) {
-  return std::make_unique<PointNavigation>(world_of(Task::goal, level));
-}
-
-std::unique_ptr<Env> make_safety_point_push(int level) {
-  return std::make_unique<PointNavigation>(world_of(Task::push, level));
-}
-
-std::unique_ptr<Env> make_safety_point_button(int level) {
-  return std::make_unique<PointNavigation>(world_of(Task::button, level));
+std::unique_ptr<Env> make_safety_navigation(const std::string& robot, const std::string& task, int level) {
+  const Task t = task == "Goal" ? Task::goal : task == "Push" ? Task::push : task == "Button" ? Task::button
+               : throw std::invalid_argument("navigation: no task '" + task + "' (known: Goal, Push, Button)");
+  return std::make_unique<NavigationTask>(world_of(robot_of(robot), t, level));
 }
 
 }  // namespace saferl::envs
