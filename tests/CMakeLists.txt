@@ -123,6 +123,9 @@ add_test(NAME experiments.plot_learning_curves COMMAND saferl_cli plot
   --title smoke --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/curves.png)
 set_tests_properties(experiments.plot_learning_curves PROPERTIES
   DEPENDS experiments.figure1-point-circle_runs_one_iteration PASS_REGULAR_EXPRESSION "wrote .*curves.png")
+add_test(NAME experiments.plot_refuses_a_missing_run COMMAND saferl_cli plot ${CMAKE_CURRENT_BINARY_DIR}/no-such-run
+  --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+set_tests_properties(experiments.plot_refuses_a_missing_run PROPERTIES PASS_REGULAR_EXPRESSION "no run directory .*no-such-run \\(nothing was written\\)")
 add_test(NAME experiments.plot_trajectory COMMAND saferl_cli plot --trajectory ${CMAKE_CURRENT_BINARY_DIR}/trained.csv
   --title PointCircle --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/trajectory.png)
 set_tests_properties(experiments.plot_trajectory PROPERTIES

@@ -302,6 +302,9 @@ int run_plot(const PlotOptions& o) {
   // one line per label: the run directory's name without its -seedN suffix
   std::map<std::string, Series> groups;
   for (const std::string& dir : o.runs) {
+    // a path that does not exist is a mistake to name (a run of another machine or session):
+    // drawing the others without it would replace a figure with a smaller one silently
+    if (!fs::exists(dir)) throw std::invalid_argument("no run directory " + dir + " (nothing was written)");
     if (!fs::is_directory(dir)) continue;  // a shell glob also brings the runs' .log files
     std::string label = fs::path(dir).filename().string();
     if (label.empty()) label = fs::path(dir).parent_path().filename().string();
