@@ -60,7 +60,9 @@ double number(const std::vector<std::string>& header, const std::vector<std::str
 
 bool stdout_is_terminal() {
   const char* term = std::getenv("TERM");
-  return ::isatty(STDOUT_FILENO) == 1 && !(term != nullptr && std::strcmp(term, "dumb") == 0);
+  // an MPI launcher gives its ranks pseudo-terminals whatever its own output is
+  const bool mpi = std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr;
+  return !mpi && ::isatty(STDOUT_FILENO) == 1 && !(term != nullptr && std::strcmp(term, "dumb") == 0);
 }
 
 std::string progress_line(int iteration, int target, double env_steps, double steps_per_second, double elapsed_s,

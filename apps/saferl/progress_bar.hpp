@@ -5,7 +5,7 @@
 
 namespace saferl::cli {
 
-// true when standard output is a terminal that can redraw a line (not TERM=dumb)
+// true when standard output is a terminal that can redraw a line (not TERM=dumb, not an MPI rank)
 bool stdout_is_terminal();
 
 class ProgressBar {

@@ -44,9 +44,10 @@ void install_stop_handlers() {
 
 int finish(Trainer& trainer, std::ostream* log, const Communicator& comm) {
   install_stop_handlers();
-  // on a terminal one redrawn line in place of a line per iteration
+  // on a terminal one redrawn line in place of a line per iteration; not under MPI, whose
+  // launcher gives each rank a pseudo-terminal even when its own output goes to a file
   std::optional<ProgressBar> bar;
-  if (log != nullptr && stdout_is_terminal()) {
+  if (log != nullptr && !comm.distributed() && stdout_is_terminal()) {
     double limit = 0.0;
     for (double d : trainer.config().cost_limit) limit += d;
     bar.emplace(trainer.run_dir() + "/progress.csv", trainer.iteration(), trainer.config().iterations, limit);
