@@ -125,8 +125,9 @@ TEST(Mlp, FlatParametersAndForwardFormula) {
 }
 
 // Tests that the activations equal their definitions: the vectorised tanh matches std::tanh to
-// 4e-16 absolute over the whole range (saturation and NaN included), sigmoid and relu exactly
-// their formulas.
+// 4e-16 absolute over the whole range (saturation and NaN included), sigmoid its formula to a
+// few ulps (Eigen's vectorised exp against the C library's: 1.1e-16 at 0.47 was seen on one CPU
+// and build), relu exactly.
 TEST(Activation, MatchesReferenceFunctions) {
   Eigen::ArrayXd x = Eigen::ArrayXd::LinSpaced(200001, -40.0, 40.0);
   x(0) = -800.0;  // exp underflow
@@ -138,7 +139,7 @@ TEST(Activation, MatchesReferenceFunctions) {
   EXPECT_LE(worst, 4e-16);
   Eigen::MatrixXd s = x.matrix();
   apply_activation(Activation::sigmoid, s);
-  for (Eigen::Index i = 2; i < x.size(); i += 997) EXPECT_NEAR(s(i), 1.0 / (1.0 + std::exp(-x(i))), 1e-16);
+  for (Eigen::Index i = 2; i < x.size(); i += 997) EXPECT_NEAR(s(i), 1.0 / (1.0 + std::exp(-x(i))), 4e-16);
   Eigen::MatrixXd r = x.matrix();
   apply_activation(Activation::relu, r);
   EXPECT_EQ(r.minCoeff(), 0.0);
