@@ -15,4 +15,5 @@ else
   rm -rf "$out"
   ./build/saferl train --out "$out" "$@"
 fi
-./build/saferl eval --run "$out" --episodes 20
+# 100 episodes: the mean return of a stochastic policy varies widely between episodes
+./build/saferl eval --run "$out" --episodes 100

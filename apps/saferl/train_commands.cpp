@@ -138,20 +138,28 @@ int run_eval(const EvalOptions& o) {
   Sampler sampler([&] { return make_run_env(trained.config); }, CopyRange{0, 1, 1}, 1);
   const auto result = sampler.evaluate(*trained.policy, trained.normalizer, o.seed, o.episodes, o.deterministic);
   const EnvSpec& spec = sampler.spec();
-  double ret = 0, len = 0;
-  Eigen::VectorXd cost = Eigen::VectorXd::Zero(spec.cost_count());
-  for (std::size_t e = 0; e < result.returns.size(); ++e) {
-    ret += result.returns[e];
-    cost += result.costs[e];
-    len += result.lengths[e];
+  const auto n = static_cast<Eigen::Index>(result.returns.size());
+  Eigen::MatrixXd values(1 + spec.cost_count(), n);  // return, then each cost, per episode
+  double len = 0;
+  for (Eigen::Index e = 0; e < n; ++e) {
+    values(0, e) = result.returns[static_cast<std::size_t>(e)];
+    values.col(e).tail(spec.cost_count()) = result.costs[static_cast<std::size_t>(e)];
+    len += result.lengths[static_cast<std::size_t>(e)];
   }
-  const double n = static_cast<double>(result.returns.size());
+  // the mean and its standard error (episode returns are often heavy-tailed: a handful of
+  // episodes says little, and the error says how little)
+  const Eigen::VectorXd mean = values.rowwise().mean();
+  Eigen::VectorXd error = Eigen::VectorXd::Zero(values.rows());
+  if (n > 1)
+    error = (((values.colwise() - mean).array().square().rowwise().sum() / static_cast<double>(n - 1)) /
+             static_cast<double>(n)).sqrt().matrix();
   std::printf("%s (%s, iteration %d), %d episode(s)%s:\n", trained.config.env.c_str(), trained.config.algo.c_str(),
               trained.iteration, o.episodes, o.deterministic ? ", deterministic" : "");
-  std::printf("  mean return %.4f, mean length %.1f\n", ret / n, len / n);
+  std::printf("  mean return %.4f +- %.4f (standard error), mean length %.1f\n", mean(0), error(0),
+              len / static_cast<double>(n));
   for (int i = 0; i < spec.cost_count(); ++i)
-    std::printf("  mean cost %-16s %.4f (limit %g)\n", spec.cost_names[static_cast<std::size_t>(i)].c_str(), cost(i) / n,
-                trained.config.cost_limit[static_cast<std::size_t>(i)]);
+    std::printf("  mean cost %-16s %.4f +- %.4f (limit %g)\n", spec.cost_names[static_cast<std::size_t>(i)].c_str(),
+                mean(1 + i), error(1 + i), trained.config.cost_limit[static_cast<std::size_t>(i)]);
   return 0;
 }
 
