@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(build-essential cmake ninja-build ccache libeigen3-dev libgtest-dev libgmock-dev
           libbenchmark-dev libcli11-dev libmujoco-dev
           libqhull-dev libyaml-cpp-dev gnuplot-nox
+          libprotobuf-dev protobuf-compiler libboost-dev
           libopenmpi-dev openmpi-bin openssh-client)  # libqhull-dev: the mujoco CMake package names its
           # include directory; openssh-client: mpirun looks for a remote launcher even on one machine
 

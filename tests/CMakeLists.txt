@@ -58,6 +58,7 @@ set_tests_properties(cli.unknown_env_is_named PROPERTIES PASS_REGULAR_EXPRESSION
 
 saferl_test(test_training test_training.cpp)
 saferl_test(test_files test_files.cpp)
+saferl_test(test_tensorboard test_tensorboard.cpp)
 saferl_test(test_export test_export.cpp)
 target_compile_definitions(test_export PRIVATE SAFERL_CXX_COMPILER="${CMAKE_CXX_COMPILER}")
 saferl_test(test_sampler test_sampler.cpp)

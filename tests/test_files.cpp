@@ -10,12 +10,15 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include <saferl/train/checkpoint.hpp>
 #include <saferl/train/files.hpp>
 #include <saferl/train/trainer.hpp>
 
+#include "error_message.hpp"
 #include "temp_dir.hpp"
+#include "tensorboard_check.hpp"
 
 namespace saferl {
 namespace {
@@ -30,12 +33,7 @@ std::string slurp(const fs::path& p) {
 
 template <class F>
 std::string message(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "accepted";
+  return testing::error_message<std::exception>(std::forward<F>(f));
 }
 
 TrainConfig small_run(int iterations) {
@@ -141,6 +139,7 @@ TEST(Files, EveryFailedWriteLeavesAResumableRun) {
       Trainer::resume(dir)->run(nullptr);
     }
     EXPECT_EQ(rows_without_timing(dir), expected);
+    testing::expect_events_match_progress(dir);
     fs::remove_all(dir);
   }
   fs::remove_all(reference);

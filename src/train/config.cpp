@@ -18,6 +18,7 @@
 #include "saferl/envs/cost_selection.hpp"
 #include "saferl/envs/saute.hpp"
 #include "saferl/train/files.hpp"
+#include "saferl/train/tensorboard.hpp"
 
 namespace saferl {
 namespace fs = std::filesystem;
@@ -288,6 +289,7 @@ const std::vector<Key>& keys() {
       number<int>("shaping_steps", &TrainConfig::shaping_steps, 0, 100000, "failure predictor Adam steps per iteration"),
       number<double>("shaping_lr", &TrainConfig::shaping_lr, 1e-12, 10.0, "failure predictor learning rate"),
       number<int>("checkpoint_every", &TrainConfig::checkpoint_every, 1, 1000000000, "iterations between checkpoints"),
+      flag("tensorboard", &TrainConfig::tensorboard, "progress also as TensorBoard events (" + std::string(kTensorBoardFile) + ")"),
       flag("saute", &TrainConfig::saute, "Saute RL: the remaining safety budget (cost_limit) in the observation, "
            "the reward replaced by saute_unsafe_reward once it is spent"),
       number<double>("saute_gamma", &TrainConfig::saute_gamma, 1e-6, 1.0, "Saute: the budget's discount"),

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <cmath>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include "saferl/rl/advantages.hpp"
 #include "saferl/train/checkpoint.hpp"
 #include "saferl/train/files.hpp"
+#include "saferl/train/tensorboard.hpp"
 
 namespace saferl {
 namespace fs = std::filesystem;
@@ -113,6 +115,8 @@ void Trainer::create_run() {
     run_dir_ = staging.string();
     write_file_atomically((staging / "config.yaml").string(), to_yaml(config_));
     write_file_atomically((staging / "progress.csv").string(), progress_header() + "\n");
+    if (config_.tensorboard)
+      write_file_atomically((staging / kTensorBoardFile).string(), tensorboard_start(tensorboard_wall_time(), to_yaml(config_)));
     save_checkpoint();
     run_dir_ = final_dir;
     if (std::rename(staging.c_str(), dir.c_str()) != 0) {
@@ -179,6 +183,33 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, const std::
   return trainer;
 }
 
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+// a progress row as TensorBoard scalars: every column holding a finite number but the iteration
+// (the event's step) and the policy's hash (not a number)
+std::vector<TensorBoardScalar> progress_scalars(const std::vector<std::string>& columns,
+                                                const std::vector<std::string>& fields) {
+  std::vector<TensorBoardScalar> out;
+  for (std::size_t j = 0; j < columns.size() && j < fields.size(); ++j) {
+    if (columns[j] == "iteration" || columns[j] == "policy_hash" || fields[j].empty()) continue;
+    char* end = nullptr;
+    const double value = std::strtod(fields[j].c_str(), &end);
+    if (end == fields[j].c_str() + fields[j].size() && std::isfinite(value))
+      out.push_back(TensorBoardScalar{columns[j], value});
+  }
+  return out;
+}
+
+}  // namespace
+
 void Trainer::rewrite_progress() const {
   // Rows after the checkpoint are dropped: they will be written again, identically. The rows
   // kept are written under this version's header by column name: a column added since is empty
@@ -186,20 +217,14 @@ void Trainer::rewrite_progress() const {
   // shaping turned off) is refused, since rewriting would lose it.
   const std::string path = (fs::path(run_dir_) / "progress.csv").string();
   const std::string header = progress_header();
-  const auto split = [](const std::string& line) {
-    std::vector<std::string> fields;
-    std::stringstream in(line);
-    for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
-    if (!line.empty() && line.back() == ',') fields.emplace_back();
-    return fields;
-  };
-  const std::vector<std::string> columns = split(header);
+  const std::vector<std::string> columns = split_csv(header);
+  std::vector<std::vector<std::string>> rows;
   std::string kept = header + "\n";
   if (fs::exists(path)) {
     std::stringstream in(read_file(path));
     std::string line;
     std::getline(in, line);
-    const std::vector<std::string> old_columns = split(line);
+    const std::vector<std::string> old_columns = split_csv(line);
     std::vector<int> position(old_columns.size(), -1);
     // columns renamed since: CPO's trust-region multiplier was "lambda"
     static const std::map<std::string, std::string> renamed = {{"lambda", "kl_multiplier"}};
@@ -213,16 +238,37 @@ void Trainer::rewrite_progress() const {
       position[j] = static_cast<int>(it - columns.begin());
     }
     for (int row = 0; row < iteration_ && std::getline(in, line); ++row) {
-      const std::vector<std::string> fields = split(line);
+      const std::vector<std::string> fields = split_csv(line);
       if (fields.size() > old_columns.size())
         throw std::invalid_argument(path + " row " + std::to_string(row + 1) + " has more fields than its header");
       std::vector<std::string> out(columns.size());
       for (std::size_t j = 0; j < fields.size(); ++j) out[static_cast<std::size_t>(position[j])] = fields[j];
       for (std::size_t j = 0; j < out.size(); ++j) kept += (j ? "," : "") + out[j];
       kept += "\n";
+      rows.push_back(std::move(out));
+    }
+  }
+  // the event file is checked and cut back before anything is written
+  std::string events;
+  const std::string events_path = (fs::path(run_dir_) / kTensorBoardFile).string();
+  if (config_.tensorboard) {
+    if (fs::exists(events_path)) {
+      try {
+        events = tensorboard_keep_until(read_file(events_path), iteration_, events_path);
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(std::string(e.what()) + ": move the file away to resume (it is then rebuilt from "
+                                 "progress.csv)");
+      }
+    } else {
+      // a run from before the event files, or one whose file was moved away: its rows, now
+      const double now = tensorboard_wall_time();
+      events = tensorboard_start(now, to_yaml(config_));
+      for (std::size_t r = 0; r < rows.size(); ++r)
+        events += tensorboard_scalars(now, static_cast<std::int64_t>(r + 1), progress_scalars(columns, rows[r]));
     }
   }
   write_file_atomically(path, kept);
+  if (config_.tensorboard) write_file_atomically(events_path, events);
 }
 
 void Trainer::build() {
@@ -644,6 +690,10 @@ void Trainer::write_progress(const IterationRecord& record) const {
       for (Eigen::Index i = 0; i < m; ++i) row += "," + format(known ? v.values(i) : std::nan(""));
   }
   append_to_file((fs::path(run_dir_) / "progress.csv").string(), row + "\n");
+  if (config_.tensorboard)
+    append_to_file((fs::path(run_dir_) / kTensorBoardFile).string(),
+                   tensorboard_scalars(tensorboard_wall_time(), iteration_,
+                                       progress_scalars(split_csv(progress_header()), split_csv(row))));
 }
 
 void Trainer::write_log_line(const IterationRecord& r, std::ostream& log) const {

@@ -57,6 +57,8 @@ struct TrainConfig {
   int shaping_steps = 25;
   double shaping_lr = 1e-3;
   int checkpoint_every = 10;
+  // the progress as TensorBoard events in the run directory (train/tensorboard.hpp)
+  bool tensorboard = true;
   // the environment's costs trained against, by name (a navigation task's hazards, gremlins, ...);
   // empty: its default (every cost; for a navigation task the reference's summed indicator)
   std::vector<std::string> constraints;

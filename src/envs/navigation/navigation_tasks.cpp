@@ -212,9 +212,9 @@ std::string navigation_model(const World& w) {
     // the reference's push box: a cube of half-size s and four s/2 x s/2 x s blocks at its corners
     // (the point's s = 0.2, the car's 0.125)
     const auto number = [](double v) {
-      char text[32];
-      std::snprintf(text, sizeof text, "%.17g", v);
-      return std::string(text);
+      char digits[32];
+      std::snprintf(digits, sizeof digits, "%.17g", v);
+      return std::string(digits);
     };
     const std::string s = number(w.robot->box_size), half = number(w.robot->box_size / 2),
                       density = number(w.robot->box_density);
