@@ -87,6 +87,14 @@ add_test(NAME cli.export_a_trained_policy COMMAND saferl_cli export --run ${CMAK
   --out ${CMAKE_CURRENT_BINARY_DIR}/cli-policy.hpp --namespace point_circle)
 set_tests_properties(cli.export_a_trained_policy PROPERTIES DEPENDS cli.train_then_eval
   PASS_REGULAR_EXPRESSION "wrote .*cli-policy.hpp: the mean action of cpo on PointCircle \\(iteration 2\\), 9 -> 2")
+# the command line's progress displays, compiled from its source
+saferl_test(test_cli_progress test_cli_progress.cpp ${PROJECT_SOURCE_DIR}/apps/saferl/progress_bar.cpp)
+target_include_directories(test_cli_progress PRIVATE ${PROJECT_SOURCE_DIR}/apps/saferl)
+# a sweep's status lines where its output is not a terminal
+add_test(NAME experiments.sweep_shows_each_runs_progress COMMAND ${CMAKE_COMMAND} -E env bash -c
+  "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/status' && $<TARGET_FILE:saferl_cli> sweep '${PROJECT_SOURCE_DIR}/experiments/figure1-point-circle.yaml' --seeds 1 --jobs 1 --only cpo --out '${CMAKE_CURRENT_BINARY_DIR}/status' --set iterations=8 --set batch_size=4000 --status-every 0.5")
+set_tests_properties(experiments.sweep_shows_each_runs_progress PROPERTIES
+  PASS_REGULAR_EXPRESSION "cpo-seed0 +[0-9]/8 it  [0-9.]+ s/it  [0-9:]+ left\n  1 running, 0 queued, 0 finished, 0 failed; the sweep: [0-9:]+ left \\(estimate\\)")
 # on a terminal (script gives the command one) a redrawn progress line in place of the log lines
 find_program(SAFERL_SCRIPT script)
 if(SAFERL_SCRIPT)

@@ -1,5 +1,7 @@
 #include "experiment_commands.hpp"
 
+#include "progress_bar.hpp"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -7,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -34,6 +37,7 @@ namespace {
 struct Job {
   std::string dir;
   std::vector<std::string> args;
+  int start = 0, target = 0;  // iterations done before the sweep, and to do
 };
 
 // iterations already done by a run directory (0 when it has no checkpoint)
@@ -107,7 +111,7 @@ int run_sweep(const SweepOptions& o) {
       ConfigSources seeded = sources;
       seeded.flags.push_back({"--seeds", "seed", std::to_string(seed)});
       const TrainConfig config = resolve_config(seeded);
-      Job job{dir, {"saferl", "train", "--quiet", "--threads", "1"}};
+      Job job{dir, {"saferl", "train", "--quiet", "--threads", "1"}, 0, config.iterations};
       if (fs::exists(dir)) {
         if (!fs::exists(fs::path(dir) / "checkpoint.bin"))
           throw std::invalid_argument(dir + " exists but holds no checkpoint: it is not a saferl run (or one an older "
@@ -124,6 +128,7 @@ int run_sweep(const SweepOptions& o) {
           ++skipped;
           continue;
         }
+        job.start = done;
         job.args.insert(job.args.end(), {"--resume", dir, "--iterations", std::to_string(config.iterations)});
       } else {
         job.args.insert(job.args.end(), {"--out", dir, "--seed", std::to_string(seed)});
@@ -134,26 +139,71 @@ int run_sweep(const SweepOptions& o) {
   }
   const int parallel = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   std::printf("%s: %zu run(s) to do, %d already finished, %d at a time\n", name.c_str(), jobs.size(), skipped, parallel);
-  std::map<pid_t, std::string> running;
+  // each run's state for the status block: redrawn every second on a terminal, printed every
+  // --status-every seconds elsewhere
+  std::vector<SweepRun> runs(jobs.size());
+  std::vector<std::chrono::steady_clock::time_point> started(jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    runs[i] = SweepRun{fs::path(jobs[i].dir).filename().string(), SweepRun::State::queued, jobs[i].start,
+                       jobs[i].start, jobs[i].target, 0.0};
+  const bool live = stdout_is_terminal();
+  const double every = live ? 1.0 : o.status_every;
+  int drawn = 0;  // lines of the live block on the screen
+  const auto clear = [&] {
+    if (drawn > 0) std::printf("\x1b[%dA\x1b[J", drawn);
+    drawn = 0;
+  };
+  const auto show = [&] {
+    const auto now = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < jobs.size(); ++i)
+      if (runs[i].state == SweepRun::State::running) {
+        runs[i].done = std::max(runs[i].start, progress_rows(jobs[i].dir));
+        runs[i].elapsed_s = std::chrono::duration<double>(now - started[i]).count();
+      }
+    const std::vector<std::string> lines = sweep_status(runs, parallel, live ? terminal_columns() : 0);
+    for (const std::string& line : lines) std::printf("%s\n", line.c_str());
+    if (live) drawn = static_cast<int>(lines.size());
+    std::fflush(stdout);
+  };
+  std::map<pid_t, std::size_t> running;  // a process's job
   std::size_t next = 0;
   int failures = 0;
+  auto last_status = std::chrono::steady_clock::now();
   while (next < jobs.size() || !running.empty()) {
     while (next < jobs.size() && static_cast<int>(running.size()) < parallel) {
-      const Job& job = jobs[next++];
-      fs::create_directories(fs::path(job.dir).parent_path());
-      running[spawn(job.args, job.dir + ".log")] = job.dir;
-      std::printf("  started %s\n", job.dir.c_str());
+      const std::size_t i = next++;
+      fs::create_directories(fs::path(jobs[i].dir).parent_path());
+      running[spawn(jobs[i].args, jobs[i].dir + ".log")] = i;
+      started[i] = std::chrono::steady_clock::now();
+      runs[i].state = SweepRun::State::running;
+      clear();
+      std::printf("  started %s\n", jobs[i].dir.c_str());
       std::fflush(stdout);
     }
     int status = 0;
-    const pid_t pid = ::wait(&status);
+    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
     if (pid < 0) break;
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    std::printf("  %s %s\n", ok ? "finished" : "FAILED (see its .log)", running[pid].c_str());
-    std::fflush(stdout);
-    failures += ok ? 0 : 1;
-    running.erase(pid);
+    if (pid > 0) {
+      const std::size_t i = running.at(pid);
+      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      runs[i].state = ok ? SweepRun::State::finished : SweepRun::State::failed;
+      runs[i].done = progress_rows(jobs[i].dir);
+      clear();
+      std::printf("  %s %s\n", ok ? "finished" : "FAILED (see its .log)", jobs[i].dir.c_str());
+      std::fflush(stdout);
+      failures += ok ? 0 : 1;
+      running.erase(pid);
+      continue;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    const auto now = std::chrono::steady_clock::now();
+    if (every > 0 && std::chrono::duration<double>(now - last_status).count() >= every) {
+      clear();
+      show();
+      last_status = now;
+    }
   }
+  clear();
   return failures == 0 ? 0 : 1;
 }
 

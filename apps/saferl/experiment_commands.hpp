@@ -14,6 +14,7 @@ struct SweepOptions {
   std::string out = "experiments/runs";
   std::vector<std::string> set;  // extra key=value for every run (e.g. iterations=3 for a smoke test)
   std::vector<std::string> only;  // run labels to do (empty: all of the file's runs)
+  double status_every = 600;      // seconds between status blocks when output is not a terminal (0: none)
 };
 int run_sweep(const SweepOptions& options);
 

@@ -117,6 +117,11 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--out", sweep.out, "where run directories go")->capture_default_str();
   sweep_cmd->add_option("--set", sweep.set, "key=value for every run (repeatable)");
   sweep_cmd->add_option("--only", sweep.only, "run labels of the file to do (default: all)");
+  sweep_cmd->add_option("--status-every", sweep.status_every,
+                        "seconds between status lines (each run's iterations and pace, the time left) when the "
+                        "output is not a terminal; 0: none (on a terminal the status is redrawn every second)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
 
   saferl::cli::PlotOptions plot;
   auto* plot_cmd = app.add_subcommand("plot", "learning curves of runs (mean and std band across seeds, the limit "

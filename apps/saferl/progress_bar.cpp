@@ -4,11 +4,13 @@
 #include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -116,5 +118,79 @@ void ProgressBar::finish() {
   if (drawn_) std::printf("\n");
   std::fflush(stdout);
 }
+
+namespace {
+
+// a running run's seconds per iteration since the sweep started it (NaN before its first)
+double pace(const SweepRun& r) {
+  const int done = r.done - r.start;
+  return done > 0 ? r.elapsed_s / done : NAN;
+}
+
+double mean_pace(const std::vector<SweepRun>& runs) {
+  double sum = 0.0;
+  int n = 0;
+  for (const SweepRun& r : runs)
+    if (r.state == SweepRun::State::running && std::isfinite(pace(r))) {
+      sum += pace(r);
+      ++n;
+    }
+  return n > 0 ? sum / n : NAN;
+}
+
+}  // namespace
+
+double sweep_remaining_seconds(const std::vector<SweepRun>& runs, int parallel) {
+  const double mean = mean_pace(runs);
+  if (!std::isfinite(mean)) return NAN;
+  // each slot's time until it is free: a running run's remainder, or nothing
+  std::vector<double> slots;
+  for (const SweepRun& r : runs)
+    if (r.state == SweepRun::State::running) {
+      const double p = std::isfinite(pace(r)) ? pace(r) : mean;
+      slots.push_back(p * std::max(0, r.target - r.done));
+    }
+  while (static_cast<int>(slots.size()) < std::max(1, parallel)) slots.push_back(0.0);
+  for (const SweepRun& r : runs)
+    if (r.state == SweepRun::State::queued) {
+      auto first_free = std::min_element(slots.begin(), slots.end());
+      *first_free += mean * std::max(0, r.target - r.done);
+    }
+  return *std::max_element(slots.begin(), slots.end());
+}
+
+std::vector<std::string> sweep_status(const std::vector<SweepRun>& runs, int parallel, int width) {
+  std::vector<std::string> lines;
+  int counts[4] = {0, 0, 0, 0};
+  for (const SweepRun& r : runs) {
+    ++counts[static_cast<int>(r.state)];
+    if (r.state != SweepRun::State::running) continue;
+    const double p = pace(r);
+    char per[32] = "? s";
+    if (std::isfinite(p)) std::snprintf(per, sizeof per, "%.1f s", p);
+    char text[256];
+    std::snprintf(text, sizeof text, "  %-28s %5d/%d it  %s/it  %s left", r.label.c_str(), r.done, r.target, per,
+                  duration(std::isfinite(p) ? p * std::max(0, r.target - r.done) : NAN).c_str());
+    lines.emplace_back(text);
+  }
+  char total[256];
+  std::snprintf(total, sizeof total, "  %d running, %d queued, %d finished, %d failed; the sweep: %s left (estimate)",
+                counts[1], counts[0], counts[2], counts[3], duration(sweep_remaining_seconds(runs, parallel)).c_str());
+  lines.emplace_back(total);
+  for (std::string& line : lines)
+    if (width > 1 && static_cast<int>(line.size()) > width - 1) line.resize(static_cast<std::size_t>(width - 1));
+  return lines;
+}
+
+int progress_rows(const std::string& run_dir) {
+  std::ifstream in(run_dir + "/progress.csv");
+  std::string line;
+  int rows = -1;  // the header
+  while (std::getline(in, line))
+    if (!line.empty()) ++rows;
+  return std::max(rows, 0);
+}
+
+int terminal_columns() { return terminal_width(); }
 
 }  // namespace saferl::cli

@@ -2,6 +2,7 @@
 // The live progress of a training run on a terminal: one line redrawn after each iteration.
 #include <chrono>
 #include <string>
+#include <vector>
 
 namespace saferl::cli {
 
@@ -28,5 +29,32 @@ class ProgressBar {
 // the text of the line for these figures, at most `width` columns
 std::string progress_line(int iteration, int target, double env_steps, double steps_per_second, double elapsed_s,
                           double remaining_s, double episode_return, double episode_cost, double cost_limit, int width);
+
+// ---- a sweep's progress: a line per running run and the sweep's remaining time ----
+
+// one run of a sweep as its status shows it
+struct SweepRun {
+  enum class State { queued, running, finished, failed };
+  std::string label;
+  State state = State::queued;
+  int start = 0;           // iterations done when the sweep started it (a resumed run's)
+  int done = 0;            // iterations done now
+  int target = 0;          // iterations it trains to
+  double elapsed_s = 0.0;  // since the sweep started it
+};
+
+// the seconds until the sweep ends with `parallel` runs at once: each running run at its own pace
+// since it started (seconds per iteration), each queued run at the mean pace of those measured,
+// started in the first slot that frees up, in order. NaN while no run has a pace yet.
+double sweep_remaining_seconds(const std::vector<SweepRun>& runs, int parallel);
+
+// the status block: a line per running run (iterations, pace, time left), then one of totals
+std::vector<std::string> sweep_status(const std::vector<SweepRun>& runs, int parallel, int width);
+
+// the terminal's width in columns (100 when it cannot be read)
+int terminal_columns();
+
+// iterations in a run directory's progress.csv (its rows; 0 when it has none yet)
+int progress_rows(const std::string& run_dir);
 
 }  // namespace saferl::cli
