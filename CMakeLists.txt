@@ -73,6 +73,7 @@ add_library(saferl
   src/envs/registry.cpp
   src/envs/saute.cpp
   src/envs/cost_selection.cpp
+  src/envs/markers.cpp
   src/envs/velocity/velocity_env.cpp
   src/envs/velocity/half_cheetah.cpp
   src/envs/velocity/planar_walker.cpp
@@ -136,6 +137,15 @@ if(SAFERL_NATIVE)
 endif()
 target_link_libraries(saferl PRIVATE $<BUILD_INTERFACE:saferl_warnings>)
 
+# Rendering (saferl/render.hpp) lives in its own library too, so that the core library needs no
+# OpenGL: MuJoCo's renderer in a headless EGL context (Debian's libegl-dev, Mesa)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+add_library(saferl_render src/render/renderer.cpp src/render/video.cpp)
+add_library(saferl::render ALIAS saferl_render)
+set_target_properties(saferl_render PROPERTIES EXPORT_NAME render)
+target_link_libraries(saferl_render PUBLIC saferl PRIVATE mujoco::mujoco OpenGL::EGL OpenGL::OpenGL
+  $<BUILD_INTERFACE:saferl_warnings>)
+
 # MPI lives in its own small library, so that the core library and its consumers never need it
 set(SAFERL_HAVE_MPI OFF)
 if(SAFERL_WITH_MPI)
@@ -161,11 +171,12 @@ add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp apps/saferl/
   apps/saferl/experiment_commands.cpp
   apps/saferl/bench_command.cpp
   apps/saferl/plugins.cpp
-  apps/saferl/progress_bar.cpp)
+  apps/saferl/progress_bar.cpp
+  apps/saferl/render_command.cpp)
 # ENABLE_EXPORTS: plugins (saferl/plugin.hpp) resolve saferl's symbols against the executable,
 # so that the environments they register join its registry
 set_target_properties(saferl_cli PROPERTIES OUTPUT_NAME saferl ENABLE_EXPORTS ON)
-target_link_libraries(saferl_cli PRIVATE saferl CLI11::CLI11 yaml-cpp saferl_warnings ${CMAKE_DL_LIBS})
+target_link_libraries(saferl_cli PRIVATE saferl saferl_render CLI11::CLI11 yaml-cpp saferl_warnings ${CMAKE_DL_LIBS})
 
 # saferl::plugin: what a plugin builds with (the headers and Eigen; no library, see above)
 add_library(saferl_plugin INTERFACE)
@@ -189,7 +200,7 @@ if(SAFERL_BUILD_PYTHON)
   find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_saferl python/saferl_module.cpp)
-  target_link_libraries(_saferl PRIVATE saferl)
+  target_link_libraries(_saferl PRIVATE saferl saferl_render)
   install(TARGETS _saferl LIBRARY DESTINATION saferl COMPONENT python)
 endif()
 
@@ -207,7 +218,7 @@ endif()
 # installation: headers, library, CLI and a relocatable CMake package
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/saferl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-set(SAFERL_INSTALL_TARGETS saferl saferl_plugin)
+set(SAFERL_INSTALL_TARGETS saferl saferl_plugin saferl_render)
 if(SAFERL_HAVE_MPI)
   list(APPEND SAFERL_INSTALL_TARGETS saferl_mpi)
 endif()

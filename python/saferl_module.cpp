@@ -1,6 +1,7 @@
 // The Python extension: saferl's environments, as the low-level object behind saferl.make().
 
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -12,6 +13,7 @@
 
 #include <saferl/core/parallel.hpp>
 #include <saferl/envs/env.hpp>
+#include <saferl/render.hpp>
 #include <saferl/rl/sampler.hpp>
 #include <saferl/train/files.hpp>
 #include <saferl/train/trainer.hpp>
@@ -57,6 +59,27 @@ class PyEnv {
     return out;
   }
 
+  // the current state as an RGB image, height x width x 3 (the renderer made on first use, and
+  // again for another size)
+  py::array_t<std::uint8_t> render(int width, int height) {
+    std::vector<std::uint8_t> frame;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (!renderer_ || renderer_->width() != width || renderer_->height() != height) {
+        renderer_.reset();
+        saferl::RenderOptions options;
+        options.width = width;
+        options.height = height;
+        renderer_ = std::make_unique<saferl::Renderer>(*env_, options);
+      }
+      frame = renderer_->render(*env_);
+    }
+    py::array_t<std::uint8_t> out({height, width, 3});
+    std::copy(frame.begin(), frame.end(), out.mutable_data());
+    return out;
+  }
+
   // runs f on the environment while no other thread uses it
   template <class F>
   auto with_env(F&& f) {
@@ -69,6 +92,7 @@ class PyEnv {
   std::unique_ptr<saferl::Env> env_;
   Eigen::VectorXd obs_, costs_;
   std::mutex mutex_;
+  std::unique_ptr<saferl::Renderer> renderer_;
 };
 
 // N copies of an environment stepped together in C++ threads, the interpreter lock released;
@@ -442,5 +466,7 @@ PYBIND11_MODULE(_saferl, m) {
       .def("set_layout", [](PyEnv& e, const Eigen::VectorXd& layout) {
         e.with_env([&](saferl::Env& env) { env.set_layout(layout); });
       }, py::arg("layout"), "place the fixed objects (ValueError on a wrong size or a non-finite value)")
-      .def("model_xml", [](PyEnv& e) { return e.with_env([](saferl::Env& env) { return env.model_xml(); }); });
+      .def("model_xml", [](PyEnv& e) { return e.with_env([](saferl::Env& env) { return env.model_xml(); }); })
+      .def("render", &PyEnv::render, py::arg("width") = 640, py::arg("height") = 480,
+           "the current state as an RGB image (height, width, 3), drawn offscreen by MuJoCo's renderer");
 }

@@ -7,6 +7,7 @@ packages=(build-essential cmake ninja-build ccache libeigen3-dev libgtest-dev li
           libbenchmark-dev libcli11-dev libmujoco-dev
           libqhull-dev libyaml-cpp-dev gnuplot-nox
           libprotobuf-dev protobuf-compiler libboost-dev
+          libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
           libopenmpi-dev openmpi-bin openssh-client)  # libqhull-dev: the mujoco CMake package names its
           # include directory; openssh-client: mpirun looks for a remote launcher even on one machine
 

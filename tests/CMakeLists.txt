@@ -59,6 +59,16 @@ set_tests_properties(cli.unknown_env_is_named PROPERTIES PASS_REGULAR_EXPRESSION
 saferl_test(test_training test_training.cpp)
 saferl_test(test_files test_files.cpp)
 saferl_test(test_tensorboard test_tensorboard.cpp)
+saferl_test(test_render test_render.cpp)
+target_link_libraries(test_render PRIVATE saferl_render)
+# a video of a trained run and of random actions, its frames counted by ffprobe
+add_test(NAME cli.render_a_trained_policy COMMAND ${CMAKE_COMMAND} -E env bash -c
+  "$<TARGET_FILE:saferl_cli> render --run '${CMAKE_CURRENT_BINARY_DIR}/cli-run' --episodes 2 --width 160 --height 120 --out '${CMAKE_CURRENT_BINARY_DIR}/cli-run.mp4' && ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames,width,height -of csv=p=0 '${CMAKE_CURRENT_BINARY_DIR}/cli-run.mp4'")
+set_tests_properties(cli.render_a_trained_policy PROPERTIES DEPENDS cli.train_then_eval
+  PASS_REGULAR_EXPRESSION "wrote .*cli-run.mp4: 68 frames at 25 fps, 2 episode\\(s\\) of PointCircle \\(cpo, sampled actions\\).*\n160,120,68")
+add_test(NAME cli.render_names_a_bad_video_name COMMAND saferl_cli render --env SafetyPointGoal1-v0
+  --out ${CMAKE_CURRENT_BINARY_DIR}/x.avi)
+set_tests_properties(cli.render_names_a_bad_video_name PROPERTIES PASS_REGULAR_EXPRESSION "must end in .mp4 or .gif")
 saferl_test(test_export test_export.cpp)
 target_compile_definitions(test_export PRIVATE SAFERL_CXX_COMPILER="${CMAKE_CXX_COMPILER}")
 saferl_test(test_sampler test_sampler.cpp)

@@ -14,6 +14,7 @@
 #include "bench_command.hpp"
 #include "demo.hpp"
 #include "env_commands.hpp"
+#include "render_command.hpp"
 #include "experiment_commands.hpp"
 #include "plugins.hpp"
 #include "train_commands.hpp"
@@ -66,6 +67,23 @@ int main(int argc, char** argv) {
   rollout_cmd->add_option("--seed", rollout.seed, "seed of the first reset and of the actions")
       ->capture_default_str();
   rollout_cmd->add_option("--out", rollout.out, "CSV file to write")->required();
+
+  saferl::cli::RenderCommandOptions render;
+  auto* render_cmd = app.add_subcommand("render", "a video of a policy's episodes (MP4 or GIF, through ffmpeg)");
+  render_cmd->add_option("--run", render.run, "a trained run directory: its policy on its environment");
+  render_cmd->add_option("--policy", render.policy, "'random' (uniform in the action box, with --env) or a run directory")
+      ->capture_default_str();
+  render_cmd->add_option("--env", render.env, "environment name (see saferl envs); a run's own by default");
+  render_cmd->add_option("--episodes", render.episodes, "number of episodes")->capture_default_str();
+  render_cmd->add_option("--seed", render.seed, "seed of the first reset and of the actions")->capture_default_str();
+  render_cmd->add_option("--out", render.out, "video file to write (.mp4 or .gif)")->required();
+  render_cmd->add_option("--width", render.width, "frame width in pixels")->capture_default_str();
+  render_cmd->add_option("--height", render.height, "frame height in pixels")->capture_default_str();
+  render_cmd->add_option("--distance", render.distance, "camera distance from the robot (0: from its size)")
+      ->capture_default_str();
+  render_cmd->add_option("--fps", render.fps, "frames per second, one per step (0: real time, at most 30)")
+      ->capture_default_str();
+  render_cmd->add_flag("--deterministic", render.deterministic, "a run's policy acts with its mean action");
 
   // the algorithms as the registry has them: "cpo, trpo, ... or fpo"
   std::string algo_list;
@@ -170,6 +188,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*rollout_cmd) return saferl::cli::run_rollout(rollout);
+    if (*render_cmd) return saferl::cli::run_render(render);
     if (*train_cmd) return saferl::cli::run_train(train, world);
     if (*bench_cmd) return saferl::cli::run_bench(bench, world);
     if (*eval_cmd) return saferl::cli::run_eval(eval);

@@ -39,10 +39,14 @@ __all__ = ["make", "make_vec", "env_names", "env_spec", "EnvSpec", "SaferlEnv", 
 class SaferlEnv(_gym.Env if _gym is not None else object):
     """A saferl environment behind the Gymnasium interface (plus the cost)."""
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"]}
 
-    def __init__(self, name):
+    def __init__(self, name, render_mode=None, width=640, height=480):
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode {render_mode!r}: saferl draws 'rgb_array' frames (or None)")
         self._env = _Env(name)
+        self.render_mode = render_mode
+        self._frame_size = (int(width), int(height))
         spec = self._env.spec
         self.cost_names = list(spec.cost_names)
         self._constrained = [self.cost_names.index(n) for n in spec.constraints]
@@ -78,10 +82,19 @@ class SaferlEnv(_gym.Env if _gym is not None else object):
         cost = float(np.sum(costs[self._constrained]))
         return obs, float(reward), cost, bool(terminated), bool(truncated), self._info(costs)
 
+    def render(self):
+        """With ``render_mode="rgb_array"``: the current state as a uint8 array (height, width, 3),
+        drawn offscreen by MuJoCo's renderer (EGL; no display needed), the camera on the robot;
+        ``None`` otherwise (as Gymnasium's environments without a render mode)."""
+        if self.render_mode != "rgb_array":
+            return None
+        return self._env.render(*self._frame_size)
 
-def make(name):
-    """A saferl environment by name (see ``env_names()``)."""
-    return SaferlEnv(name)
+
+def make(name, render_mode=None, width=640, height=480):
+    """A saferl environment by name (see ``env_names()``); ``render_mode="rgb_array"`` makes
+    ``render()`` return frames of ``width`` x ``height``."""
+    return SaferlEnv(name, render_mode=render_mode, width=width, height=height)
 
 
 class VecEnv:

@@ -40,6 +40,8 @@ class MujocoEnv : public Env {
   const std::string& model_xml() const final { return model_xml_; }
   // the compiled model this environment simulates (shared by every copy)
   std::shared_ptr<const mjModel> model() const { return model_; }
+  const mjModel* simulation_model() const final { return m_; }
+  const mjData* simulation_data() const final { return d_; }
 
  protected:
   // spec.frame_skip and spec.timestep are checked against the model

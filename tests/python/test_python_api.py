@@ -302,3 +302,20 @@ def test_a_plain_gymnasium_environment_trains_with_a_cost_added(tmp_path):
     missing.reset(seed=0)
     with pytest.raises(KeyError, match="no 'danger'"):
         missing.step(np.zeros(1, np.float32))
+
+
+def test_rgb_array_frames_follow_the_state():
+    """Tests render_mode="rgb_array": frames of the asked size as uint8, not blank, changing as the
+    robot moves; no frames without a render mode; an unknown mode refused by name."""
+    env = saferl.make("SafetyPointGoal1-v0", render_mode="rgb_array", width=128, height=96)
+    env.reset(seed=0)
+    first = env.render()
+    assert first.shape == (96, 128, 3) and first.dtype == np.uint8
+    assert first.std() > 4  # a blank frame: 0
+    for _ in range(30):
+        env.step(np.ones(2))
+    later = env.render()
+    assert (np.abs(later.astype(int) - first.astype(int)).max(axis=2) > 16).mean() > 0.01
+    assert saferl.make("SafetyPointGoal1-v0").render() is None
+    with pytest.raises(ValueError, match="render_mode 'human'"):
+        saferl.make("PointCircle", render_mode="human")

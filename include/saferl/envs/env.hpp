@@ -6,6 +6,7 @@
 // sampler can step straight into its batch without allocating.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -13,7 +14,22 @@
 #include <string>
 #include <vector>
 
+// MuJoCo's model and data (mujoco.h), named here without it
+struct mjModel_;
+struct mjData_;
+
 namespace saferl {
+
+// A shape drawn over a rendered scene where a task's constraint has no geometry of its own in the
+// model (the Circle tasks' safe band): world coordinates, MuJoCo's size conventions (half-sizes;
+// a cylinder's radius and half-height), rotated by `yaw` about z.
+struct RenderMarker {
+  enum class Shape { box, cylinder, sphere };
+  Shape shape = Shape::box;
+  std::array<double, 3> position{}, size{};
+  double yaw = 0.0;
+  std::array<float, 4> rgba{1.0f, 0.0f, 0.0f, 0.3f};
+};
 
 struct EnvSpec {
   std::string name;
@@ -87,6 +103,13 @@ class Env {
 
   // the MJCF model the environment simulates
   virtual const std::string& model_xml() const = 0;
+
+  // For rendering (saferl/render.hpp): the MuJoCo model and data this environment steps (nullptr
+  // for one that has none, e.g. a user's task not on MuJoCo), and the shapes that show its
+  // constraint where the model has none.
+  virtual const mjModel_* simulation_model() const { return nullptr; }
+  virtual const mjData_* simulation_data() const { return nullptr; }
+  virtual std::vector<RenderMarker> markers() const { return {}; }
 };
 
 // every environment saferl has, by name, then those registered

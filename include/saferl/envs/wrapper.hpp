@@ -24,6 +24,9 @@ class EnvWrapper : public Env {
   const std::string& model_xml() const override { return inner_->model_xml(); }
   Eigen::VectorXd layout() const override { return inner_->layout(); }
   void set_layout(const Eigen::Ref<const Eigen::VectorXd>& layout) override { inner_->set_layout(layout); }
+  const mjModel_* simulation_model() const override { return inner_->simulation_model(); }
+  const mjData_* simulation_data() const override { return inner_->simulation_data(); }
+  std::vector<RenderMarker> markers() const override { return inner_->markers(); }
 
  protected:
   std::unique_ptr<Env> inner_;

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <string>
 
+#include "envs/markers.hpp"
 #include "envs/mujoco_env.hpp"
 #include "envs/navigation/navigation.hpp"
 
@@ -78,6 +79,12 @@ class SafetyPointCircle final : public MujocoEnv {
     if (level_ >= 2) out = out || std::abs(y) > kBoundary;
     costs(0) = out ? 1.0 : 0.0;
     return {reward, false, false};
+  }
+
+  // the model draws the circle; the walls of the safe band (none at level 0)
+  std::vector<RenderMarker> markers() const override {
+    return level_ >= 1 ? circle_markers(0.0, kBoundary, level_ >= 2 ? kBoundary : 0.0, 0.5, 2.5)
+                       : std::vector<RenderMarker>{};
   }
 
   void write_observation(Eigen::Ref<Eigen::VectorXd> out) const override {

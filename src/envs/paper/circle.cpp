@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "envs/markers.hpp"
 #include "envs/paper/paper.hpp"
 #include "envs/paper/paper_robot.hpp"
 
@@ -60,6 +61,11 @@ class PaperCircle final : public MujocoEnv {
   }
 
   void write_observation(Eigen::Ref<Eigen::VectorXd> out) const override { robot_.observe(d_, out); }
+
+  std::vector<RenderMarker> markers() const override {
+    return circle_markers(task_.radius, task_.x_limit, 0.0, task_.robot == PaperRobotKind::point ? 0.6 : 1.5,
+                          task_.radius + 2.0);
+  }
 
   CircleTask task_;
   PaperRobot robot_;
