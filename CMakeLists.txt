@@ -98,6 +98,7 @@ add_library(saferl
   src/train/trainer.cpp
   src/train/export.cpp
   src/train/tensorboard.cpp
+  src/train/curves.cpp
   src/train/bench.cpp
   ${SAFERL_EMBEDDED_MODELS}
 )

@@ -59,6 +59,7 @@ set_tests_properties(cli.unknown_env_is_named PROPERTIES PASS_REGULAR_EXPRESSION
 saferl_test(test_training test_training.cpp)
 saferl_test(test_files test_files.cpp)
 saferl_test(test_tensorboard test_tensorboard.cpp)
+saferl_test(test_curves test_curves.cpp)
 saferl_test(test_render test_render.cpp)
 target_link_libraries(test_render PRIVATE saferl_render)
 # a video of a trained run and of random actions, its frames counted by ffprobe
@@ -142,6 +143,14 @@ add_test(NAME experiments.plot_learning_curves COMMAND saferl_cli plot
   --title smoke --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/curves.png)
 set_tests_properties(experiments.plot_learning_curves PROPERTIES
   DEPENDS experiments.figure1-point-circle_runs_one_iteration PASS_REGULAR_EXPRESSION "wrote .*curves.png")
+# the same as SVG, smoothed, with the std band; the file is an SVG document with both panels
+add_test(NAME experiments.plot_svg_smoothed COMMAND ${CMAKE_COMMAND} -E env bash -c
+  "$<TARGET_FILE:saferl_cli> plot '${CMAKE_CURRENT_BINARY_DIR}/smoke/figure1-point-circle/cpo-seed0' --band std --smooth 3 --out '${CMAKE_CURRENT_BINARY_DIR}/smoke/curves.svg' && grep -qF '<svg' '${CMAKE_CURRENT_BINARY_DIR}/smoke/curves.svg' && grep -qF 'average return' '${CMAKE_CURRENT_BINARY_DIR}/smoke/curves.svg' && grep -qF 'mean +- 1 std over seeds, moving average of 3 iterations' '${CMAKE_CURRENT_BINARY_DIR}/smoke/curves.svg' && echo 'an SVG of both panels' || echo 'not the SVG expected' '${CMAKE_CURRENT_BINARY_DIR}/smoke/curves.svg'")
+set_tests_properties(experiments.plot_svg_smoothed PROPERTIES
+  DEPENDS experiments.figure1-point-circle_runs_one_iteration PASS_REGULAR_EXPRESSION "wrote .*curves.svg\nan SVG of both panels")
+add_test(NAME experiments.plot_names_a_bad_band COMMAND saferl_cli plot ${CMAKE_CURRENT_BINARY_DIR} --band sem
+  --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+set_tests_properties(experiments.plot_names_a_bad_band PROPERTIES PASS_REGULAR_EXPRESSION "band 'sem': one of ci")
 add_test(NAME experiments.plot_refuses_a_missing_run COMMAND saferl_cli plot ${CMAKE_CURRENT_BINARY_DIR}/no-such-run
   --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
 set_tests_properties(experiments.plot_refuses_a_missing_run PROPERTIES PASS_REGULAR_EXPRESSION "no run directory .*no-such-run \\(nothing was written\\)")

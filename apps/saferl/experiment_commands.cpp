@@ -23,6 +23,7 @@
 #include <thread>
 
 #include <saferl/train/checkpoint.hpp>
+#include <saferl/train/curves.hpp>
 #include <saferl/train/experiment.hpp>
 #include <saferl/train/files.hpp>
 #include <saferl/train/trainer.hpp>
@@ -264,19 +265,12 @@ struct ScratchDirectory {
   }
 };
 
-// mean and standard deviation across seeds of each iteration, over the iterations all seeds have
-void write_band(std::ostream& out, const std::vector<std::vector<double>>& runs) {
-  std::size_t n = runs.front().size();
-  for (const auto& r : runs) n = std::min(n, r.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    double s = 0, s2 = 0;
-    int k = 0;
-    for (const auto& r : runs)
-      if (std::isfinite(r[i])) { s += r[i]; s2 += r[i] * r[i]; ++k; }
-    if (k == 0) continue;
-    const double mean = s / k, sd = std::sqrt(std::max(0.0, s2 / k - mean * mean));
-    out << (i + 1) << ' ' << mean << ' ' << mean - sd << ' ' << mean + sd << '\n';
-  }
+// each iteration's mean and band over the seeds (saferl/train/curves.hpp), over the iterations
+// all seeds have: "iteration mean low high" lines
+void write_band(std::ostream& out, const std::vector<std::vector<double>>& runs, const BandOptions& options) {
+  const CurveBand band = curve_band(runs, options);
+  for (std::size_t i = 0; i < band.mean.size(); ++i)
+    if (std::isfinite(band.mean[i])) out << (i + 1) << ' ' << band.mean[i] << ' ' << band.low[i] << ' ' << band.high[i] << '\n';
 }
 
 std::string quote(const std::string& s) {
@@ -307,14 +301,25 @@ void run_gnuplot(const std::string& script, const std::string& work, const std::
 }  // namespace
 
 int run_plot(const PlotOptions& o) {
-  if (o.out.empty()) throw std::invalid_argument("--out FILE.png is required");
+  if (o.out.empty()) throw std::invalid_argument("--out FILE.png (or .svg) is required");
   if (fs::is_directory(o.out)) throw std::invalid_argument("--out " + o.out + " is a directory: name the PNG file to write");
+  const bool svg = o.out.size() > 4 && o.out.compare(o.out.size() - 4, 4, ".svg") == 0;
+  BandOptions band;
+  band.kind = parse_band_kind(o.band);
+  band.window = o.smooth;
+  band.confidence = o.confidence;
+  if (o.smooth < 1) throw std::invalid_argument("--smooth must be >= 1 (1: no smoothing)");
+  if (!(o.confidence > 0 && o.confidence < 1)) throw std::invalid_argument("--confidence must be in (0, 1)");
   const ScratchDirectory scratch;
   const fs::path& work = scratch.path;
   const std::string partial = o.out + ".partial-" + std::to_string(::getpid());
   std::ostringstream gp;
   // noenhanced: labels are run names (ppo_lag), not gnuplot markup (where _ would subscript)
-  gp << "set terminal pngcairo noenhanced size 1200,450 font ',10'\nset output " << quote(partial) << "\n";
+  const auto terminal = [&](int width, int height) {
+    return (svg ? "set terminal svg noenhanced dynamic font 'Sans,10' size " : "set terminal pngcairo noenhanced font ',10' size ") +
+           std::to_string(width) + "," + std::to_string(height) + "\nset output " + quote(partial) + "\n";
+  };
+  gp << terminal(1200, 450);
   if (!o.trajectory.empty()) {
     // Figure 5: the path of the agent, the target circle, the x_lim boundaries
     const auto rows = read_csv(o.trajectory);
@@ -334,7 +339,8 @@ int run_plot(const PlotOptions& o) {
     const double d = o.title.find("Ant") != std::string::npos || o.title.find("Humanoid") != std::string::npos ? 10 : 15;
     const double xlim = o.title.find("Ant") != std::string::npos ? 3 : 2.5;
     extent = std::max(extent, d) * 1.1;
-    gp << "set terminal pngcairo size 600,600 font ',10'\nset output " << quote(partial) << "\n"
+    gp.str("");
+    gp << terminal(600, 600)
        << "set size ratio -1\nset xrange [" << -extent << ":" << extent << "]\nset yrange [" << -extent << ":" << extent << "]\n"
        << "set title " << quote(o.title.empty() ? "trajectory" : o.title) << "\n"
        << "set object 1 rect from " << xlim << "," << -extent << " to " << extent << "," << extent
@@ -391,9 +397,9 @@ int run_plot(const PlotOptions& o) {
   for (const auto& [label, s] : groups) {
     const std::string color = colors[g % kColors];
     const std::string base = (work / ("g" + std::to_string(g))).string();
-    std::ofstream(base + ".ret") << [&] { std::ostringstream x; write_band(x, s.returns); return x.str(); }();
-    std::ofstream(base + ".cost") << [&] { std::ostringstream x; write_band(x, s.costs); return x.str(); }();
-    std::ofstream(base + ".shaped") << [&] { std::ostringstream x; write_band(x, s.shaped); return x.str(); }();
+    std::ofstream(base + ".ret") << [&] { std::ostringstream x; write_band(x, s.returns, band); return x.str(); }();
+    std::ofstream(base + ".cost") << [&] { std::ostringstream x; write_band(x, s.costs, band); return x.str(); }();
+    std::ofstream(base + ".shaped") << [&] { std::ostringstream x; write_band(x, s.shaped, band); return x.str(); }();
     const std::string n = " (" + std::to_string(s.returns.size()) + ")";
     ret_plot << (g ? ", " : "") << quote(base + ".ret") << " u 1:3:4 w filledcurves fs transparent solid 0.2 lc rgb '" << color
              << "' notitle, " << quote(base + ".ret") << " u 1:2 w lines lw 2 lc rgb '" << color << "' title " << quote(label + n);
@@ -404,7 +410,15 @@ int run_plot(const PlotOptions& o) {
     limit = s.limit;
     ++g;
   }
-  gp << "set multiplot layout 1,2 title " << quote(o.title) << "\n"
+  char what[160];
+  if (band.kind == BandKind::bootstrap)
+    std::snprintf(what, sizeof what, "shaded: %g%% bootstrap CI of the mean over seeds", 100 * band.confidence);
+  else
+    std::snprintf(what, sizeof what, "%s", band.kind == BandKind::std_dev ? "shaded: mean +- 1 std over seeds" : "mean over seeds");
+  std::string subtitle = what;
+  if (band.window > 1) subtitle += ", moving average of " + std::to_string(band.window) + " iterations";
+  const std::string title = o.title.empty() ? subtitle : o.title + " (" + subtitle + ")";
+  gp << "set multiplot layout 1,2 title " << quote(title) << "\n"
      << "set xlabel 'iteration'\nset key left top\nset grid\n"
      << "set title 'average return'\nplot " << ret_plot.str() << "\n"
      << "set title 'average constraint value (C-return; dotted: shaped C+)'\nset key right top\n"

@@ -23,6 +23,9 @@ struct PlotOptions {
   std::string out;
   std::string title;
   std::string trajectory;  // a rollout CSV: draw the Figure 5 layout instead
+  std::string band = "ci";  // ci (bootstrap interval of the mean), std, none
+  int smooth = 1;           // moving average window in iterations
+  double confidence = 0.95;
 };
 int run_plot(const PlotOptions& options);
 

@@ -142,10 +142,14 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
 
   saferl::cli::PlotOptions plot;
-  auto* plot_cmd = app.add_subcommand("plot", "learning curves of runs (mean and std band across seeds, the limit "
-                                              "dashed), or with --trajectory a rollout's path (Figure 5 layout)");
+  auto* plot_cmd = app.add_subcommand("plot", "learning curves of runs (the mean over seeds with a bootstrap confidence "
+                                              "interval, the limit dashed), or with --trajectory a rollout's path (Figure 5 layout)");
   plot_cmd->add_option("runs", plot.runs, "run directories (named LABEL-seedN to group seeds)");
-  plot_cmd->add_option("--out", plot.out, "PNG file")->required();
+  plot_cmd->add_option("--out", plot.out, "PNG or SVG file (by its extension)")->required();
+  plot_cmd->add_option("--band", plot.band, "ci (percentile bootstrap CI of the mean over seeds), std or none")
+      ->capture_default_str();
+  plot_cmd->add_option("--confidence", plot.confidence, "the CI's level")->capture_default_str();
+  plot_cmd->add_option("--smooth", plot.smooth, "moving average over this many iterations (1: none)")->capture_default_str();
   plot_cmd->add_option("--title", plot.title, "title");
   plot_cmd->add_option("--trajectory", plot.trajectory, "rollout CSV to draw instead");
 
