@@ -45,4 +45,6 @@ fi
 "$venv/bin/pip" install -q -r tests/python/requirements.txt
 "$venv/bin/pip" install -q --no-deps -r tests/python/requirements-nodeps.txt
 "$venv/bin/pip" install -q .
+# the report page's test loads it in a real headless browser
+bash scripts/install-deps.sh chromium
 (cd tests/python && "../../$venv/bin/python" -m pytest -q -p no:cacheprovider .)

@@ -73,5 +73,20 @@ TEST(Curves, BootstrapIntervalMatchesItsKnownLimits) {
   EXPECT_THROW(parse_band_kind("sem"), std::invalid_argument);
 }
 
+// Tests the final-20% mean as scripts/summarize.py takes it: the last round(0.2 n) rows (at least
+// one), empty cells skipped.
+TEST(Curves, FinalShareMeanAsTheSummaryTakesIt) {
+  std::vector<double> v(10);
+  for (int i = 0; i < 10; ++i) v[i] = i;
+  EXPECT_DOUBLE_EQ(final_share_mean(v), 8.5);  // the last 2 of 10
+  v.resize(3);
+  EXPECT_DOUBLE_EQ(final_share_mean(v), 2.0);  // round(0.6) = 1
+  std::vector<double> twelve(12, 1.0);  // round(2.4) = 2
+  twelve[11] = 3.0;
+  twelve[10] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_DOUBLE_EQ(final_share_mean(twelve), 3.0);  // the NaN of the last 2 skipped
+  EXPECT_TRUE(std::isnan(final_share_mean({})));
+}
+
 }  // namespace
 }  // namespace saferl

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -425,7 +426,142 @@ int run_plot(const PlotOptions& o) {
      << "plot " << cost_plot.str() << ", " << limit << " w lines dt 2 lw 2 lc rgb 'black' title 'limit'\n"
      << "unset multiplot\n";
   run_gnuplot(gp.str(), work.string(), partial, o.out);
-  std::printf("wrote %s\n", o.out.c_str());
+  if (!o.quiet) std::printf("wrote %s\n", o.out.c_str());
+  return 0;
+}
+
+namespace {
+
+// 10000000 as 10,000,000 (as scripts/summarize.py writes it)
+std::string with_thousands(const std::string& digits) {
+  std::string out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return out;
+}
+
+std::string html_escaped(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// "mean +- std" over seeds (population std, as scripts/summarize.py), with `digits` decimals
+std::string mean_std_text(const std::vector<double>& values, int digits) {
+  double sum = 0, squares = 0;
+  int n = 0;
+  for (const double v : values)
+    if (std::isfinite(v)) {
+      sum += v;
+      squares += v * v;
+      ++n;
+    }
+  if (n == 0) return "-";
+  const double mean = sum / n, sd = std::sqrt(std::max(0.0, squares / n - mean * mean));
+  char text[96];
+  std::snprintf(text, sizeof text, "%.*f +- %.*f", digits, mean, digits, sd);
+  return text;
+}
+
+}  // namespace
+
+int run_report(const ReportOptions& o) {
+  if (o.out.empty()) throw std::invalid_argument("--out FILE.html is required");
+  if (o.runs.empty()) throw std::invalid_argument("give run directories to report");
+  if (fs::is_directory(o.out)) throw std::invalid_argument("--out " + o.out + " is a directory: name the HTML file");
+  // the figure first (it checks every run directory), as SVG beside the page, read and removed
+  const std::string figure = o.out + ".figure-" + std::to_string(::getpid()) + ".svg";
+  struct Remove {
+    const std::string& path;
+    ~Remove() { std::remove(path.c_str()); }
+  } remove_figure{figure};
+  PlotOptions plot;
+  plot.runs = o.runs;
+  plot.out = figure;
+  plot.title = o.title;
+  plot.quiet = true;
+  run_plot(plot);
+  std::string svg = read_file(figure);
+  if (const auto start = svg.find("<svg"); start != std::string::npos) svg = svg.substr(start);
+
+  // per label: each seed's final-20% return, C-return, C+; iterations, steps, wall time
+  struct Group {
+    std::vector<double> returns, costs, shaped, walls;
+    std::size_t iterations = std::numeric_limits<std::size_t>::max();
+    std::string steps;
+    bool has_shaped = false;
+    std::vector<std::string> dirs;
+  };
+  std::map<std::string, Group> groups;
+  for (const std::string& dir : o.runs) {
+    if (!fs::is_directory(dir)) continue;  // a glob's .log files (plot checked that the rest exist)
+    std::string label = fs::path(dir).filename().string();
+    if (label.empty()) label = fs::path(dir).parent_path().filename().string();
+    if (const auto p = label.rfind("-seed"); p != std::string::npos) label = label.substr(0, p);
+    const auto rows = read_csv((fs::path(dir) / "progress.csv").string());
+    Group& g = groups[label];
+    g.dirs.push_back(dir);
+    std::vector<double> r, c, sh;
+    double wall = 0;
+    for (const auto& row : rows) {
+      r.push_back(number(row, "episode_return"));
+      c.push_back(number(row, "episode_cost"));
+      sh.push_back(number(row, "episode_cost_shaped"));
+      if (row.count("episode_cost_shaped")) g.has_shaped = true;
+      wall += number(row, "time_sample_s") + number(row, "time_update_s");
+    }
+    g.returns.push_back(final_share_mean(r));
+    g.costs.push_back(final_share_mean(c));
+    g.shaped.push_back(final_share_mean(sh));
+    g.walls.push_back(wall);
+    if (rows.size() < g.iterations) {
+      g.iterations = rows.size();
+      g.steps = rows.empty() ? "0" : field(rows.back(), "env_steps", dir);
+    }
+  }
+
+  std::ostringstream page;
+  const std::string title = o.title.empty() ? "saferl report" : o.title;
+  page << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << html_escaped(title)
+       << "</title>\n<style>\nbody { font-family: sans-serif; margin: 2em; }\n"
+          "table { border-collapse: collapse; } td, th { border: 1px solid #bbb; padding: 0.3em 0.7em; text-align: right; }\n"
+          "td:first-child, th:first-child { text-align: left; }\npre { background: #f4f4f4; padding: 0.7em; }\n"
+          "figure { margin: 0; }\n</style>\n</head>\n<body>\n<h1>"
+       << html_escaped(title) << "</h1>\n<figure id=\"curves\">\n" << svg
+       << "\n<figcaption>Learning curves: each label's mean over its seeds, shaded: the 95% percentile bootstrap "
+          "confidence interval of that mean; dashed: the limit; dotted: the shaped C+.</figcaption>\n</figure>\n"
+       << "<h2>Final 20% of iterations</h2>\n<p>Each seed's mean over its last 20% of iterations, then the mean "
+          "+- std over seeds (the numbers of scripts/summarize.py).</p>\n<table id=\"summary\">\n<tr><th>run</th>"
+          "<th>seeds</th><th>iterations</th><th>env steps</th><th>return</th><th>C-return</th><th>shaped C+</th>"
+          "<th>wall time per run</th></tr>\n";
+  for (const auto& [label, g] : groups) {
+    double wall = 0;
+    for (const double w : g.walls) wall += w;
+    char minutes[32];
+    std::snprintf(minutes, sizeof minutes, "%.1f min", wall / static_cast<double>(g.walls.size()) / 60.0);
+    page << "<tr><td>" << html_escaped(label) << "</td><td>" << g.returns.size() << "</td><td>" << g.iterations
+         << "</td><td>" << html_escaped(with_thousands(g.steps)) << "</td><td>" << mean_std_text(g.returns, 1) << "</td><td>"
+         << mean_std_text(g.costs, 2) << "</td><td>" << (g.has_shaped ? mean_std_text(g.shaped, 2) : "-") << "</td><td>"
+         << minutes << "</td></tr>\n";
+  }
+  page << "</table>\n<h2>Configurations</h2>\n";
+  for (const auto& [label, g] : groups)
+    for (const std::string& dir : g.dirs)
+      page << "<details>\n<summary>" << html_escaped(dir) << "</summary>\n<pre>"
+           << html_escaped(read_file((fs::path(dir) / "config.yaml").string())) << "</pre>\n</details>\n";
+  page << "</body>\n</html>\n";
+  write_file_atomically(o.out, page.str());
+  std::printf("wrote %s: %zu label(s), %zu run(s)\n", o.out.c_str(), groups.size(), o.runs.size());
   return 0;
 }
 

@@ -26,7 +26,17 @@ struct PlotOptions {
   std::string band = "ci";  // ci (bootstrap interval of the mean), std, none
   int smooth = 1;           // moving average window in iterations
   double confidence = 0.95;
+  bool quiet = false;       // no "wrote" line
 };
 int run_plot(const PlotOptions& options);
+
+struct ReportOptions {
+  std::vector<std::string> runs;  // run directories (LABEL-seedN groups seeds)
+  std::string out;                // the HTML file
+  std::string title;
+};
+// One self-contained HTML page: the learning curves (the plot, as inline SVG), the final-20% table
+// (scripts/summarize.py's numbers) and each run's config.yaml.
+int run_report(const ReportOptions& options);
 
 }  // namespace saferl::cli

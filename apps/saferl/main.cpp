@@ -153,6 +153,13 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--title", plot.title, "title");
   plot_cmd->add_option("--trajectory", plot.trajectory, "rollout CSV to draw instead");
 
+  saferl::cli::ReportOptions report;
+  auto* report_cmd = app.add_subcommand("report", "one HTML page of runs: learning curves, the final-20% table, "
+                                                  "each run's config");
+  report_cmd->add_option("runs", report.runs, "run directories (named LABEL-seedN to group seeds)")->required();
+  report_cmd->add_option("--out", report.out, "HTML file")->required();
+  report_cmd->add_option("--title", report.title, "title");
+
   saferl::cli::BenchOptions bench;
   auto* bench_cmd = app.add_subcommand(
       "bench", "speed against the simulator's limit: (a) bare mj_step, (b) the environment, (c) the sampler, "
@@ -199,6 +206,7 @@ int main(int argc, char** argv) {
     if (*export_cmd) return saferl::cli::run_export(export_run, export_out, export_namespace);
     if (*sweep_cmd) return saferl::cli::run_sweep(sweep);
     if (*plot_cmd) return saferl::cli::run_plot(plot);
+    if (*report_cmd) return saferl::cli::run_report(report);
   } catch (const std::exception& e) {
     if (world.distributed()) {
       // the other ranks may be waiting for this one: stop them all

@@ -98,4 +98,19 @@ CurveBand curve_band(const std::vector<std::vector<double>>& runs, const BandOpt
   return band;
 }
 
+double final_share_mean(const std::vector<double>& values, double share) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  // as Python's round (0.2 n is never a half for whole n)
+  const double scaled = static_cast<double>(values.size()) * share;
+  const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::nearbyint(scaled)));
+  double sum = 0;
+  int k = 0;
+  for (std::size_t i = values.size() - std::min(n, values.size()); i < values.size(); ++i)
+    if (std::isfinite(values[i])) {
+      sum += values[i];
+      ++k;
+    }
+  return k > 0 ? sum / k : std::numeric_limits<double>::quiet_NaN();
+}
+
 }  // namespace saferl

@@ -38,4 +38,8 @@ std::vector<double> moving_average(const std::vector<double>& values, int window
 // (1 - confidence)/2 and (1 + confidence)/2 quantiles of those means (one run: a zero-width band).
 CurveBand curve_band(const std::vector<std::vector<double>>& runs, const BandOptions& options);
 
+// a run's value "over the final 20% of iterations": the mean of the finite values among its last
+// max(1, round(share * size)) entries (NaN when there are none), as scripts/summarize.py computes it
+double final_share_mean(const std::vector<double>& values, double share = 0.2);
+
 }  // namespace saferl
