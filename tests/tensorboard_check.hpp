@@ -1,6 +1,7 @@
 #pragma once
 // Checks a run directory's TensorBoard events against its progress.csv: one scalar event per row
-// (steps 1..N, each once, in order), holding every numeric column of the row, as a float.
+// (steps 1..N, each once, in order), holding every numeric column of the row under its tag, as a
+// float.
 
 #include <gtest/gtest.h>
 
@@ -47,8 +48,9 @@ inline void expect_events_match_progress(const std::string& dir) {
       const double v = std::strtod(f.c_str(), nullptr);
       if (!std::isfinite(v)) continue;
       ++numbers;
-      ASSERT_EQ(scalars.count(columns[j]), 1u) << columns[j];
-      EXPECT_EQ(scalars[columns[j]], static_cast<double>(static_cast<float>(v))) << columns[j];
+      const std::string tag = tensorboard_tag(columns[j]);
+      ASSERT_EQ(scalars.count(tag), 1u) << tag;
+      EXPECT_EQ(scalars[tag], static_cast<double>(static_cast<float>(v))) << tag;
     }
     EXPECT_EQ(scalars.size(), numbers);
   }

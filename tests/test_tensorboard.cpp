@@ -25,6 +25,18 @@ std::string runtime_message(F&& f) {
   return testing::error_message<std::runtime_error>(std::forward<F>(f));
 }
 
+// Tests the tags' groups: each column under the section TensorBoard shows it in.
+TEST(TensorBoard, ColumnsAreGroupedIntoSections) {
+  EXPECT_EQ(tensorboard_tag("episode_return"), "episode/episode_return");
+  EXPECT_EQ(tensorboard_tag("episode_cost_hazards"), "episode/episode_cost_hazards");
+  EXPECT_EQ(tensorboard_tag("env_steps"), "progress/env_steps");
+  EXPECT_EQ(tensorboard_tag("cost_value_loss"), "critic/cost_value_loss");
+  EXPECT_EQ(tensorboard_tag("time_update_s"), "time/time_update_s");
+  EXPECT_EQ(tensorboard_tag("steps_per_second"), "time/steps_per_second");
+  EXPECT_EQ(tensorboard_tag("kl"), "update/kl");
+  EXPECT_EQ(tensorboard_tag("nu_speed"), "update/nu_speed");
+}
+
 // Tests CRC-32C against its published check value (the CRC of "123456789") and the empty string,
 // and a record's framing byte by byte: length, masked CRC of the length, payload, masked CRC.
 TEST(TensorBoard, RecordFramingAndCrc) {

@@ -74,6 +74,16 @@ pb::Event parse(const Record& record, std::size_t index, const std::string& name
 
 }  // namespace
 
+std::string tensorboard_tag(const std::string& column) {
+  const auto starts = [&](const char* prefix) { return column.rfind(prefix, 0) == 0; };
+  const char* group = starts("episode") ? "episode/"
+                      : column == "env_steps" ? "progress/"
+                      : column == "value_loss" || column == "cost_value_loss" ? "critic/"
+                      : starts("time_") || column == "steps_per_second" ? "time/"
+                                                                          : "update/";
+  return group + column;
+}
+
 std::uint32_t crc32c(std::string_view bytes) {
   // Castagnoli's polynomial, reflected in and out, initial and final XOR all ones
   boost::crc_optimal<32, 0x1EDC6F41, 0xFFFFFFFF, 0xFFFFFFFF, true, true> crc;

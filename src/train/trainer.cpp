@@ -194,7 +194,7 @@ std::vector<std::string> split_csv(const std::string& line) {
 }
 
 // a progress row as TensorBoard scalars: every column holding a finite number but the iteration
-// (the event's step) and the policy's hash (not a number)
+// (the event's step) and the policy's hash (not a number), each under its tag (tensorboard_tag)
 std::vector<TensorBoardScalar> progress_scalars(const std::vector<std::string>& columns,
                                                 const std::vector<std::string>& fields) {
   std::vector<TensorBoardScalar> out;
@@ -203,7 +203,7 @@ std::vector<TensorBoardScalar> progress_scalars(const std::vector<std::string>& 
     char* end = nullptr;
     const double value = std::strtod(fields[j].c_str(), &end);
     if (end == fields[j].c_str() + fields[j].size() && std::isfinite(value))
-      out.push_back(TensorBoardScalar{columns[j], value});
+      out.push_back(TensorBoardScalar{tensorboard_tag(columns[j]), value});
   }
   return out;
 }

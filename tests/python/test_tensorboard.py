@@ -1,7 +1,7 @@
 """A run's TensorBoard events, read by TensorBoard's own reader (its event accumulator, which
-checks every record's CRC): each progress.csv column as a scalar per iteration, the same values
-(as 32-bit floats), and the run's configuration as text; a stopped and resumed run has each step
-once."""
+checks every record's CRC): each progress.csv column as a scalar per iteration under a section
+(episode/, update/, ...), the same values (as 32-bit floats), and the run's configuration as text;
+a stopped and resumed run has each step once."""
 
 import csv
 import math
@@ -47,14 +47,17 @@ def test_tensorboard_reads_every_progress_column(tmp_path):
     rows = _progress(run)
     assert len(rows) == 4
     columns = [c for c in rows[0] if c not in ("iteration", "policy_hash")]
-    tags = set(acc.Tags()["scalars"])
+    # each column under a section: episode/episode_return, update/kl, time/steps_per_second, ...
+    by_column = {tag.split("/", 1)[1]: tag for tag in acc.Tags()["scalars"]}
+    assert by_column["episode_return"] == "episode/episode_return" and by_column["kl"] == "update/kl"
+    tags = set(by_column)
     assert {"episode_return", "episode_cost", "kl", "cpo_case", "steps_per_second"} <= tags
     for column in columns:
         values = [_numeric(r[column]) for r in rows]
         if all(v is None for v in values):
             assert column not in tags
             continue
-        events = acc.Scalars(column)
+        events = acc.Scalars(by_column[column])
         expected = [(int(r["iteration"]), np.float32(v)) for r, v in zip(rows, values) if v is not None]
         assert [(e.step, np.float32(e.value)) for e in events] == expected, column
 

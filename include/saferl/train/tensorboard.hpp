@@ -22,6 +22,11 @@ struct TensorBoardScalar {
   double value = 0.0;  // written as a 32-bit float (TensorBoard's simple_value)
 };
 
+// the TensorBoard tag of a progress.csv column: the column under a group, so that TensorBoard
+// shows the groups as sections: episode/ (episode_*), progress/ (env_steps), critic/ (the value
+// losses), time/ (time_*, steps_per_second), update/ (the rest: kl, entropy, cpo_case, nu, ...)
+std::string tensorboard_tag(const std::string& column);
+
 // CRC-32C (Castagnoli) of the bytes, and TensorBoard's masked form of it
 std::uint32_t crc32c(std::string_view bytes);
 std::uint32_t masked_crc32c(std::string_view bytes);
