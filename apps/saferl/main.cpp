@@ -121,10 +121,11 @@ int main(int argc, char** argv) {
 
   std::string export_run, export_out, export_namespace = "saferl_policy";
   auto* export_cmd = app.add_subcommand(
-      "export", "write a trained policy's mean action (normaliser included) as a C++ header with no dependencies");
+      "export", "write a trained policy's mean action (normaliser included) as an ONNX model (policy.onnx) or a C++ "
+                "header with no dependencies (policy.hpp)");
   export_cmd->add_option("--run", export_run, "run directory")->required();
-  export_cmd->add_option("--out", export_out, "the header to write (policy.hpp)")->required();
-  export_cmd->add_option("--namespace", export_namespace, "its namespace")->capture_default_str();
+  export_cmd->add_option("--out", export_out, "the file to write: NAME.onnx, or a header (policy.hpp)")->required();
+  export_cmd->add_option("--namespace", export_namespace, "the header's namespace")->capture_default_str();
 
   saferl::cli::SweepOptions sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "run every algorithm x seed of an experiment file, as many at once "

@@ -165,11 +165,12 @@ int run_eval(const EvalOptions& o) {
 
 int run_export(const std::string& run, const std::string& out, const std::string& name) {
   const TrainedPolicy trained = load_trained_policy(run);
-  const std::string text = policy_header(trained, name, run);
-  write_file_atomically(out, text);
-  std::printf("wrote %s: the mean action of %s on %s (iteration %d), %d -> %d, namespace %s\n", out.c_str(),
+  const bool onnx = out.size() > 5 && out.compare(out.size() - 5, 5, ".onnx") == 0;
+  write_file_atomically(out, onnx ? policy_onnx(trained, run) : policy_header(trained, name, run));
+  std::printf("wrote %s: the mean action of %s on %s (iteration %d), %d -> %d, %s\n", out.c_str(),
               trained.config.algo.c_str(), trained.config.env.c_str(), trained.iteration,
-              trained.policy->observation_size(), trained.policy->action_size(), name.c_str());
+              trained.policy->observation_size(), trained.policy->action_size(),
+              onnx ? "an ONNX model (float32)" : ("namespace " + name).c_str());
   return 0;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// A trained policy for deployment: its mean network with the observation normaliser, as a C++
-// header of its own (no saferl, no Eigen, no allocation: a struct of constant weights and one
+// A trained policy for deployment: its mean network with the observation normaliser, as an ONNX
+// model or as a C++ header of its own (no saferl, no Eigen, no allocation: a struct of constant weights and one
 // function), for a robot's controller.
 #include <string>
 
@@ -15,5 +15,11 @@ namespace saferl {
 // rounding of a different summation order. `source` is named in its comment (the run directory).
 // Throws std::invalid_argument for a name that is not a C++ identifier.
 std::string policy_header(const TrainedPolicy& policy, const std::string& name, const std::string& source);
+
+// The same mean action as an ONNX model's bytes (opset 13, IR version 7, float32): input
+// "observation" [batch, d], output "action" [batch, a]; the normaliser as its first nodes (Sub,
+// Mul, Clip), then per layer Gemm and the activation (Tanh, Relu, Sigmoid). Any ONNX runtime runs
+// it; float32 rounds what the library computes in double (relative error ~1e-6).
+std::string policy_onnx(const TrainedPolicy& policy, const std::string& source);
 
 }  // namespace saferl
