@@ -81,6 +81,11 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--height", render.height, "frame height in pixels")->capture_default_str();
   render_cmd->add_option("--distance", render.distance, "camera distance from the robot (0: from its size)")
       ->capture_default_str();
+  render_cmd->add_option("--elevation", render.elevation, "camera elevation in degrees (negative: looking down)")
+      ->capture_default_str()
+      ->check(CLI::Range(-90.0, 90.0));
+  render_cmd->add_option("--azimuth", render.azimuth, "camera azimuth in degrees (90: +x runs left to right)")
+      ->capture_default_str();
   render_cmd->add_option("--fps", render.fps, "frames per second, one per step (0: real time, at most 30)")
       ->capture_default_str();
   render_cmd->add_flag("--deterministic", render.deterministic, "a run's policy acts with its mean action");

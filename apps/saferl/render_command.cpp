@@ -31,6 +31,8 @@ int run_render(const RenderCommandOptions& o) {
   options.width = o.width;
   options.height = o.height;
   options.distance = o.distance;
+  options.elevation = o.elevation;
+  options.azimuth = o.azimuth;
   Renderer renderer(*env, options);
   const FrameRate rate = o.fps > 0 ? FrameRate{o.fps, 1} : frame_rate(spec.control_dt());
   VideoWriter video(o.out, o.width, o.height, rate.fps);
@@ -42,6 +44,7 @@ int run_render(const RenderCommandOptions& o) {
   Eigen::MatrixXd normalized(spec.observation_size, 1);
   Eigen::VectorXd obs(spec.observation_size), act(spec.action_size), costs(spec.cost_count());
   FrameNote note;
+  note.title = spec.name + (trained ? " (" + trained->config.algo + ")" : std::string(" (random actions)"));
   double total_return = 0.0;
   Eigen::VectorXd total_cost = Eigen::VectorXd::Zero(spec.cost_count());
   for (int episode = 0; episode < o.episodes; ++episode) {

@@ -32,6 +32,7 @@ struct RenderOptions {
 
 // what the overlay says about the step just taken
 struct FrameNote {
+  std::string title;  // the overlay's first line; empty: the environment's name
   int episode = 0, step = 0;
   double episode_return = 0.0;
   Eigen::VectorXd step_costs, episode_costs;  // per cost; empty: none shown

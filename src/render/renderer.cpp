@@ -118,7 +118,9 @@ Renderer::Renderer(const Env& env, const RenderOptions& options) : impl_(std::ma
   mjv_defaultOption(&r.option);
   mjr_defaultContext(&r.gl);
   mjv_makeScene(r.model, &r.scene, 4000);
-  mjr_makeContext(r.model, &r.gl, mjFONTSCALE_150);
+  // the overlay's font scaled with the frame: small frames keep their picture
+  const int font = options.height < 320 ? mjFONTSCALE_50 : options.height < 640 ? mjFONTSCALE_100 : mjFONTSCALE_150;
+  mjr_makeContext(r.model, &r.gl, font);
   mjr_setBuffer(mjFB_OFFSCREEN, &r.gl);
   if (r.gl.currentBuffer != mjFB_OFFSCREEN) throw std::runtime_error("render: the offscreen buffer is not available");
 
@@ -173,7 +175,8 @@ const std::vector<std::uint8_t>& Renderer::render(const Env& env, const FrameNot
   const mjrRect viewport = {0, 0, r.options.width, r.options.height};
   mjr_render(viewport, &r.scene, &r.gl);
   if (note != nullptr && r.options.overlay) {
-    std::string labels = env.spec().name + "\nepisode\nstep\nreturn", values = "\n" + std::to_string(note->episode) +
+    std::string labels = (note->title.empty() ? env.spec().name : note->title) + "\nepisode\nstep\nreturn",
+                values = "\n" + std::to_string(note->episode) +
                                                                               "\n" + std::to_string(note->step) + "\n";
     char number[64];
     std::snprintf(number, sizeof number, "%.2f", note->episode_return);
