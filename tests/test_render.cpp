@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <set>
+#include <thread>
 
 #include <saferl/render.hpp>
 
@@ -63,6 +64,19 @@ TEST(Render, FramesAreNotBlankAndFollowTheRobot) {
   EXPECT_NEAR(renderer.lookat()[0], env->torso().x, 0.05);
   EXPECT_NEAR(renderer.lookat()[1], env->torso().y, 0.05);
   EXPECT_GT(changed_share(first, later), 0.01);
+}
+
+// Tests that frames may come from other threads than the one that made the renderer (Python's
+// threads, say): the same state gives the same picture.
+TEST(Render, FramesComeFromAnyThread) {
+  const std::unique_ptr<Env> env = make_env("SafetyPointGoal1-v0");
+  Eigen::VectorXd obs(env->spec().observation_size);
+  env->reset(2, obs);
+  Renderer renderer(*env, RenderOptions{64, 48});
+  const std::vector<std::uint8_t> here = renderer.render(*env);
+  std::vector<std::uint8_t> there;
+  std::thread([&] { there = renderer.render(*env); }).join();
+  EXPECT_EQ(here, there);
 }
 
 // Tests the overlay's cost frame: red at the picture's edge while the step's cost is on, not

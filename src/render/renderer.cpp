@@ -139,6 +139,7 @@ Renderer::Renderer(const Env& env, const RenderOptions& options) : impl_(std::ma
   r.camera.azimuth = options.azimuth;
   r.rows.resize(static_cast<std::size_t>(options.width) * options.height * 3);
   r.frame.resize(r.rows.size());
+  eglMakeCurrent(r.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);  // current only while drawing
 }
 
 Renderer::~Renderer() = default;
@@ -197,6 +198,8 @@ const std::vector<std::uint8_t>& Renderer::render(const Env& env, const FrameNot
     }
   }
   mjr_readPixels(r.rows.data(), nullptr, viewport, &r.gl);
+  // released again, so that the next frame may come from another thread (Python's, say)
+  eglMakeCurrent(r.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   // OpenGL's rows run bottom to top
   const std::size_t stride = static_cast<std::size_t>(r.options.width) * 3;
   for (int y = 0; y < r.options.height; ++y)
