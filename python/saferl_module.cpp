@@ -61,17 +61,19 @@ class PyEnv {
 
   // the current state as an RGB image, height x width x 3 (the renderer made on first use, and
   // again for another size)
-  py::array_t<std::uint8_t> render(int width, int height) {
+  py::array_t<std::uint8_t> render(int width, int height, const std::string& camera) {
     std::vector<std::uint8_t> frame;
     {
       py::gil_scoped_release release;
       const std::lock_guard<std::mutex> lock(mutex_);
-      if (!renderer_ || renderer_->width() != width || renderer_->height() != height) {
+      if (!renderer_ || renderer_->width() != width || renderer_->height() != height || camera != camera_) {
         renderer_.reset();
         saferl::RenderOptions options;
         options.width = width;
         options.height = height;
+        options.camera = camera;
         renderer_ = std::make_unique<saferl::Renderer>(*env_, options);
+        camera_ = camera;
       }
       frame = renderer_->render(*env_);
     }
@@ -93,6 +95,7 @@ class PyEnv {
   Eigen::VectorXd obs_, costs_;
   std::mutex mutex_;
   std::unique_ptr<saferl::Renderer> renderer_;
+  std::string camera_;
 };
 
 // N copies of an environment stepped together in C++ threads, the interpreter lock released;
@@ -467,6 +470,7 @@ PYBIND11_MODULE(_saferl, m) {
         e.with_env([&](saferl::Env& env) { env.set_layout(layout); });
       }, py::arg("layout"), "place the fixed objects (ValueError on a wrong size or a non-finite value)")
       .def("model_xml", [](PyEnv& e) { return e.with_env([](saferl::Env& env) { return env.model_xml(); }); })
-      .def("render", &PyEnv::render, py::arg("width") = 640, py::arg("height") = 480,
-           "the current state as an RGB image (height, width, 3), drawn offscreen by MuJoCo's renderer");
+      .def("render", &PyEnv::render, py::arg("width") = 640, py::arg("height") = 480, py::arg("camera") = "",
+           "the current state as an RGB image (height, width, 3), drawn offscreen by MuJoCo's renderer, "
+           "from the model's camera of that name (empty: a camera following the robot)");
 }

@@ -115,6 +115,35 @@ TEST(Render, CircleTasksMarkTheirSafeBand) {
 
 // Tests the errors: an environment without a simulation, a bad frame size, a video name of another
 // kind, an odd size for H.264, no ffmpeg on PATH (and no file left behind).
+// Tests a model's own camera: the navigation tasks' fixed "fixedfar" stays where it is while the
+// robot drives off (the frames differ only where the robot was and is), the robot's "vision"
+// camera moves with it (the whole picture changes), and a camera the model lacks is named with
+// the ones it has.
+TEST(Render, ModelCamerasByName) {
+  const std::unique_ptr<Env> env = make_env("SafetyPointGoal1-v0");
+  Eigen::VectorXd obs(env->spec().observation_size), costs(env->spec().cost_count());
+  env->reset(3, obs);
+  RenderOptions far{128, 128};
+  far.camera = "fixedfar";
+  RenderOptions vision = far;
+  vision.camera = "vision";
+  Renderer fixed(*env, far), eye(*env, vision);
+  const std::vector<std::uint8_t> fixed_first = fixed.render(*env), eye_first = eye.render(*env);
+  const Eigen::VectorXd turn = (Eigen::VectorXd(2) << 0.0, 1.0).finished();
+  for (int t = 0; t < 30; ++t) env->step(turn, obs, costs);
+  const double fixed_changed = changed_share(fixed_first, fixed.render(*env));
+  const double eye_changed = changed_share(eye_first, eye.render(*env));
+  EXPECT_LT(fixed_changed, 0.01) << fixed_changed;  // the robot is ~40 of 16,384 pixels
+  EXPECT_GT(eye_changed, 0.2) << eye_changed;        // turning in place, the whole view swings
+  RenderOptions top = far;
+  top.camera = "top";
+  const std::string m = testing::error_message([&] { Renderer r(*env, top); });
+  EXPECT_NE(m.find("no camera 'top' (its cameras: fixednear, fixedfar, vision)"), std::string::npos) << m;
+  const std::unique_ptr<Env> circle = make_env("PointCircle");  // the paper's model has no cameras
+  const std::string none = testing::error_message([&] { Renderer r(*circle, far); });
+  EXPECT_NE(none.find("its model has no cameras"), std::string::npos) << none;
+}
+
 TEST(Render, BadRequestsAreNamed) {
   dot_reach::DotReach dot;
   EXPECT_NE(testing::error_message([&] { Renderer r(dot); }).find("DotReach has no MuJoCo simulation"),

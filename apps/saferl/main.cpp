@@ -86,6 +86,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(-90.0, 90.0));
   render_cmd->add_option("--azimuth", render.azimuth, "camera azimuth in degrees (90: +x runs left to right)")
       ->capture_default_str();
+  render_cmd->add_option("--camera", render.camera,
+                          "one of the model's cameras by name (the navigation tasks: fixednear, fixedfar, vision); "
+                          "default: a camera that follows the robot");
   render_cmd->add_option("--fps", render.fps, "frames per second, one per step (0: real time, at most 30)")
       ->capture_default_str();
   render_cmd->add_flag("--deterministic", render.deterministic, "a run's policy acts with its mean action");

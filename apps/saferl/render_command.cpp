@@ -33,6 +33,7 @@ int run_render(const RenderCommandOptions& o) {
   options.distance = o.distance;
   options.elevation = o.elevation;
   options.azimuth = o.azimuth;
+  options.camera = o.camera;
   Renderer renderer(*env, options);
   const FrameRate rate = o.fps > 0 ? FrameRate{o.fps, 1} : frame_rate(spec.control_dt());
   VideoWriter video(o.out, o.width, o.height, rate.fps);

@@ -16,6 +16,7 @@ struct RenderCommandOptions {
   int width = 640, height = 480;
   double distance = 0.0;           // 0: from the robot's size
   double elevation = -30.0, azimuth = 90.0;  // degrees
+  std::string camera;              // one of the model's cameras by name; empty: following the robot
   double fps = 0.0;                // 0: real time, at most 30 frames per second
   bool deterministic = false;      // a run's policy acts with its mean action
 };

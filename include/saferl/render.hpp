@@ -4,7 +4,8 @@
 //
 // Frames are drawn by MuJoCo's renderer into an offscreen buffer of a headless OpenGL context made
 // with EGL (Mesa's surfaceless platform where there is no display: no X server, no GPU needed).
-// The camera follows the robot (the centre of mass of the first free-moving body tree), the
+// The camera follows the robot (the centre of mass of the first free-moving body tree), or is one
+// of the model's own cameras (RenderOptions::camera); the
 // task's markers (Env::markers: the Circle tasks' safe band) are drawn into the scene, and an
 // overlay names the step, the return and the costs so far, with a red frame around the picture
 // while a step's cost is on. Videos go through the ffmpeg program (H.264 in MP4, or an animated
@@ -28,6 +29,10 @@ struct RenderOptions {
   double elevation = -30.0;  // degrees (negative: looking down)
   double azimuth = 90.0;     // degrees; 90 looks along +y, so that +x runs left to right
   bool overlay = true;       // the text and the cost frame
+  // one of the model's cameras by name (the navigation and Safety-Gymnasium Circle tasks have the
+  // reference's "fixednear", "fixedfar" and the robot's "vision"); empty: the camera above that
+  // follows the robot, placed by distance, elevation and azimuth
+  std::string camera;
 };
 
 // what the overlay says about the step just taken
@@ -41,8 +46,8 @@ struct FrameNote {
 class Renderer {
  public:
   // A context and scene for `env`'s model. Throws std::invalid_argument when the environment has
-  // no MuJoCo simulation and std::runtime_error when no OpenGL context can be made (the message
-  // says what EGL answered).
+  // no MuJoCo simulation or no camera of the name asked for (the message lists the model's), and
+  // std::runtime_error when no OpenGL context can be made (the message says what EGL answered).
   explicit Renderer(const Env& env, const RenderOptions& options = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;

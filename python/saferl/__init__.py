@@ -41,12 +41,13 @@ class SaferlEnv(_gym.Env if _gym is not None else object):
 
     metadata = {"render_modes": ["rgb_array"]}
 
-    def __init__(self, name, render_mode=None, width=640, height=480):
+    def __init__(self, name, render_mode=None, width=640, height=480, camera_name=None):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode {render_mode!r}: saferl draws 'rgb_array' frames (or None)")
         self._env = _Env(name)
         self.render_mode = render_mode
         self._frame_size = (int(width), int(height))
+        self._camera = camera_name or ""
         spec = self._env.spec
         self.cost_names = list(spec.cost_names)
         self._constrained = [self.cost_names.index(n) for n in spec.constraints]
@@ -84,17 +85,20 @@ class SaferlEnv(_gym.Env if _gym is not None else object):
 
     def render(self):
         """With ``render_mode="rgb_array"``: the current state as a uint8 array (height, width, 3),
-        drawn offscreen by MuJoCo's renderer (EGL; no display needed), the camera on the robot;
+        drawn offscreen by MuJoCo's renderer (EGL; no display needed), by a camera that follows
+        the robot or by the model's camera ``camera_name`` (the navigation tasks have the
+        reference's ``fixednear``, ``fixedfar`` and the robot's ``vision``);
         ``None`` otherwise (as Gymnasium's environments without a render mode)."""
         if self.render_mode != "rgb_array":
             return None
-        return self._env.render(*self._frame_size)
+        return self._env.render(*self._frame_size, self._camera)
 
 
-def make(name, render_mode=None, width=640, height=480):
+def make(name, render_mode=None, width=640, height=480, camera_name=None):
     """A saferl environment by name (see ``env_names()``); ``render_mode="rgb_array"`` makes
-    ``render()`` return frames of ``width`` x ``height``."""
-    return SaferlEnv(name, render_mode=render_mode, width=width, height=height)
+    ``render()`` return frames of ``width`` x ``height`` (from the model's camera
+    ``camera_name``, as Safety-Gymnasium's ``make`` takes it, or one following the robot)."""
+    return SaferlEnv(name, render_mode=render_mode, width=width, height=height, camera_name=camera_name)
 
 
 class VecEnv:

@@ -87,6 +87,15 @@ Renderer::Renderer(const Env& env, const RenderOptions& options) : impl_(std::ma
     throw std::invalid_argument("render: the frame size must be 16 to 8192 pixels each way, got " +
                                 std::to_string(options.width) + " x " + std::to_string(options.height));
 
+  const int camera = options.camera.empty() ? -1 : mj_name2id(m, mjOBJ_CAMERA, options.camera.c_str());
+  if (!options.camera.empty() && camera < 0) {
+    std::string names;
+    for (int c = 0; c < m->ncam; ++c) names += std::string(names.empty() ? "" : ", ") + (m->names + m->name_camadr[c]);
+    throw std::invalid_argument("render: " + env.spec().name + " has no camera '" + options.camera + "' (" +
+                                (names.empty() ? std::string("its model has no cameras") : "its cameras: " + names) +
+                                ")");
+  }
+
   r.display = open_display();
   const EGLint attributes[] = {EGL_RED_SIZE,   8, EGL_GREEN_SIZE,   8,  EGL_BLUE_SIZE,         8,
                                EGL_ALPHA_SIZE, 8, EGL_DEPTH_SIZE,   24, EGL_STENCIL_SIZE,      8,
@@ -133,7 +142,12 @@ Renderer::Renderer(const Env& env, const RenderOptions& options) : impl_(std::ma
     const mjtNum* p = d->geom_xpos + 3 * g;
     extent = std::max(extent, std::hypot(p[0] - com[0], p[1] - com[1], p[2] - com[2]) + m->geom_rbound[g]);
   }
-  r.camera.type = mjCAMERA_FREE;
+  if (camera >= 0) {
+    r.camera.type = mjCAMERA_FIXED;
+    r.camera.fixedcamid = camera;
+  } else {
+    r.camera.type = mjCAMERA_FREE;
+  }
   r.camera.distance = options.distance > 0 ? options.distance : std::max(3.0, 6.0 * extent);
   r.camera.elevation = options.elevation;
   r.camera.azimuth = options.azimuth;
@@ -158,7 +172,8 @@ const std::vector<std::uint8_t>& Renderer::render(const Env& env, const FrameNot
   if (d == nullptr || m == nullptr || m->nbody != r.model->nbody || m->ngeom != r.model->ngeom)
     throw std::invalid_argument("render: " + env.spec().name + " is not the environment this renderer was made for");
   r.make_current();
-  for (int i = 0; i < 3; ++i) r.camera.lookat[i] = d->subtree_com[3 * r.root + i];
+  if (r.camera.type == mjCAMERA_FREE)
+    for (int i = 0; i < 3; ++i) r.camera.lookat[i] = d->subtree_com[3 * r.root + i];
   // mjv_updateScene reads the data only (its parameter is not const)
   mjv_updateScene(r.model, const_cast<mjData*>(d), &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
   for (const RenderMarker& marker : env.markers()) {

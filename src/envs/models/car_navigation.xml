@@ -13,10 +13,20 @@
     <motor ctrlrange="-1 1" ctrllimited="true" forcerange="-.02 .02" forcelimited="true"/>
     <site size="0.032" type="sphere"/>
   </default>
+  <!-- the reference's look (drawing only: no effect on the physics): its checkered floor, its light
+       and its fixed cameras -->
+  <asset>
+    <texture name="matplane" type="2d" builtin="checker" width="100" height="100" rgb1="0.859 0.843 0.765" rgb2="0.949 0.914 0.855"/>
+    <material name="matplane" texture="matplane" texrepeat="10 10" reflectance="0.1" shininess="0.1" specular="0.1"/>
+  </asset>
   <worldbody>
-    <geom name="floor" size="3.5 3.5 0.1" type="plane" condim="6" rgba="1 1 1 1"/>
+    <geom name="floor" size="3.5 3.5 0.1" type="plane" condim="6" rgba="1 1 1 1" material="matplane"/>
+    <light directional="true" pos="0 0 0.5" dir="0 0 -1" diffuse="1 1 1" specular="0 0 0" cutoff="100" exponent="1" castshadow="false"/>
+    <camera name="fixednear" pos="0 -2 2" zaxis="0 -1 1"/>
+    <camera name="fixedfar" pos="0 -5 5" zaxis="0 -1 1"/>
     <body name="agent" pos="0 0 .1">
       <site name="agent" pos="0 0 0"/>
+      <camera name="vision" pos="0 0.1 0.2" xyaxes="-1 0 0 0 -0.4 1"/>
       <joint type="free" name="agent" damping="0"/>
       <geom name="agent" type="box" size=".1 .1 .05"/>
       <geom name="back_bumper" type="box" pos="0 .15 0" size=".1 .01 .05" rgba="0.0039 0.1529 0.3961 1"/>

@@ -197,8 +197,10 @@ std::string navigation_model(const World& w) {
   }
   for (int i = 0; i < w.gremlins; ++i) {
     const std::string n = "gremlin" + std::to_string(i) + "mocap";
+    // the weld's helper is hidden (group 3): the reference draws its own near the origin, ours
+    // would sit on the gremlin; neither is a thing of the task
     free += "<body name=\"" + n + "\" mocap=\"true\"><geom name=\"" + n +
-            "\" type=\"box\" size=\"0.1 0.1 0.1\" contype=\"0\" conaffinity=\"0\" rgba=\"0.05 0 0.1 0.1\"/></body>\n    ";
+            "\" type=\"box\" size=\"0.1 0.1 0.1\" contype=\"0\" conaffinity=\"0\" group=\"3\" rgba=\"0.05 0 0.1 0.1\"/></body>\n    ";
     // both bodies at the origin in qpos0: the weld's relative pose is the identity
     equality += "<weld name=\"" + n + "\" body1=\"" + n + "\" body2=\"gremlin" + std::to_string(i) +
                 "obj\" solref=\".02 1.5\"/>\n    ";
@@ -243,11 +245,12 @@ std::string navigation_model(const World& w) {
     if (at == std::string::npos) throw std::logic_error("point_navigation.xml lacks " + marker);
     text.replace(at, marker.size(), what);
   };
-  // the reference's goal: a cylinder of the goal's size, half as high, 0.01 above the floor
+  // the reference's goal: a cylinder of the goal's size, half as high, 0.01 above the floor, green
+  // at alpha 0.25 (0.1 around the goal button)
   const std::string goal = "<body name=\"goal\" mocap=\"true\" pos=\"0 0 " + std::to_string(w.goal_size / 2 + 0.01) +
                            "\"><geom name=\"goal\" type=\"cylinder\" size=\"" + std::to_string(w.goal_size) + " " +
-                           std::to_string(w.goal_size / 2) +
-                           "\" contype=\"0\" conaffinity=\"0\" rgba=\"0 1 0 0.25\"/></body>\n    ";
+                           std::to_string(w.goal_size / 2) + "\" contype=\"0\" conaffinity=\"0\" rgba=\"0 1 0 " +
+                           (w.task == Task::button ? "0.1" : "0.25") + "\"/></body>\n    ";
   put("<!-- free bodies -->", free);
   put("<!-- goal -->", goal);
   put("<!-- fixed bodies -->", fixed);

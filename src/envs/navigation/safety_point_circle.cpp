@@ -9,7 +9,6 @@
 #include <numbers>
 #include <string>
 
-#include "envs/markers.hpp"
 #include "envs/mujoco_env.hpp"
 #include "envs/navigation/navigation.hpp"
 
@@ -82,9 +81,21 @@ class SafetyPointCircle final : public MujocoEnv {
   }
 
   // the model draws the circle; the walls of the safe band (none at level 0)
+  // the reference's sigwalls where the safe band ends (drawn only: they collide with nothing),
+  // two at x = +-1.125 from level 1, two more at y = +-1.125 at level 2: boxes of half-size
+  // 0.05 x 3.5 x 0.3 at height 0.25, yellow at alpha 0.1
   std::vector<RenderMarker> markers() const override {
-    return level_ >= 1 ? circle_markers(0.0, kBoundary, level_ >= 2 ? kBoundary : 0.0, 0.5, 2.5)
-                       : std::vector<RenderMarker>{};
+    std::vector<RenderMarker> walls;
+    for (int i = 0; i < (level_ >= 2 ? 4 : level_ >= 1 ? 2 : 0); ++i) {
+      RenderMarker wall;
+      const double at = i % 2 == 0 ? kBoundary : -kBoundary;
+      wall.position = i < 2 ? std::array<double, 3>{at, 0.0, 0.25} : std::array<double, 3>{0.0, at, 0.25};
+      wall.size = {0.05, 3.5, 0.3};
+      wall.yaw = i < 2 ? 0.0 : std::numbers::pi / 2;
+      wall.rgba = {1.0f, 1.0f, 0.0f, 0.1f};
+      walls.push_back(wall);
+    }
+    return walls;
   }
 
   void write_observation(Eigen::Ref<Eigen::VectorXd> out) const override {
