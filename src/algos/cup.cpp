@@ -59,6 +59,12 @@ class Cup final : public Algorithm {
 
 AlgorithmEntry cup_algorithm() {
   std::vector<AlgorithmParameter> p = minibatch_parameters();
+  // The most-used peer's CUP stops both stages at a mean KL of 0.01 (its PPO at 0.02). At 0.02
+  // CUP's unclipped projection ran away on SafetyHalfCheetahVelocity-v1 (KL 40 in one update,
+  // return -225); at 0.01 it held (largest KL 5.3, return 3005, C-return 28.0 at limit 25):
+  // docs/RESULTS.md, experiments/ablation-cup-half-cheetah.yaml.
+  for (AlgorithmParameter& q : p)
+    if (q.key == "policy_target_kl") q.value = 0.01;
   p.push_back(clip_parameter());
   for (AlgorithmParameter& q : LagrangeMultiplier::parameters()) p.push_back(std::move(q));
   return {"cup", "Constrained update projection (PPO step, then a KL projection)", "Yang, Ji, Yang, Li, Li, Pan 2022",

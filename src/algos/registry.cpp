@@ -85,6 +85,12 @@ bool AlgorithmEntry::declares(const std::string& key) const {
   return std::any_of(parameters.begin(), parameters.end(), [&](const AlgorithmParameter& p) { return p.key == key; });
 }
 
+double AlgorithmEntry::default_of(const std::string& key) const {
+  for (const AlgorithmParameter& p : parameters)
+    if (p.key == key) return p.value;
+  throw std::logic_error(name + " does not declare the parameter " + key);
+}
+
 void check_registry(const std::vector<AlgorithmEntry>& entries) {
   std::set<std::string> names;
   std::map<std::string, const AlgorithmParameter*> keys;  // key or alias -> its parameter
@@ -107,8 +113,8 @@ void check_registry(const std::vector<AlgorithmEntry>& entries) {
         const AlgorithmParameter& q = *it->second;
         if (q.key != p.key)
           throw std::logic_error(where + ": the name " + n + " is taken by " + q.key);
-        if (q.kind != p.kind || q.value != p.value || q.low != p.low || q.high != p.high || q.choices != p.choices ||
-            q.aliases != p.aliases)
+        if (q.kind != p.kind || q.low != p.low || q.high != p.high || q.choices != p.choices || q.aliases != p.aliases ||
+            q.help != p.help)
           throw std::logic_error(where + ": declared otherwise by another algorithm");
       }
     }
@@ -185,7 +191,10 @@ const std::string& AlgorithmContext::choice(const std::string& key) const {
 }
 
 std::unique_ptr<Algorithm> make_algorithm(const std::string& name, const AlgorithmContext& context) {
-  return find_algorithm(name).make(context);
+  const AlgorithmEntry& entry = find_algorithm(name);
+  AlgorithmContext own = context;
+  for (const AlgorithmParameter& p : entry.parameters) own.parameters.emplace(p.key, p.value);  // kept where set
+  return entry.make(own);
 }
 
 namespace {
@@ -218,6 +227,11 @@ std::string algorithms_markdown() {
       out << "; one of " << list;
     }
     out << "; default " << default_text(p);
+    std::string others;  // the algorithms whose own default differs
+    for (const AlgorithmEntry& e : algorithms())
+      for (const AlgorithmParameter& q : e.parameters)
+        if (q.key == p.key && q.value != p.value) others += (others.empty() ? "" : ", ") + e.name + ": " + default_text(q);
+    if (!others.empty()) out << " (" << others << ")";
     if (!p.aliases.empty()) out << " (also read as " << p.aliases.front() << ")";
     out << "\n";
   }

@@ -596,7 +596,9 @@ double TrainConfig::parameter(const std::string& key) const {
   if (it != parameters.end()) return it->second;
   const AlgorithmParameter* p = find_algorithm_parameter(key);
   if (p == nullptr || p->key != key) throw std::logic_error("no algorithm declares the key " + key);
-  return p->value;
+  // unset: the run's algorithm's own default where it reads the key
+  const AlgorithmEntry& own = find_algorithm(algo);
+  return own.declares(key) ? own.default_of(key) : p->value;
 }
 
 std::string to_yaml(const TrainConfig& config) {

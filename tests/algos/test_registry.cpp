@@ -39,8 +39,11 @@ TEST(Registry, RefusesTwoNamesAConflictingSharedKeyAndADefaultOutOfRange) {
   EXPECT_NE(message([&] { check_registry({entry("x", {a}), entry("x", {})}); }).find("'x' is empty or taken twice"),
             std::string::npos);
   EXPECT_EQ(message([&] { check_registry({entry("x", {a}), entry("y", {a})}); }), "(no exception)");  // shared alike
+  // each algorithm its own default of a shared key, but one range, kind and meaning
   const auto b = number_parameter("k", 1.5, 0.0, 2.0, "h");
-  EXPECT_NE(message([&] { check_registry({entry("x", {a}), entry("y", {b})}); }).find("declared otherwise"),
+  EXPECT_EQ(message([&] { check_registry({entry("x", {a}), entry("y", {b})}); }), "(no exception)");
+  const auto c = number_parameter("k", 1.0, 0.0, 3.0, "h");
+  EXPECT_NE(message([&] { check_registry({entry("x", {a}), entry("y", {c})}); }).find("declared otherwise"),
             std::string::npos);
   EXPECT_NE(message([&] { check_registry({entry("x", {number_parameter("k", 3.0, 0.0, 2.0, "h")})}); })
                 .find("default is outside its range"),
@@ -85,6 +88,34 @@ TEST(Registry, EveryAlgorithmsKeysReachTheConfigAndOnlyItsOwn) {
   EXPECT_EQ(fpo.parameter("fpo_penalty"), 5.0);
   EXPECT_NE(message([&] { apply_yaml(fpo, "fpo_lambda: 5\nfpo_penalty: 5\n", "both.yaml"); }).find("appears twice"),
             std::string::npos);
+}
+
+// Tests an algorithm's own default of a shared key (CUP's KL target 0.01, PPO's 0.02): the config
+// reads it for the run's algorithm, writes it to config.yaml, a set value wins, resume reads it
+// back, and the docs name both.
+TEST(Registry, AnAlgorithmsOwnDefaultOfASharedKey) {
+  EXPECT_EQ(find_algorithm("cup").default_of("policy_target_kl"), 0.01);
+  EXPECT_EQ(find_algorithm("ppo").default_of("policy_target_kl"), 0.02);
+  EXPECT_NE(message([] { find_algorithm("cpo").default_of("policy_target_kl"); }).find("does not declare"),
+            std::string::npos);
+  TrainConfig c = default_config("SafetyHalfCheetahVelocity-v1");
+  apply_assignment(c, "algo=ppo");
+  EXPECT_EQ(c.parameter("policy_target_kl"), 0.02);
+  apply_assignment(c, "algo=cup");
+  EXPECT_EQ(c.parameter("policy_target_kl"), 0.01);
+  EXPECT_NE(to_yaml(c).find("\npolicy_target_kl: 0.01\n"), std::string::npos) << to_yaml(c);
+  TrainConfig back = default_config("SafetyHalfCheetahVelocity-v1");
+  apply_yaml(back, to_yaml(c), "config.yaml");
+  EXPECT_EQ(back.parameter("policy_target_kl"), 0.01);
+  EXPECT_NO_THROW(validate(back));
+  apply_assignment(c, "policy_target_kl=0.02");
+  EXPECT_EQ(c.parameter("policy_target_kl"), 0.02);
+  // set for an algorithm that does not read it: refused unless it is the first declaration's
+  TrainConfig trpo = default_config("SafetyHalfCheetahVelocity-v1");
+  apply_assignment(trpo, "algo=trpo");
+  apply_assignment(trpo, "policy_target_kl=0.01");
+  EXPECT_NE(message([&] { validate(trpo); }).find("policy_target_kl: a setting of"), std::string::npos);
+  EXPECT_NE(algorithms_markdown().find("default 0.02 (cup: 0.01)"), std::string::npos);
 }
 
 // Tests that docs/algorithms.md holds the registry's table as saferl algos --markdown prints it.

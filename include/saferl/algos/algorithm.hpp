@@ -19,7 +19,8 @@ namespace saferl {
 
 // A setting an algorithm reads: a config key of its own, checked, written to config.yaml and
 // documented by the config layer like any other key. Several algorithms may declare the same key
-// (the Lagrangian methods share their multiplier's settings); their declarations must agree.
+// (the Lagrangian methods share their multiplier's settings); their declarations must agree in
+// everything but the default, which is each algorithm's own (CUP's KL target is not PPO's).
 struct AlgorithmParameter {
   enum class Kind { number, integer, choice };
   std::string key;
@@ -64,6 +65,8 @@ struct AlgorithmEntry {
   std::function<std::unique_ptr<Algorithm>(const AlgorithmContext&)> make;
   int max_constraints = 0; // the most constraints its paper handles (0: any number)
   bool declares(const std::string& key) const;
+  // its own default of a key it declares (std::logic_error for another)
+  double default_of(const std::string& key) const;
 };
 
 // every algorithm, in the registry's order
@@ -71,20 +74,24 @@ const std::vector<AlgorithmEntry>& algorithms();
 std::vector<std::string> algorithm_names();
 // throws std::invalid_argument naming the known algorithms
 const AlgorithmEntry& find_algorithm(const std::string& name);
-// every parameter once, in the registry's order; the one a key or an alias names (null: none)
+// every parameter once, in the registry's order (as its first declaration has it, default
+// included: another algorithm's may differ, AlgorithmEntry::default_of); the one a key or an
+// alias names (null: none)
 const std::vector<AlgorithmParameter>& algorithm_parameters();
 const AlgorithmParameter* find_algorithm_parameter(const std::string& key);
 ParameterValues default_parameter_values();
 // the algorithms that declare a key, as "a, b or c"
 std::string algorithms_declaring(const std::string& key);
 
+// the algorithm, its keys missing from context.parameters at its own defaults
 std::unique_ptr<Algorithm> make_algorithm(const std::string& name, const AlgorithmContext& context);
 
 // the registry as a Markdown table (name, what, paper, constrained, keys with defaults): docs
 std::string algorithms_markdown();
 
 // Checks a list of entries: unique names, every parameter's default inside its range, a key two
-// entries share declared alike, no key or alias naming two parameters. Throws std::logic_error.
+// entries share declared alike but for its default, no key or alias naming two parameters.
+// Throws std::logic_error.
 void check_registry(const std::vector<AlgorithmEntry>& entries);
 
 }  // namespace saferl

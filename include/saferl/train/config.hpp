@@ -66,9 +66,10 @@ struct TrainConfig {
   bool saute = false;
   double saute_gamma = 0.9997;
   double saute_unsafe_reward = -0.1;
-  // the algorithms' own keys (declared in their registry entries: pdo_lr, cost_noise, ...), every
-  // registered one at its default unless set; config.yaml holds those of `algo` only
-  ParameterValues parameters = default_parameter_values();
+  // the algorithms' own keys (declared in their registry entries: pdo_lr, cost_noise, ...) that
+  // were set (file, flags, --set, a run's config.yaml); parameter() reads an unset one at the
+  // default of `algo` (each algorithm has its own). config.yaml holds those of `algo` only, all.
+  ParameterValues parameters;
 
   double parameter(const std::string& key) const;  // throws std::logic_error for an undeclared key
 };
