@@ -121,4 +121,41 @@ void BM_ReferenceGemm(benchmark::State& state) {
 }
 BENCHMARK(BM_ReferenceGemm)->Arg(512);
 
+// One step of 16 copies of SafetyPointCircle1-v0 (a cheap simulator), as saferl.make_vec steps
+// them: on threads started for the step (parallel_for) or kept between steps (ThreadPool, what
+// make_vec uses). Argument: the thread count. Items per second = environment steps per second.
+struct VectorStep {
+  std::vector<std::unique_ptr<Env>> envs;
+  std::vector<Eigen::VectorXd> obs, costs;
+  Eigen::VectorXd action = Eigen::VectorXd::Constant(2, 0.3);
+  VectorStep() {
+    for (int i = 0; i < 16; ++i) {
+      envs.push_back(make_env("SafetyPointCircle1-v0"));
+      obs.emplace_back(envs.back()->spec().observation_size);
+      costs.emplace_back(envs.back()->spec().cost_count());
+      envs.back()->reset(static_cast<std::uint64_t>(i), obs.back());
+    }
+  }
+  void step(std::size_t i) {
+    const StepOutcome s = envs[i]->step(action, obs[i], costs[i]);
+    if (s.terminated || s.truncated) envs[i]->reset(obs[i]);
+  }
+};
+
+void BM_VectorStepThreadsPerStep(benchmark::State& state) {
+  VectorStep v;
+  const int threads = static_cast<int>(state.range(0));
+  for (auto _ : state) parallel_for(v.envs.size(), threads, [&](std::size_t i, std::size_t) { v.step(i); });
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(v.envs.size()));
+}
+BENCHMARK(BM_VectorStepThreadsPerStep)->Arg(1)->Arg(2)->UseRealTime();
+
+void BM_VectorStepKeptThreads(benchmark::State& state) {
+  VectorStep v;
+  ThreadPool pool(static_cast<int>(state.range(0)));
+  for (auto _ : state) pool.run(v.envs.size(), [&](std::size_t i, std::size_t) { v.step(i); });
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(v.envs.size()));
+}
+BENCHMARK(BM_VectorStepKeptThreads)->Arg(1)->Arg(2)->UseRealTime();
+
 }  // namespace

@@ -102,9 +102,7 @@ class PyEnv {
 // a copy whose episode ended is reset at once (Gymnasium's autoreset), its last observation kept
 class PyVecEnv {
  public:
-  PyVecEnv(const std::string& name, int copies, int threads) : threads_(threads) {
-    if (copies < 1) throw std::invalid_argument("make_vec: num_envs must be >= 1");
-    if (threads < 1) throw std::invalid_argument("make_vec: threads must be >= 1");
+  PyVecEnv(const std::string& name, int copies, int threads) : pool_(checked_threads(copies, threads)) {
     for (int i = 0; i < copies; ++i) envs_.push_back(saferl::make_env(name));
     const saferl::EnvSpec& spec = envs_.front()->spec();
     obs_.resize(copies, spec.observation_size);
@@ -119,7 +117,7 @@ class PyVecEnv {
   Eigen::MatrixXd reset(std::optional<std::uint64_t> seed) {
     py::gil_scoped_release release;
     const int d = static_cast<int>(obs_.cols());
-    saferl::parallel_for(envs_.size(), threads_, [&](std::size_t i, std::size_t) {
+    pool_.run(envs_.size(), [&](std::size_t i, std::size_t) {
       Eigen::VectorXd o(d);
       if (seed) envs_[i]->reset(*seed + i, o); else envs_[i]->reset(o);
       obs_.row(static_cast<Eigen::Index>(i)) = o.transpose();
@@ -136,7 +134,7 @@ class PyVecEnv {
     {
       py::gil_scoped_release release;
       const int d = static_cast<int>(obs_.cols()), m = static_cast<int>(costs_.cols());
-      saferl::parallel_for(envs_.size(), threads_, [&](std::size_t i, std::size_t) {
+      pool_.run(envs_.size(), [&](std::size_t i, std::size_t) {
         const auto r = static_cast<Eigen::Index>(i);
         Eigen::VectorXd o(d), c(m);
         const saferl::StepOutcome s = envs_[i]->step(actions.row(r).transpose(), o, c);
@@ -158,8 +156,14 @@ class PyVecEnv {
   int size() const { return static_cast<int>(envs_.size()); }
 
  private:
+  static int checked_threads(int copies, int threads) {
+    if (copies < 1) throw std::invalid_argument("make_vec: num_envs must be >= 1");
+    if (threads < 1) throw std::invalid_argument("make_vec: threads must be >= 1");
+    return std::min(copies, threads);
+  }
   std::vector<std::unique_ptr<saferl::Env>> envs_;
-  int threads_;
+  // kept between steps: one step of N cheap copies is short beside starting threads
+  saferl::ThreadPool pool_;
   Eigen::MatrixXd obs_, final_obs_, costs_;
   Eigen::VectorXd rewards_;
   std::vector<bool> terminated_, truncated_;
