@@ -128,7 +128,7 @@ Renderer::Renderer(const Env& env, const RenderOptions& options) : impl_(std::ma
   mjr_defaultContext(&r.gl);
   mjv_makeScene(r.model, &r.scene, 4000);
   // the overlay's font scaled with the frame: small frames keep their picture
-  const int font = options.height < 320 ? mjFONTSCALE_50 : options.height < 640 ? mjFONTSCALE_100 : mjFONTSCALE_150;
+  const int font = options.height < 480 ? mjFONTSCALE_50 : options.height < 960 ? mjFONTSCALE_100 : mjFONTSCALE_150;
   mjr_makeContext(r.model, &r.gl, font);
   mjr_setBuffer(mjFB_OFFSCREEN, &r.gl);
   if (r.gl.currentBuffer != mjFB_OFFSCREEN) throw std::runtime_error("render: the offscreen buffer is not available");
