@@ -10,6 +10,8 @@ option(SAFERL_BUILD_BENCHMARKS "Build the micro-benchmarks (needs Google Benchma
 option(SAFERL_NATIVE "Compile the library for this machine's CPU (-march=native)" ON)
 option(BUILD_SHARED_LIBS "Build saferl as a shared library" OFF)
 option(SAFERL_BUILD_PYTHON "Build the Python module (pip install . turns it on)" OFF)
+option(SAFERL_MUJOCO_FROM_PYTHON "Build against the Python package mujoco's library and headers, not the system's (pip install . turns it on)" OFF)
+option(SAFERL_BUILD_CLI "Build the saferl command-line program" ON)
 option(SAFERL_WITH_MPI "Data-parallel training over MPI (needs an MPI implementation; on when one is found)" ON)
 option(SAFERL_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 set(SAFERL_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined or thread (empty: none)")
@@ -39,7 +41,11 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(mujoco REQUIRED)
+if(SAFERL_MUJOCO_FROM_PYTHON)
+  include(cmake/MujocoFromPython.cmake)
+else()
+  find_package(mujoco REQUIRED)
+endif()
 find_package(yaml-cpp REQUIRED)
 # TensorBoard event files: protocol buffers (the lite runtime) and Boost.CRC (header only) for
 # the records' CRC-32C
@@ -167,18 +173,20 @@ if(SAFERL_WITH_MPI)
   endif()
 endif()
 
-find_package(CLI11 CONFIG REQUIRED)
-add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp apps/saferl/env_commands.cpp
-  apps/saferl/train_commands.cpp
-  apps/saferl/experiment_commands.cpp
-  apps/saferl/bench_command.cpp
-  apps/saferl/plugins.cpp
-  apps/saferl/progress_bar.cpp
-  apps/saferl/render_command.cpp)
-# ENABLE_EXPORTS: plugins (saferl/plugin.hpp) resolve saferl's symbols against the executable,
-# so that the environments they register join its registry
-set_target_properties(saferl_cli PROPERTIES OUTPUT_NAME saferl ENABLE_EXPORTS ON)
-target_link_libraries(saferl_cli PRIVATE saferl saferl_render CLI11::CLI11 yaml-cpp saferl_warnings ${CMAKE_DL_LIBS})
+if(SAFERL_BUILD_CLI)
+  find_package(CLI11 CONFIG REQUIRED)
+  add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp apps/saferl/env_commands.cpp
+    apps/saferl/train_commands.cpp
+    apps/saferl/experiment_commands.cpp
+    apps/saferl/bench_command.cpp
+    apps/saferl/plugins.cpp
+    apps/saferl/progress_bar.cpp
+    apps/saferl/render_command.cpp)
+  # ENABLE_EXPORTS: plugins (saferl/plugin.hpp) resolve saferl's symbols against the executable,
+  # so that the environments they register join its registry
+  set_target_properties(saferl_cli PROPERTIES OUTPUT_NAME saferl ENABLE_EXPORTS ON)
+  target_link_libraries(saferl_cli PRIVATE saferl saferl_render CLI11::CLI11 yaml-cpp saferl_warnings ${CMAKE_DL_LIBS})
+endif()
 
 # saferl::plugin: what a plugin builds with (the headers and Eigen; no library, see above)
 add_library(saferl_plugin INTERFACE)
@@ -193,7 +201,7 @@ if(SAFERL_NATIVE)
   # the instruction set is part of the interface (see saferl above): Eigen objects cross over
   target_compile_options(saferl_plugin INTERFACE -march=native)
 endif()
-if(SAFERL_HAVE_MPI)
+if(SAFERL_HAVE_MPI AND SAFERL_BUILD_CLI)
   target_link_libraries(saferl_cli PRIVATE saferl_mpi)
   target_compile_definitions(saferl_cli PRIVATE SAFERL_HAVE_MPI=1)
 endif()
@@ -203,10 +211,18 @@ if(SAFERL_BUILD_PYTHON)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_saferl python/saferl_module.cpp)
   target_link_libraries(_saferl PRIVATE saferl saferl_render)
+  if(SAFERL_MUJOCO_FROM_PYTHON)
+    # installed beside the mujoco package: site-packages/saferl/_saferl*.so finds its library in
+    # site-packages/mujoco
+    set_target_properties(_saferl PROPERTIES INSTALL_RPATH "$ORIGIN/../mujoco")
+  endif()
   install(TARGETS _saferl LIBRARY DESTINATION saferl COMPONENT python)
 endif()
 
 if(SAFERL_BUILD_TESTS)
+  if(NOT SAFERL_BUILD_CLI)
+    message(FATAL_ERROR "SAFERL_BUILD_TESTS needs SAFERL_BUILD_CLI (the CLI's tests)")
+  endif()
   enable_testing()
   add_subdirectory(tests)
 endif()
@@ -228,7 +244,9 @@ install(TARGETS ${SAFERL_INSTALL_TARGETS} EXPORT saferlTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS saferl_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(SAFERL_BUILD_CLI)
+  install(TARGETS saferl_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 install(EXPORT saferlTargets NAMESPACE saferl:: FILE saferlTargets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saferl)
 configure_package_config_file(cmake/saferlConfig.cmake.in

@@ -387,6 +387,9 @@ class PyPolicy {
 PYBIND11_MODULE(_saferl, m) {
   m.doc() = "saferl's C++ environments";
   m.attr("__version__") = saferl::version_string;
+  m.def("mujoco_version", &saferl::mujoco_version,
+        "the version of the MuJoCo library the environments run on (the system's, or the mujoco "
+        "package's when pip built the module)");
   m.def("env_names", &saferl::env_names, "names of every environment");
 
   py::class_<saferl::EnvSpec>(m, "EnvSpec")

@@ -7,9 +7,11 @@
 #     ThreadSanitizer (scripts/sanitize.sh),
 #  4. the fuzzers of the config parser, the checkpoint reader and the experiment-file reader, for a
 #     bounded time each (scripts/fuzz.sh),
-#  5. the Python module installed with `pip install .` into a virtual environment, and its tests,
-#     the alignment of our environments with Safety-Gymnasium among them (last: its closing line
-#     is the run's).
+#  5. the Python module installed with `pip install .` into a virtual environment (built on the
+#     mujoco package's MuJoCo), and its tests, the alignment of our environments with
+#     Safety-Gymnasium among them; then the alignment's per-step and free-running tests again on a
+#     module built on the system's MuJoCo, the one the C++ build and the CLI run on (last: its
+#     closing line is the run's).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
@@ -48,3 +50,17 @@ fi
 # the report page's test loads it in a real headless browser
 bash scripts/install-deps.sh chromium
 (cd tests/python && "../../$venv/bin/python" -m pytest -q -p no:cacheprovider .)
+
+# the other route: the module on the system's MuJoCo (as the C++ build), outside the venv's
+# site-packages, and the alignment with Safety-Gymnasium checked on it too
+system_py=build/py-system
+cmake -S . -B "$system_py" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSAFERL_BUILD_PYTHON=ON -DSAFERL_BUILD_CLI=OFF \
+  -DSAFERL_BUILD_TESTS=OFF -DSAFERL_BUILD_BENCHMARKS=OFF -DPython_EXECUTABLE="$PWD/$venv/bin/python" \
+  -Dpybind11_DIR="$("$venv/bin/python" -m pybind11 --cmakedir)" > /dev/null
+cmake --build "$system_py" --target _saferl
+rm -rf "$system_py/package" && mkdir -p "$system_py/package/saferl"
+cp python/saferl/*.py python/saferl/*.pyi python/saferl/py.typed "$system_py"/_saferl*.so "$system_py/package/saferl/"
+(cd tests/python && PYTHONPATH="../../$system_py/package" "../../$venv/bin/python" -c \
+  "import saferl, sys; print('saferl on MuJoCo', saferl.mujoco_version()); sys.exit(saferl.mujoco_version() == '2.3.3')" &&
+  PYTHONPATH="../../$system_py/package" "../../$venv/bin/python" -m pytest -q -p no:cacheprovider test_alignment.py \
+  -k "every_step_matches or free_running_episodes or car_steps")

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   const saferl::Communicator& world = saferl::single_process();
 #endif
   CLI::App app{"saferl: constrained policy optimisation (CPO) in C++"};
-  app.set_version_flag("--version", saferl::version_string);
+  app.set_version_flag("--version", std::string(saferl::version_string) + " (MuJoCo " + saferl::mujoco_version() + ")");
   app.require_subcommand(1);
   std::vector<std::string> plugins;
   app.add_option("--plugin", plugins,

@@ -32,7 +32,7 @@ struct RenderOptions {
   // one of the model's cameras by name (the navigation and Safety-Gymnasium Circle tasks have the
   // reference's "fixednear", "fixedfar" and the robot's "vision"); empty: the camera above that
   // follows the robot, placed by distance, elevation and azimuth
-  std::string camera;
+  std::string camera = {};
 };
 
 // what the overlay says about the step just taken

@@ -23,7 +23,7 @@ Training runs the C++ trainer; a trained policy acts from numpy:
 import numpy as np
 
 from ._saferl import Env as _Env
-from ._saferl import EnvSpec, __version__, env_names, env_spec
+from ._saferl import EnvSpec, __version__, env_names, env_spec, mujoco_version
 from ._saferl import _Policy, _register, _resume, _train, _VecEnv
 
 try:
@@ -33,7 +33,7 @@ except ImportError:  # the raw environments work without Gymnasium
     _gym = None
 
 __all__ = ["make", "make_vec", "env_names", "env_spec", "EnvSpec", "SaferlEnv", "VecEnv", "train", "resume",
-           "load", "Policy", "register", "__version__"]
+           "load", "Policy", "register", "mujoco_version", "__version__"]
 
 
 class SaferlEnv(_gym.Env if _gym is not None else object):

@@ -183,3 +183,7 @@ void MujocoEnv::set_state(const Eigen::Ref<const Eigen::VectorXd>& qpos,
 }
 
 }  // namespace saferl::envs
+
+namespace saferl {
+std::string mujoco_version() { return mj_versionString(); }
+}  // namespace saferl

@@ -148,7 +148,8 @@ def near_a_cylinder_pair(ref, margin=0.05):
     """Whether a cylinder and a sphere or a box, one the robot's and one not, are within reach of
     each other (their bounding spheres closer than `margin`): a car's wheel and a button, a
     gremlin, a vase or the push box; its body and a pillar. Contacts of a cylinder with a sphere
-    or a box are where the two MuJoCo builds are seen to compute different contacts
+    or a box are found by MuJoCo's iterative convex search (MPR, tolerance 1e-6), whose answer
+    moves at 1e-7 for states 1e-16 apart: there the two sides part, on any MuJoCo version
     (docs/environments.md)."""
     import mujoco
 

@@ -69,8 +69,9 @@ def test_every_step_matches_from_a_shared_state(name):
 def test_car_steps_match_away_from_wheel_contacts(name):
     """Tests the car's tasks from a shared state at every step where no cylinder is within reach
     of a sphere or a box, one the car's and one not (a wheel and a button, a gremlin, a vase or
-    the push box; the car's body and a pillar): where such a pair touches, the two MuJoCo builds
-    compute different contacts (measured: up to 7e-2 on such a step, seed 23;
+    the push box; the car's body and a pillar): where such a pair touches, MuJoCo's iterative
+    convex search (MPR, tolerance 1e-6) answers 1e-7 apart for states 1e-16 apart, on the
+    reference's MuJoCo 2.3.3 too (measured: up to 7e-2 on such a step, seed 23;
     docs/environments.md), and every other step agrees to 2e-11. Such steps are 0-27% of these
     episodes' (the test allows 35%)."""
     records = run_episodes(name, episodes=3, seed=23, synchronise_every_step=True)

@@ -6,6 +6,20 @@ import pytest
 import saferl
 
 
+def test_pip_installs_it_on_the_mujoco_packages_library():
+    """`pip install .` (scripts/test.sh's route) builds against the mujoco package's headers and
+    library, not the system's: the module runs on the package's libmujoco, loaded from the
+    package's directory, and says so."""
+    import os
+
+    import mujoco
+
+    assert saferl.mujoco_version() == mujoco.__version__
+    loaded = {line.split()[-1] for line in open("/proc/self/maps") if "libmujoco" in line}
+    package = os.path.realpath(os.path.dirname(mujoco.__file__))
+    assert loaded and all(os.path.realpath(path).startswith(package + os.sep) for path in loaded), loaded
+
+
 def test_every_environment_follows_the_gymnasium_api():
     import gymnasium
 

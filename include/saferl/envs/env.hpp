@@ -122,5 +122,7 @@ void register_env(const std::string& name, std::function<std::unique_ptr<Env>()>
 std::unique_ptr<Env> make_env(const std::string& name);
 // the spec without building the simulator
 EnvSpec env_spec(const std::string& name);
+// the version of the MuJoCo library the environments run on (e.g. "2.2.2")
+std::string mujoco_version();
 
 }  // namespace saferl
