@@ -20,3 +20,6 @@ runs:
   trpo: {algo: trpo}
   pdo: {algo: pdo}
   fpo: {algo: fpo}
+  # Saute RL's augmentation (the budget in the state) on PPO and TRPO, as the peer ships them
+  ppo-saute: {algo: ppo, saute: true}
+  trpo-saute: {algo: trpo, saute: true}
