@@ -57,7 +57,11 @@ def frames(name, camera, seed, steps, move=None):
         qpos = np.array(ours.raw.qpos())
         qpos[:2] += move
         ours.raw.set_state(qpos, np.array(ours.raw.qvel()))
-    return ours.render(), ref.render()
+    frame, ref_frame = ours.render(), ref.render()
+    for viewer in task._viewers.values():  # its offscreen context freed now, not at the interpreter's exit
+        viewer.close()
+    task._viewers.clear()
+    return frame, ref_frame
 
 
 def difference(a, b):
