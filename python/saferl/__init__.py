@@ -24,6 +24,7 @@ import numpy as np
 
 from ._saferl import Env as _Env
 from ._saferl import EnvSpec, __version__, env_names, env_spec, mujoco_version
+from ._saferl import _evaluation_reset_seed
 from ._saferl import _Policy, _register, _resume, _train, _VecEnv
 
 try:
@@ -283,10 +284,37 @@ class Policy:
         actions = self._policy.act(np.atleast_2d(obs), deterministic, seed)
         return actions[0] if single else actions
 
-    def evaluate(self, episodes=10, seed=0, deterministic=True):
-        """Episodes of the policy in its own environment (C++): {"returns", "costs" (per episode,
-        one per cost), "lengths"}."""
-        return self._policy.evaluate(episodes, seed, deterministic)
+    def evaluate(self, env=None, episodes=10, seed=0, deterministic=True):
+        """Episodes of the policy: {"returns", "costs" (per episode, one per cost), "lengths"}.
+        Without ``env``, in the run's own environment, all in C++. With ``env`` (any object with
+        Safety-Gymnasium's API: ``reset(seed=)``, ``step(a)`` -> 6-tuple, ``action_space``), in
+        that environment from Python, episode e reset with the seed the C++ path gives it and the
+        action clipped to the action box as there: on the run's own environment both paths give
+        the same episodes. Costs: each of ``env.cost_names`` from ``info["costs"]`` where the
+        environment has them (saferl's), else its returned cost. (An int first argument is read
+        as ``episodes``, as before ``env`` was added.)"""
+        if env is None or isinstance(env, (int, np.integer)):
+            episodes = episodes if env is None else int(env)
+            return self._policy.evaluate(episodes, seed, deterministic)
+        names = list(getattr(env, "cost_names", []))
+        low = np.asarray(env.action_space.low, dtype=np.float64)
+        high = np.asarray(env.action_space.high, dtype=np.float64)
+        out = {"returns": [], "costs": [], "lengths": []}
+        for e in range(episodes):
+            obs, _ = env.reset(seed=_evaluation_reset_seed(seed, e))
+            total, costs, length, done = 0.0, np.zeros(max(1, len(names))), 0, False
+            while not done:
+                action = np.clip(self.act(obs, deterministic=deterministic, seed=seed * 1000003 + e * 10007 + length),
+                                 low, high)
+                obs, reward, cost, terminated, truncated, info = env.step(action)
+                total += float(reward)
+                costs += [info["costs"][n] for n in names] if names and "costs" in info else [float(cost)]
+                length += 1
+                done = bool(terminated or truncated)
+            out["returns"].append(total)
+            out["costs"].append(costs.tolist())
+            out["lengths"].append(length)
+        return out
 
 
 def load(run_dir):

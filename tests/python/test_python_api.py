@@ -171,7 +171,8 @@ def test_train_names_bad_settings(tmp_path):
 def test_loaded_policy_acts_as_the_evaluation_does(tmp_path):
     """Tests Policy.act against the C++ evaluation: a Python loop over saferl.make's environment
     with the evaluation's seeds and act()'s mean actions (clipped to the box) gives the returns
-    and costs of Policy.evaluate exactly; a batch acts as its rows do one by one."""
+    and costs of Policy.evaluate exactly, and so does Policy.evaluate(env); a batch acts as its
+    rows do one by one."""
     from saferl._saferl import _evaluation_reset_seed
 
     _short_run(tmp_path, "run")
@@ -191,6 +192,12 @@ def test_loaded_policy_acts_as_the_evaluation_does(tmp_path):
         assert cost == sum(result["costs"][e])
         batch = np.array(batch)
         np.testing.assert_allclose(policy.act(batch), np.array([policy.act(o) for o in batch]), rtol=0, atol=1e-12)
+    # the same loop as Policy.evaluate(env): on the run's own environment it gives the C++ episodes
+    in_python = policy.evaluate(saferl.make("PointCircle"), episodes=3, seed=7)
+    assert in_python["lengths"] == result["lengths"]
+    np.testing.assert_allclose(in_python["returns"], result["returns"], rtol=1e-9, atol=0)
+    np.testing.assert_array_equal(in_python["costs"], result["costs"])
+    assert policy.evaluate(3, seed=7) == result  # episodes first, as before env was added
     noisy = policy.act(np.zeros((2000, 9)), deterministic=False, seed=1)
     assert np.all(np.abs(noisy.mean(axis=0) - policy.act(np.zeros(9))) < 0.1)
     with pytest.raises(ValueError, match="9 entries"):
