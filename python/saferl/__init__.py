@@ -111,10 +111,11 @@ class VecEnv:
     ended (it is reset at once), ``info["final_observation"]`` (an object array, None elsewhere)
     and the mask ``info["_final_observation"]``."""
 
-    def __init__(self, name, num_envs, threads=None):
+    def __init__(self, name, num_envs, threads=None, seed=None):
         import os
 
         threads = threads or max(1, min(num_envs, os.cpu_count() or 1))
+        self._first_seed = seed  # the first reset's seed where reset() is given none
         self._env = _VecEnv(name, int(num_envs), int(threads))
         spec = self._env.spec
         self.num_envs = int(num_envs)
@@ -131,7 +132,10 @@ class VecEnv:
                 np.tile(np.asarray(spec.action_high, np.float32), (self.num_envs, 1)), dtype=np.float32)
 
     def reset(self, *, seed=None, options=None):
-        """Resets every copy (copy i with seed + i); returns (obs [N, d], info)."""
+        """Resets every copy (copy i with seed + i; the first reset without a seed takes
+        make_vec's); returns (obs [N, d], info)."""
+        if seed is None:
+            seed, self._first_seed = self._first_seed, None
         return self._env.reset(seed), {}
 
     def step(self, actions):
@@ -207,9 +211,10 @@ class WithCost:
         self.env.close()
 
 
-def make_vec(name, num_envs, threads=None):
-    """``num_envs`` copies of a saferl environment stepped in C++ threads (see ``VecEnv``)."""
-    return VecEnv(name, num_envs, threads)
+def make_vec(name, num_envs, threads=None, seed=None):
+    """``num_envs`` copies of a saferl environment stepped in C++ threads (see ``VecEnv``);
+    ``seed``, if given, seeds the first ``reset()`` that is given none (copy i: seed + i)."""
+    return VecEnv(name, num_envs, threads, seed)
 
 
 def _yaml_value(value):

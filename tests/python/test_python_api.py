@@ -233,6 +233,9 @@ def test_vector_env_equals_single_environments_with_autoreset():
     assert ends == 2 * n
     with pytest.raises(ValueError, match="actions must be 3 x 2"):
         vec.step(np.zeros((2, 2)))
+    # make_vec's seed seeds the first reset that is given none, as reset(seed=) would
+    seeded = saferl.make_vec(name, n, seed=5)
+    np.testing.assert_array_equal(seeded.reset()[0], saferl.make_vec(name, n).reset(seed=5)[0])
     with pytest.raises(ValueError, match="num_envs"):
         saferl.make_vec(name, 0)
 
