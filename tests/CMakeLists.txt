@@ -65,7 +65,7 @@ target_link_libraries(test_render PRIVATE saferl_render)
 # a video of a trained run and of random actions, its frames counted by ffprobe
 add_test(NAME cli.render_a_trained_policy COMMAND ${CMAKE_COMMAND} -E env bash -c
   "$<TARGET_FILE:saferl_cli> render --run '${CMAKE_CURRENT_BINARY_DIR}/cli-run' --episodes 2 --width 160 --height 120 --out '${CMAKE_CURRENT_BINARY_DIR}/cli-run.mp4' && ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames,width,height -of csv=p=0 '${CMAKE_CURRENT_BINARY_DIR}/cli-run.mp4'")
-set_tests_properties(cli.render_a_trained_policy PROPERTIES DEPENDS cli.train_then_eval
+set_tests_properties(cli.render_a_trained_policy PROPERTIES DEPENDS cli.train_then_eval FIXTURES_REQUIRED cli_run
   PASS_REGULAR_EXPRESSION "wrote .*cli-run.mp4: 68 frames at 25 fps, 2 episode\\(s\\) of PointCircle \\(cpo, sampled actions\\).*\n160,120,68")
 add_test(NAME cli.render_names_a_bad_video_name COMMAND saferl_cli render --env SafetyPointGoal1-v0
   --out ${CMAKE_CURRENT_BINARY_DIR}/x.avi)
@@ -80,7 +80,8 @@ add_test(NAME cli.train_rejects_negative_limit COMMAND saferl_cli train --cost-l
 set_tests_properties(cli.train_rejects_negative_limit PROPERTIES PASS_REGULAR_EXPRESSION "--cost-limit: cost_limit: every entry must be in \\[0, finite\\], got -1")
 add_test(NAME cli.train_then_eval COMMAND ${CMAKE_COMMAND} -E env bash -c
   "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/cli-run' && $<TARGET_FILE:saferl_cli> train --iterations 2 --batch-size 2000 --quiet --out '${CMAKE_CURRENT_BINARY_DIR}/cli-run' && $<TARGET_FILE:saferl_cli> eval --run '${CMAKE_CURRENT_BINARY_DIR}/cli-run' --episodes 3 --deterministic")
-set_tests_properties(cli.train_then_eval PROPERTIES PASS_REGULAR_EXPRESSION "mean cost circle_boundary")
+# the trained run the render test draws (ctest -R render runs this first)
+set_tests_properties(cli.train_then_eval PROPERTIES PASS_REGULAR_EXPRESSION "mean cost circle_boundary" FIXTURES_SETUP cli_run)
 # two of a navigation task's named costs as two constraints: progress.csv has a column of each
 add_test(NAME cli.train_against_named_costs COMMAND ${CMAKE_COMMAND} -E env bash -c
   "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/named-costs' && $<TARGET_FILE:saferl_cli> train --env SafetyPointButton1-v0 --iterations 1 --batch-size 2000 --quiet --set constraints=[hazards,gremlins] --set cost_limit=[10,5] --out '${CMAKE_CURRENT_BINARY_DIR}/named-costs' && head -1 '${CMAKE_CURRENT_BINARY_DIR}/named-costs/progress.csv'")
