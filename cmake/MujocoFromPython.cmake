@@ -2,7 +2,7 @@
 # library (libmujoco.so.VERSION, next to the bindings) and headers (include/mujoco), so the Python
 # module builds wherever pip can fetch that package (pyproject.toml asks for the same version at
 # build time and at run time: the library's file name carries it). Defines mujoco::mujoco, as
-# find_package(mujoco) does, and SAFERL_MUJOCO_PYTHON_DIR (the package's directory, for an rpath).
+# find_package(mujoco) does.
 find_package(Python 3.8 REQUIRED COMPONENTS Interpreter)
 execute_process(
   COMMAND "${Python_EXECUTABLE}" -c "import mujoco, os; print(os.path.dirname(mujoco.__file__)); print(mujoco.__version__)"

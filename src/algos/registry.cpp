@@ -153,12 +153,6 @@ const AlgorithmParameter* find_algorithm_parameter(const std::string& key) {
   return nullptr;
 }
 
-ParameterValues default_parameter_values() {
-  ParameterValues values;
-  for (const AlgorithmParameter& p : algorithm_parameters()) values[p.key] = p.value;
-  return values;
-}
-
 std::string algorithms_declaring(const std::string& key) {
   std::vector<std::string> names;
   for (const AlgorithmEntry& e : algorithms())

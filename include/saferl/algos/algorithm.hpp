@@ -79,7 +79,6 @@ const AlgorithmEntry& find_algorithm(const std::string& name);
 // alias names (null: none)
 const std::vector<AlgorithmParameter>& algorithm_parameters();
 const AlgorithmParameter* find_algorithm_parameter(const std::string& key);
-ParameterValues default_parameter_values();
 // the algorithms that declare a key, as "a, b or c"
 std::string algorithms_declaring(const std::string& key);
 
