@@ -1,6 +1,9 @@
 """Alignment of saferl's Safety-Gymnasium tasks with Safety-Gymnasium itself (MuJoCo 2.3.3).
 
-saferl runs on Debian's MuJoCo 2.2.2. Measured on these tests' episodes: HalfCheetah, Hopper,
+scripts/test.sh runs these tests on the module `pip install .` builds (on the mujoco package's
+2.3.3, the reference's version), then the per-step, free-running and car tests again on a module
+built on Debian's MuJoCo 2.2.2 (the C++ build's). The figures below were measured on 2.2.2, and
+hold on both. Measured on these tests' episodes: HalfCheetah, Hopper,
 Walker2d, Swimmer and Humanoid agree bit for bit (difference 0.0) over whole free-running
 episodes; every task, Ant included, agrees to <= 2e-12 per step when both start each step from
 the same state (the last bits differ because the solver's warm start is not copied). Free-running Ant trajectories separate after ~50-100 steps: the

@@ -1,7 +1,8 @@
 """Our frames against Safety-Gymnasium's own rgb_array frames, from one shared state.
 
-Both sides are MuJoCo's renderer (ours: Debian's MuJoCo 2.2.2 through EGL in C++; the reference:
-MuJoCo 2.3.3's Python bindings through EGL), looking through the same camera of the model (the
+Both sides are MuJoCo's renderer (ours: the module's MuJoCo through EGL in C++, 2.3.3 when pip
+built it and Debian's 2.2.2 otherwise, both measured; the reference: MuJoCo 2.3.3's Python
+bindings through EGL), looking through the same camera of the model (the
 reference's fixed cameras and the robot's vision camera, which our navigation models carry with
 its floor, light and colours). What cannot agree, and is taken out of the comparison:
 - the reference's lidar markers (an overlay of its own, off here: `render_conf.lidar_markers`);
