@@ -420,9 +420,11 @@ int run_plot(const PlotOptions& o) {
   if (band.window > 1) subtitle += ", moving average of " + std::to_string(band.window) + " iterations";
   const std::string title = o.title.empty() ? subtitle : o.title + " (" + subtitle + ")";
   gp << "set multiplot layout 1,2 title " << quote(title) << "\n"
-     << "set xlabel 'iteration'\nset key left top opaque\nset grid\n"
+     // the keys below the plots, where they hide no curve (inside, an opaque key covered a
+     // run's curve where it ran along the top)
+     << "set xlabel 'iteration'\nset key below horizontal\nset grid\n"
      << "set title 'average return'\nplot " << ret_plot.str() << "\n"
-     << "set title 'average constraint value (C-return; dotted: shaped C+)'\nset key right top opaque\n"
+     << "set title 'average constraint value (C-return; dotted: shaped C+)'\n"
      << "plot " << cost_plot.str() << ", " << limit << " w lines dt 2 lw 2 lc rgb 'black' title 'limit'\n"
      << "unset multiplot\n";
   run_gnuplot(gp.str(), work.string(), partial, o.out);
