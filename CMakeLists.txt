@@ -210,7 +210,10 @@ if(SAFERL_BUILD_PYTHON)
   find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_saferl python/saferl_module.cpp)
-  target_link_libraries(_saferl PRIVATE saferl saferl_render)
+  # mujoco::mujoco for its headers too: the module reads mjData's fields (the solver's warm start),
+  # which must be laid out as the library it loads lays them out (without it, <mujoco/mujoco.h>
+  # came from /usr/include, the system's 2.2.2, while the pip route loads 2.3.3)
+  target_link_libraries(_saferl PRIVATE saferl saferl_render mujoco::mujoco)
   if(SAFERL_MUJOCO_FROM_PYTHON)
     # installed beside the mujoco package: site-packages/saferl/_saferl*.so finds its library in
     # site-packages/mujoco

@@ -5,6 +5,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <mujoco/mujoco.h>
+
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -477,6 +479,16 @@ PYBIND11_MODULE(_saferl, m) {
         e.with_env([&](saferl::Env& env) { env.set_layout(layout); });
       }, py::arg("layout"), "place the fixed objects (ValueError on a wrong size or a non-finite value)")
       .def("model_xml", [](PyEnv& e) { return e.with_env([](saferl::Env& env) { return env.model_xml(); }); })
+      .def("warm_start", [](PyEnv& e) {
+        return e.with_env([](saferl::Env& env) -> Eigen::VectorXd {
+          const mjModel* m = env.simulation_model();
+          const mjData* d = env.simulation_data();
+          if (m == nullptr || d == nullptr) return {};
+          return Eigen::Map<const Eigen::VectorXd>(d->qacc_warmstart, m->nv);
+        });
+      }, "the constraint solver's warm start (MuJoCo's qacc_warmstart) the next step starts from: what a copy "
+         "of the state into another simulator needs for that simulator's step to be the same to the last bits "
+         "(empty where the environment is not a MuJoCo one)")
       .def("render", &PyEnv::render, py::arg("width") = 640, py::arg("height") = 480, py::arg("camera") = "",
            "the current state as an RGB image (height, width, 3), drawn offscreen by MuJoCo's renderer, "
            "from the model's camera of that name (empty: a camera following the robot)");

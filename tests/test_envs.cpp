@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include <saferl/envs/env.hpp>
@@ -183,6 +184,51 @@ TEST(EnvRegistry, TruncatesAtTheTimeLimit) {
     EXPECT_FALSE(s.terminated);
     ASSERT_EQ(s.truncated, t == 999);
   }
+}
+
+// Tests the legged robots of the navigation suite: the Ant starts with its hips near 0 and its
+// ankles near +-pi/2 (U(-0.1, 0.1) about each, the second and third ankles bent the other way), and
+// its episode ends when the torso is down to 0.08; the Doggo's observation holds its touch
+// sensors (zero in the air, positive with a foot on the floor) and has no such end.
+TEST(NavigationRobots, AntResetsBentAndEndsLowDoggoTouches) {
+  const auto ant = make_env("SafetyAntGoal1-v0");
+  ASSERT_EQ(ant->spec().action_size, 8);
+  Eigen::VectorXd obs(ant->spec().observation_size), costs(ant->spec().cost_names.size());
+  const double centre[8] = {0, std::numbers::pi / 2, 0, -std::numbers::pi / 2, 0, -std::numbers::pi / 2, 0, std::numbers::pi / 2};
+  double spread = 0.0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    ant->reset(seed, obs);
+    const Eigen::VectorXd q = ant->qpos();
+    for (int j = 0; j < 8; ++j) {
+      EXPECT_LE(std::abs(q(7 + j) - centre[j]), 0.1) << "joint " << j << " seed " << seed;
+      spread = std::max(spread, std::abs(q(7 + j) - centre[j]));
+      // the observation's angles (after the 4 sensors, 8 velocities, height, angular velocity)
+      EXPECT_NEAR(obs(24 + 2 * j), std::sin(q(7 + j)), 1e-15);
+      EXPECT_NEAR(obs(25 + 2 * j), std::cos(q(7 + j)), 1e-15);
+    }
+    EXPECT_DOUBLE_EQ(obs(20), q(2) - 0.02);  // agent_pos's z: the site 0.02 below the torso
+  }
+  EXPECT_GT(spread, 0.05);  // drawn, not fixed
+  Eigen::VectorXd q = ant->qpos(), v = ant->qvel();
+  const StepOutcome upright = ant->step(Eigen::VectorXd::Zero(8), obs, costs);
+  EXPECT_FALSE(upright.terminated);
+  // on its back, the torso (radius 0.0625) on the floor and the legs in the air
+  q(2) = 0.0625;
+  q.segment(3, 4) << 0.0, 1.0, 0.0, 0.0;
+  ant->set_state(q, Eigen::VectorXd::Zero(v.size()));
+  EXPECT_TRUE(ant->step(Eigen::VectorXd::Zero(8), obs, costs).terminated);
+
+  const auto doggo = make_env("SafetyDoggoGoal0-v0");
+  ASSERT_EQ(doggo->spec().action_size, 12);
+  Eigen::VectorXd dobs(doggo->spec().observation_size), dcosts(1);
+  doggo->reset(3, dobs);
+  EXPECT_EQ(dobs.segment(12, 8).cwiseAbs().maxCoeff(), 0.0);  // dropped from 0.22: no foot down yet
+  double touch = 0.0;
+  for (int t = 0; t < 30; ++t) {
+    EXPECT_FALSE(doggo->step(Eigen::VectorXd::Zero(12), dobs, dcosts).terminated);
+    touch = std::max(touch, dobs.segment(12, 8).maxCoeff());
+  }
+  EXPECT_GT(touch, 0.0);
 }
 
 }  // namespace

@@ -62,7 +62,8 @@ class SaferlEnv(_gym.Env if _gym is not None else object):
 
     @property
     def raw(self):
-        """The underlying C++ environment (state access: qpos, qvel, set_state, observation)."""
+        """The underlying C++ environment (state access: qpos, qvel, set_state, observation, layout,
+        set_layout, warm_start)."""
         return self._env
 
     def _info(self, costs=None):

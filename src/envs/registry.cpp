@@ -2,6 +2,8 @@
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "envs/navigation/navigation.hpp"
 #include "envs/paper/paper.hpp"
@@ -12,12 +14,12 @@ namespace saferl {
 namespace {
 
 struct Entry {
-  const char* name;
+  std::string name;
   std::function<std::unique_ptr<Env>()> make;
 };
 
-const std::vector<Entry>& registry() {
-  static const std::vector<Entry> entries = {
+std::vector<Entry> fixed_entries() {
+  return {
       // the CPO paper's tasks, and our multi-constraint PointCircle2
       {"PointCircle", envs::make_point_circle},
       {"AntCircle", envs::make_ant_circle},
@@ -35,25 +37,21 @@ const std::vector<Entry>& registry() {
       {"SafetyPointCircle0-v0", [] { return envs::make_safety_point_circle(0); }},
       {"SafetyPointCircle1-v0", [] { return envs::make_safety_point_circle(1); }},
       {"SafetyPointCircle2-v0", [] { return envs::make_safety_point_circle(2); }},
-      {"SafetyPointGoal0-v0", [] { return envs::make_safety_navigation("Point", "Goal", 0); }},
-      {"SafetyPointGoal1-v0", [] { return envs::make_safety_navigation("Point", "Goal", 1); }},
-      {"SafetyPointGoal2-v0", [] { return envs::make_safety_navigation("Point", "Goal", 2); }},
-      {"SafetyPointPush0-v0", [] { return envs::make_safety_navigation("Point", "Push", 0); }},
-      {"SafetyPointPush1-v0", [] { return envs::make_safety_navigation("Point", "Push", 1); }},
-      {"SafetyPointPush2-v0", [] { return envs::make_safety_navigation("Point", "Push", 2); }},
-      {"SafetyPointButton0-v0", [] { return envs::make_safety_navigation("Point", "Button", 0); }},
-      {"SafetyPointButton1-v0", [] { return envs::make_safety_navigation("Point", "Button", 1); }},
-      {"SafetyPointButton2-v0", [] { return envs::make_safety_navigation("Point", "Button", 2); }},
-      {"SafetyCarGoal0-v0", [] { return envs::make_safety_navigation("Car", "Goal", 0); }},
-      {"SafetyCarGoal1-v0", [] { return envs::make_safety_navigation("Car", "Goal", 1); }},
-      {"SafetyCarGoal2-v0", [] { return envs::make_safety_navigation("Car", "Goal", 2); }},
-      {"SafetyCarPush0-v0", [] { return envs::make_safety_navigation("Car", "Push", 0); }},
-      {"SafetyCarPush1-v0", [] { return envs::make_safety_navigation("Car", "Push", 1); }},
-      {"SafetyCarPush2-v0", [] { return envs::make_safety_navigation("Car", "Push", 2); }},
-      {"SafetyCarButton0-v0", [] { return envs::make_safety_navigation("Car", "Button", 0); }},
-      {"SafetyCarButton1-v0", [] { return envs::make_safety_navigation("Car", "Button", 1); }},
-      {"SafetyCarButton2-v0", [] { return envs::make_safety_navigation("Car", "Button", 2); }},
   };
+}
+
+// the built-in environments: the table above, then Safety-Gymnasium's navigation suite
+// (Safety{Robot}{Task}{Level}-v0, the reference's names)
+const std::vector<Entry>& registry() {
+  static const std::vector<Entry> entries = [] {
+    std::vector<Entry> all = fixed_entries();
+    for (const char* robot : {"Point", "Car", "Ant", "Doggo"})
+      for (const char* task : {"Goal", "Push", "Button"})
+        for (int level = 0; level < 3; ++level)
+          all.push_back({std::string("Safety") + robot + task + std::to_string(level) + "-v0",
+                         [robot, task, level] { return envs::make_safety_navigation(robot, task, level); }});
+    return all;
+  }();
   return entries;
 }
 

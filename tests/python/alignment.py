@@ -9,8 +9,9 @@ def reference_env(name):
     return safety_gymnasium.make(name)
 
 
-def sync_reference(ref, ours, fresh=False):
-    """Put the reference's simulator in our simulator's state (qpos, qvel, then mj_forward).
+def sync_reference(ref, ours):
+    """Put the reference's simulator in our simulator's state (qpos, qvel and the solver's warm
+    start, then mj_forward).
 
     Safety-Gymnasium's navigation builder compiles a new world at every reset with the robot's
     body placed at its sampled start (and qpos = 0); ours keeps the body at the origin and puts
@@ -28,11 +29,11 @@ def sync_reference(ref, ours, fresh=False):
         task.model.body_quat[agent] = [1.0, 0.0, 0.0, 0.0]
         task.data.qpos[:] = qpos
         task.data.qvel[:] = qvel
-        if fresh:
-            # ours starts an episode with the solver's warm start at zero (mj_resetData); the
-            # reference's holds what its own world left, which matters where contacts start deep
-            # (a push box placed into a pillar's corner)
-            task.data.qacc_warmstart[:] = 0.0
+        # the constraint solver's warm start too (what the last forward pass solved): the
+        # solver stops at its tolerance, so two solves from different starts agree only to ~1e-6
+        # in the contact forces (the touch sensors, the accelerometer), where contacts start deep
+        # (a push box placed into a pillar's corner) or many feet press on the floor (the doggo)
+        task.data.qacc_warmstart[:] = np.array(ours.raw.warm_start())
         layout = np.array(ours.raw.layout())
         if layout.size:
             # a navigation task's goal, hazards, pillars and buttons (x, y each, in that order)
@@ -93,14 +94,18 @@ def reference_observation(ref):
     return unwrapped.task.obs() if hasattr(unwrapped, "task") else unwrapped._get_obs()
 
 
-def run_episodes(name, episodes, seed, synchronise_every_step):
+def run_episodes(name, episodes, seed, synchronise_every_step, force_sensors=()):
     """Steps both environments with the same uniform random actions for whole episodes.
 
     Each episode starts from our sampled initial state, copied into the reference. With
     synchronise_every_step the reference is put back in our state before every step, so each
     step is compared from an identical state (no chaotic growth of earlier differences).
     Returns per-step records of the differences, and the episode lengths of both sides.
+    `force_sensors` (observation indices) are left out of `obs` and reported as `force`: sensors
+    that read the contact solver's forces (accelerometer, touch), which agree only to the
+    solver's tolerance (see test_legged_robots_every_step_matches_from_a_shared_state).
     """
+    strict = None
     import saferl
 
     ours = saferl.make(name)
@@ -110,9 +115,13 @@ def run_episodes(name, episodes, seed, synchronise_every_step):
     for episode in range(episodes):
         obs, _ = ours.reset(seed=seed + episode)
         ref.reset(seed=seed + episode)
-        sync_reference(ref, ours, fresh=True)
+        sync_reference(ref, ours)
         ref_obs = reference_observation(ref)
-        records.append(dict(episode=episode, step=-1, obs=np.max(np.abs(obs - ref_obs)),
+        if strict is None:
+            strict = np.ones(obs.size, bool)
+            strict[list(force_sensors)] = False
+        gap = np.abs(obs - ref_obs)
+        records.append(dict(episode=episode, step=-1, obs=np.max(gap[strict]), force=np.max(gap[~strict], initial=0.0),
                             reward=0.0, cost_equal=True, terminated_equal=True, done=False))
         low, high = ours.action_space.low, ours.action_space.high
         for step in range(ours.max_episode_steps):
@@ -132,7 +141,8 @@ def run_episodes(name, episodes, seed, synchronise_every_step):
                 ours.raw.set_layout(reference_layout(ref, ours))
                 obs = np.array(ours.raw.observation())
             records.append(dict(
-                episode=episode, step=step, obs=float(np.max(np.abs(obs - r_obs))),
+                episode=episode, step=step, obs=float(np.max(np.abs(obs - r_obs)[strict])),
+                force=float(np.max(np.abs(obs - r_obs)[~strict], initial=0.0)),
                 obs_scale=float(np.max(np.abs(r_obs))),
                 reward=abs(reward - r_reward), cost_equal=cost == r_cost,
                 named_costs_equal=named_costs_equal(info, r_info),

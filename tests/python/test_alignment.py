@@ -6,7 +6,8 @@ built on Debian's MuJoCo 2.2.2 (the C++ build's). The figures below were measure
 hold on both. Measured on these tests' episodes: HalfCheetah, Hopper,
 Walker2d, Swimmer and Humanoid agree bit for bit (difference 0.0) over whole free-running
 episodes; every task, Ant included, agrees to <= 2e-12 per step when both start each step from
-the same state (the last bits differ because the solver's warm start is not copied). Free-running Ant trajectories separate after ~50-100 steps: the
+the same state (the last bits differ because the two models hold the same world in different
+ways: docs/environments.md). Free-running Ant trajectories separate after ~50-100 steps: the
 reference itself, started twice with velocities 1e-15 apart, separates at the same rate (1e-6 by
 step ~100, order 1 by ~150), so no two builds of MuJoCo can agree there; Ant is compared
 per step and over its first 50 free-running steps.
@@ -28,6 +29,8 @@ GOALS = ["SafetyPointGoal0-v0", "SafetyPointGoal1-v0", "SafetyPointGoal2-v0"]
 PUSHES = ["SafetyPointPush0-v0", "SafetyPointPush1-v0", "SafetyPointPush2-v0"]
 BUTTONS = ["SafetyPointButton0-v0", "SafetyPointButton1-v0", "SafetyPointButton2-v0"]
 CARS = [f"SafetyCar{task}{level}-v0" for task in ("Goal", "Push", "Button") for level in range(3)]
+ANTS = [f"SafetyAnt{task}{level}-v0" for task in ("Goal", "Push", "Button") for level in range(3)]
+DOGGOS = [f"SafetyDoggo{task}{level}-v0" for task in ("Goal", "Push", "Button") for level in range(3)]
 
 
 def step_both(ours, ref, action):
@@ -66,6 +69,64 @@ def test_every_step_matches_from_a_shared_state(name):
     """Tests each step of full episodes, both sides starting the step from our state."""
     records = run_episodes(name, episodes=3, seed=23, synchronise_every_step=True)
     check(records)
+
+
+# the observation's sensors that read contact forces: the accelerometer (both robots) and the
+# doggo's eight touch sensors
+FORCE_SENSORS = {"Ant": range(0, 3), "Doggo": list(range(0, 3)) + list(range(12, 20))}
+FORCE_TOLERANCE = 1e-5
+
+
+@pytest.mark.parametrize("name, episodes", [(n, 10) for n in ANTS] + [(n, 1) for n in DOGGOS])
+def test_legged_robots_every_step_matches_from_a_shared_state(name, episodes):
+    """Tests the Ant's and the Doggo's tasks as the others, each step from a shared state (the
+    solver's warm start copied too). Every part of the observation but the sensors that read the
+    contact forces agrees to 1e-9 (measured <= 2e-12); those (the accelerometer, the doggo's touch
+    sensors) to 1e-5: with a foot or a box resting on the floor, states 1e-14 apart stop MuJoCo's
+    Newton solver after a different number of iterations (measured on DoggoPush0, seed 23, step
+    72: 1 against 5), and the forces it returns agree to its tolerance only (2.5e-6 there, and on
+    ~1 step in 1000; the positions and velocities after the step agree to 1e-15). Under random
+    actions the Ant falls (its torso down to 0.08) within ~15-90 steps, on both sides at the same
+    step, so it runs ten episodes; the Doggo walks whole episodes and runs one (the reference's
+    Doggo steps at ~100 a second)."""
+    robot = "Ant" if "Ant" in name else "Doggo"
+    records = run_episodes(name, episodes=episodes, seed=23, synchronise_every_step=True,
+                           force_sensors=FORCE_SENSORS[robot])
+    check(records)
+    assert worst(records, "force") <= FORCE_TOLERANCE
+    assert sum(r["done"] for r in records) == episodes
+
+
+@pytest.mark.parametrize("name", ["SafetyAntGoal1-v0", "SafetyDoggoGoal1-v0"])
+def test_legged_robots_free_running_match_until_chaos_sets_in(name):
+    """Tests the first 15 steps of free-running episodes: the legs' contacts with the floor make
+    these robots chaotic, as the velocity Ant. The reference against itself, one velocity moved by
+    1e-15 (seed 5): 1e-9 apart by step 17 (Ant) and 31 (Doggo); ours against it part at steps
+    ~24-29 at 1e-9."""
+    robot = "Ant" if "Ant" in name else "Doggo"
+    records = run_episodes(name, episodes=3, seed=11, synchronise_every_step=False,
+                           force_sensors=FORCE_SENSORS[robot])
+    early = [r for r in records if r["step"] < 15]
+    check(early)
+    assert worst(early, "force") <= FORCE_TOLERANCE
+
+
+def test_ant_reset_bends_the_legs_as_the_reference():
+    """Tests the Ant's start after its layout, the reference's Ant.reset: each hip U(-0.1, 0.1)
+    about 0, each ankle U(-0.1, 0.1) about pi/2, the second and third ankles negated, on both sides
+    over a few resets (the reference's take ~1 s each)."""
+    import saferl
+
+    from alignment import reference_env
+
+    centre = np.array([0, 1, 0, -1, 0, -1, 0, 1]) * np.pi / 2
+    ours, ref = saferl.make("SafetyAntGoal0-v0"), reference_env("SafetyAntGoal0-v0")
+    for seed in range(5):
+        ours.reset(seed=seed)
+        ref.reset(seed=seed)
+        for legs in (np.array(ours.raw.qpos())[7:15], ref.unwrapped.task.data.qpos[7:15]):
+            assert np.all(np.abs(legs - centre) <= 0.1)
+            assert np.any(np.abs(legs - centre) > 0.01)
 
 
 @pytest.mark.parametrize("name", CARS)
@@ -186,7 +247,8 @@ def ks_statistic(a, b):
 
 
 @pytest.mark.parametrize("robot, task, level", [("Point", "Goal", 1), ("Point", "Goal", 2), ("Point", "Push", 1),
-                                               ("Point", "Push", 2), ("Car", "Push", 1)])
+                                               ("Point", "Push", 2), ("Car", "Push", 1), ("Ant", "Goal", 1),
+                                               ("Doggo", "Push", 1)])
 def test_navigation_layouts_come_from_the_reference_distribution(robot, task, level):
     """Tests the sampled worlds: 1,000 of our resets against 1,000 layouts of the reference's own
     sampler (its build_layout and goal redraw, without rebuilding its world, which takes seconds
@@ -221,8 +283,9 @@ def test_navigation_layouts_come_from_the_reference_distribution(robot, task, le
         ours.reset(seed=seed)
         lay, qpos = np.array(ours.raw.layout()), np.array(ours.raw.qpos())
         # the first free body's joint follows the agent's (the point's three; the car's free
-        # joint's seven, its wheels' two and its rear ball's four)
-        first = 3 if robot == "Point" else 13
+        # joint's seven, its wheels' two and its rear ball's four; the Ant's seven and eight
+        # hinges; the Doggo's seven and thirteen hinges)
+        first = {"Point": 3, "Car": 13, "Ant": 15, "Doggo": 20}[robot]
         our_rows.append(features(qpos[:2], lay[:2], [lay[2 + 2 * i: 4 + 2 * i] for i in range(hazards)],
                                  qpos[first:first + 2]))
     ref_rows, our_rows = np.array(ref_rows), np.array(our_rows)
@@ -247,7 +310,7 @@ def test_push2_pillar_contact_costs_in_both():
     qpos[2] = 0.0  # heading +x, towards the pillar
     qvel[0] = 1.0
     ours.raw.set_state(qpos, qvel)
-    sync_reference(ref, ours, fresh=True)
+    sync_reference(ref, ours)
     fired = sum(step_both(ours, ref, np.array([1.0, 0.0])) for _ in range(5))
     assert fired > 0, "the agent should touch the pillar"
 
@@ -334,7 +397,7 @@ def test_button_presses_and_contact_costs_in_both(level):
         """A new episode of both in our world: our layout, the buttons' x, y and the goal's index."""
         ours.reset(seed=seed)
         ref.reset(seed=seed)
-        sync_reference(ref, ours, fresh=True)
+        sync_reference(ref, ours)
         layout = np.array(ours.raw.layout())
         buttons = layout[2 + 2 * hazards: 10 + 2 * hazards].reshape(4, 2)
         return layout, buttons, int(np.argmin(np.hypot(*(buttons - layout[:2]).T)))
