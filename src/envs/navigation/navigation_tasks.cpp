@@ -347,7 +347,9 @@ class NavigationTask final : public MujocoEnv {
       for (int s = 0; s < m_->nsensor; ++s)
         if (m_->sensor_type[s] == type && m_->sensor_objtype[s] == mjOBJ_JOINT &&
             m_->jnt_type[m_->sensor_objid[s]] == joint_type)
-          parts_.push_back({kind, m_->sensor_adr[s], m_->sensor_dim[s]});
+          parts_.push_back({kind, m_->sensor_adr[s], kind == Part::Kind::angle      ? 2
+                                                     : kind == Part::Kind::rotation ? 9
+                                                                                    : m_->sensor_dim[s]});
     };
     of_joints(mjSENS_JOINTVEL, mjJNT_HINGE, Part::Kind::raw);
     of_joints(mjSENS_BALLANGVEL, mjJNT_BALL, Part::Kind::raw);
@@ -356,8 +358,7 @@ class NavigationTask final : public MujocoEnv {
     of_joints(mjSENS_JOINTPOS, mjJNT_HINGE, Part::Kind::angle);
     of_joints(mjSENS_BALLQUAT, mjJNT_BALL, Part::Kind::rotation);
     int size = 0;
-    for (const Part& p : parts_)
-      size += p.kind == Part::Kind::raw ? p.size : p.kind == Part::Kind::height ? 1 : p.kind == Part::Kind::angle ? 2 : 9;
+    for (const Part& p : parts_) size += p.width;
     if (size != world_.robot->sensor_observations)
       throw std::logic_error(world_.robot->model + ": its sensors give " + std::to_string(size) + " observations, not " +
                              std::to_string(world_.robot->sensor_observations));
@@ -769,7 +770,7 @@ class NavigationTask final : public MujocoEnv {
       const double* v = d_->sensordata + p.address;
       switch (p.kind) {
         case Part::Kind::raw:
-          for (int i = 0; i < p.size; ++i) out(at++) = v[i];
+          for (int i = 0; i < p.width; ++i) out(at++) = v[i];
           break;
         case Part::Kind::height:
           out(at++) = v[2];
@@ -832,10 +833,10 @@ class NavigationTask final : public MujocoEnv {
   int box_body_ = -1, box_qpos_ = -1;
   std::vector<char> agent_geom_;  // by geom id: 1 where the geom is the robot's
   // a piece of the sensor observation: a sensor's values, the z of a position, an angle as its
-  // sine and cosine, a quaternion as a rotation matrix (row by row)
+  // sine and cosine, a quaternion as a rotation matrix (row by row); width: the values it writes
   struct Part {
     enum class Kind { raw, height, angle, rotation } kind;
-    int address, size;
+    int address, width;
   };
   std::vector<Part> parts_;
   std::vector<int> leg_qpos_;  // Ant: each actuated joint's qpos address, in actuator order
