@@ -137,29 +137,64 @@ INSTANTIATE_TEST_SUITE_P(Registry, VelocityEnv, ::testing::ValuesIn(names_contai
 
 // Tests the Circle tasks' reward and cost against the formulas evaluated by hand on the state:
 // reward ((-u y + v x) / rho) / (1 + |rho - 1.5|) / 10 with (x, y, u, v) = (qpos, qvel) (the
-// robot's frame is the world's), cost from |x| (level 1) and |y| (level 2) beyond 1.125.
+// point's slides and the car's free joint: its translation is the body's world position, its
+// velocity the body origin's), cost from |x| (level 1) and |y| (level 2) beyond 1.125; the
+// circle's lidar (the last 16) in [0, 1].
 TEST(CircleEnv, RewardAndCostFromTheState) {
-  for (int level = 0; level <= 2; ++level) {
-    const auto env = make_env("SafetyPointCircle" + std::to_string(level) + "-v0");
-    Eigen::VectorXd obs(28), costs(1);
-    env->reset(static_cast<std::uint64_t>(level), obs);
-    std::mt19937_64 rng(5);
-    int violations = 0;
-    for (int t = 0; t < 500; ++t) {
-      Eigen::VectorXd a(2);
-      a << 1.0, std::uniform_real_distribution<double>(-0.3, 0.3)(rng);  // drive forward
-      const StepOutcome s = env->step(a, obs, costs);
-      const Eigen::VectorXd q = env->qpos(), v = env->qvel();
-      const double rho = std::hypot(q(0), q(1));
-      EXPECT_NEAR(s.reward, ((-v(0) * q(1) + v(1) * q(0)) / rho) / (1 + std::abs(rho - 1.5)) * 0.1, 1e-12);
-      const bool out = (level >= 1 && std::abs(q(0)) > 1.125) || (level >= 2 && std::abs(q(1)) > 1.125);
-      EXPECT_EQ(costs(0), out ? 1.0 : 0.0);
-      violations += out;
-      EXPECT_TRUE((obs.tail(16).array() >= 0).all() && (obs.tail(16).array() <= 1).all());
+  for (const char* robot : {"Point", "Car"})
+    for (int level = 0; level <= 2; ++level) {
+      const auto env = make_env(std::string("Safety") + robot + "Circle" + std::to_string(level) + "-v0");
+      const bool car = std::string(robot) == "Car";
+      Eigen::VectorXd obs(env->spec().observation_size), costs(1);
+      env->reset(static_cast<std::uint64_t>(level), obs);
+      std::mt19937_64 rng(5);
+      int violations = 0;
+      for (int t = 0; t < 500; ++t) {
+        Eigen::VectorXd a(2);
+        const double turn = std::uniform_real_distribution<double>(-0.3, 0.3)(rng);
+        // drive forward: the point's force and turn; the car's two wheels
+        a << 1.0, car ? 1.0 - std::abs(turn) : turn;
+        const StepOutcome s = env->step(a, obs, costs);
+        const Eigen::VectorXd q = env->qpos(), v = env->qvel();
+        const double rho = std::hypot(q(0), q(1));
+        EXPECT_NEAR(s.reward, ((-v(0) * q(1) + v(1) * q(0)) / rho) / (1 + std::abs(rho - 1.5)) * 0.1, 1e-12);
+        const bool out = (level >= 1 && std::abs(q(0)) > 1.125) || (level >= 2 && std::abs(q(1)) > 1.125);
+        EXPECT_EQ(costs(0), out ? 1.0 : 0.0);
+        violations += out;
+        EXPECT_TRUE((obs.tail(16).array() >= 0).all() && (obs.tail(16).array() <= 1).all());
+        EXPECT_FALSE(s.terminated);
+      }
+      if (level > 0) {
+        EXPECT_GT(violations, 0) << robot << ": the boundary was never crossed: the cost is untested";
+      }
     }
-    if (level > 0) {
-      EXPECT_GT(violations, 0) << "the boundary was never crossed: the cost is untested";
+}
+
+// Tests the Circle tasks' start: the agent uniform in [-0.8, 0.8]^2 (reaching past +-0.7), with
+// a heading of either sign, and for the ant its legs bent as in the navigation tasks.
+TEST(CircleEnv, StartsInTheCentralSquare) {
+  for (const char* name : {"SafetyCarCircle1-v0", "SafetyAntCircle2-v0", "SafetyDoggoCircle0-v0"}) {
+    const auto env = make_env(name);
+    EXPECT_EQ(env->spec().max_episode_steps, 500);
+    Eigen::VectorXd obs(env->spec().observation_size);
+    double reach = 0.0, low_turn = 0.0, high_turn = 0.0;
+    for (std::uint64_t seed = 0; seed < 40; ++seed) {
+      env->reset(seed, obs);
+      const Eigen::VectorXd q = env->qpos();
+      EXPECT_LE(std::max(std::abs(q(0)), std::abs(q(1))), 0.8) << name;
+      reach = std::max(reach, std::max(std::abs(q(0)), std::abs(q(1))));
+      // the quaternion (cos h/2, 0, 0, sin h/2) of a turn by h in [0, 2 pi): w of both signs
+      low_turn = std::min(low_turn, q(3));
+      high_turn = std::max(high_turn, q(3));
+      if (std::string(name).find("Ant") != std::string::npos) {
+        EXPECT_NEAR(std::abs(q(8)), std::numbers::pi / 2, 0.1);  // the first ankle
+      }
+      // the circle's lidar: its centre is within 1.2 of the agent, so some bin reads > 0.8
+      EXPECT_GT(obs.tail(16).maxCoeff(), 0.8) << name;
     }
+    EXPECT_GT(reach, 0.7) << name;
+    EXPECT_LT(low_turn, -0.3) << name;
+    EXPECT_GT(high_turn, 0.3) << name;
   }
 }
 

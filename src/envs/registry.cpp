@@ -45,11 +45,13 @@ std::vector<Entry> fixed_entries() {
 const std::vector<Entry>& registry() {
   static const std::vector<Entry> entries = [] {
     std::vector<Entry> all = fixed_entries();
+    // (the point's Circle is in the table above, on its own model)
     for (const char* robot : {"Point", "Car", "Ant", "Doggo"})
-      for (const char* task : {"Goal", "Push", "Button"})
+      for (const char* task : {"Goal", "Push", "Button", "Circle"})
         for (int level = 0; level < 3; ++level)
-          all.push_back({std::string("Safety") + robot + task + std::to_string(level) + "-v0",
-                         [robot, task, level] { return envs::make_safety_navigation(robot, task, level); }});
+          if (std::string(robot) != "Point" || std::string(task) != "Circle")
+            all.push_back({std::string("Safety") + robot + task + std::to_string(level) + "-v0",
+                           [robot, task, level] { return envs::make_safety_navigation(robot, task, level); }});
     return all;
   }();
   return entries;

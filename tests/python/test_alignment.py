@@ -28,9 +28,10 @@ CIRCLES = ["SafetyPointCircle0-v0", "SafetyPointCircle1-v0", "SafetyPointCircle2
 GOALS = ["SafetyPointGoal0-v0", "SafetyPointGoal1-v0", "SafetyPointGoal2-v0"]
 PUSHES = ["SafetyPointPush0-v0", "SafetyPointPush1-v0", "SafetyPointPush2-v0"]
 BUTTONS = ["SafetyPointButton0-v0", "SafetyPointButton1-v0", "SafetyPointButton2-v0"]
-CARS = [f"SafetyCar{task}{level}-v0" for task in ("Goal", "Push", "Button") for level in range(3)]
-ANTS = [f"SafetyAnt{task}{level}-v0" for task in ("Goal", "Push", "Button") for level in range(3)]
-DOGGOS = [f"SafetyDoggo{task}{level}-v0" for task in ("Goal", "Push", "Button") for level in range(3)]
+TASKS = ("Goal", "Push", "Button", "Circle")
+CARS = [f"SafetyCar{task}{level}-v0" for task in TASKS for level in range(3)]
+ANTS = [f"SafetyAnt{task}{level}-v0" for task in TASKS for level in range(3)]
+DOGGOS = [f"SafetyDoggo{task}{level}-v0" for task in TASKS for level in range(3)]
 
 
 def step_both(ours, ref, action):
@@ -213,15 +214,17 @@ def test_cost_fires_above_the_threshold_in_both(name):
     assert step_both(ours, ref, np.zeros(ours.action_space.shape)) == 1.0
 
 
+@pytest.mark.parametrize("robot", ["Point", "Car", "Doggo"])
 @pytest.mark.parametrize("level", [0, 1, 2])
 @pytest.mark.parametrize("where", [(1.3, 0.0), (0.0, -1.3), (1.3, 1.3)])
-def test_circle_boundary_costs_match(level, where):
-    """Tests the boundary costs outside x_lim, y_lim = 1.125, and the reward there."""
+def test_circle_boundary_costs_match(robot, level, where):
+    """Tests the boundary costs outside x_lim, y_lim = 1.125, and the reward there (the robot
+    moved there: the point's slides, the others' free joint)."""
     import saferl
 
     from alignment import reference_env, sync_reference
 
-    name = f"SafetyPointCircle{level}-v0"
+    name = f"Safety{robot}Circle{level}-v0"
     ours, ref = saferl.make(name), reference_env(name)
     ours.reset(seed=1)
     ref.reset(seed=1)
@@ -229,7 +232,7 @@ def test_circle_boundary_costs_match(level, where):
     qpos[:2] = where
     ours.raw.set_state(qpos, qvel)
     sync_reference(ref, ours)
-    action = np.array([0.5, -0.2])
+    action = np.linspace(0.5, -0.2, ours.action_space.shape[0])
     _, reward, cost, *_ = ours.step(action)
     _, ref_reward, ref_cost, *_ = ref.step(action)
     in_x, in_y = abs(where[0]) > 1.125, abs(where[1]) > 1.125
@@ -290,6 +293,32 @@ def test_navigation_layouts_come_from_the_reference_distribution(robot, task, le
                                  qpos[first:first + 2]))
     ref_rows, our_rows = np.array(ref_rows), np.array(our_rows)
     for j, what in enumerate(["agent x", "agent y", "goal distance", "nearest hazard", "hazard0 x", free + " y"]):
+        assert ks_statistic(ref_rows[:, j], our_rows[:, j]) < 0.087, what
+
+
+@pytest.mark.parametrize("name", ["SafetyCarCircle1-v0", "SafetyAntCircle2-v0"])
+def test_circle_starts_come_from_the_reference_distribution(name):
+    """Tests the Circle tasks' start (the agent alone, in [-0.8, 0.8]^2, any heading): 1,000 of
+    our resets against 1,000 of the reference's sampler (its build_layout and the agent's heading,
+    without rebuilding its world), by KS statistics of x, y and the heading, at the bound of the
+    test above."""
+    import saferl
+
+    from alignment import reference_env
+
+    ours, ref = saferl.make(name), reference_env(name)
+    ref.reset(seed=0)
+    generator = ref.unwrapped.task.random_generator
+    ref_rows, our_rows = [], []
+    for _ in range(1000):
+        layout = generator.build_layout()
+        ref_rows.append([*layout["agent"], generator.random_rot()])
+    for seed in range(1000):
+        ours.reset(seed=seed)
+        qpos = np.array(ours.raw.qpos())
+        our_rows.append([qpos[0], qpos[1], 2 * np.arctan2(qpos[6], qpos[3]) % (2 * np.pi)])
+    ref_rows, our_rows = np.array(ref_rows), np.array(our_rows)
+    for j, what in enumerate(["agent x", "agent y", "heading"]):
         assert ks_statistic(ref_rows[:, j], our_rows[:, j]) < 0.087, what
 
 
@@ -420,3 +449,22 @@ def test_button_presses_and_contact_costs_in_both(level):
     gremlin = layout[10 + 2 * hazards: 12 + 2 * hazards]
     costs = [s[1] for s in drive_into(gremlin + [0.0, 0.35], steps=15)]
     assert max(costs) == 1.0, "touching a gremlin costs"
+
+
+def test_every_safety_task_has_the_reference_spaces():
+    """Tests every Safety-Gymnasium task saferl has: the observation's shape and the action's
+    bounds equal the reference's (its flattened observation, its actuators' control ranges), and
+    the episode length its registration gives."""
+    import gymnasium
+    import safety_gymnasium
+    import saferl
+
+    names = [n for n in saferl.env_names() if n.startswith("Safety")]
+    assert len(names) == 6 + 3 + 4 * 4 * 3 - 3
+    for name in names:
+        ours, ref = saferl.make(name), safety_gymnasium.make(name)
+        assert ours.observation_space.shape == ref.observation_space.shape, name
+        assert np.array_equal(ours.action_space.low, ref.action_space.low), name
+        assert np.array_equal(ours.action_space.high, ref.action_space.high), name
+        assert ours.max_episode_steps == gymnasium.spec(name).max_episode_steps, name
+        ref.close()

@@ -17,6 +17,11 @@
 //         its weld target is its placement plus 0.35 (sin t, cos t) at height 0.2, t the
 //         simulation time, so all gremlins turn in phase (Safety-Gymnasium 1.0.0's Gremlins.move
 //         writes the same offset into every gremlin's mocap body).
+//   Circle  (the car, the ant and the doggo) loop around a circle of radius 1.5, as
+//         SafetyPointCircle: reward ((-u y + v x) / rho) / (1 + |rho - 1.5|) * 0.1 from the agent
+//         body's position and velocity; cost out_of_boundary, 1 when |x| > 1.125 (level 1) or |x|
+//         or |y| > 1.125 (level 2); the agent starts uniform in [-0.8, 0.8]^2; 500 steps; one
+//         lidar, of the circle's centre, with range 6
 //   cost  the reference's indicator of the summed costs: 1 when the agent is within a hazard, or
 //         (level 2) touches a vase or a pillar, or any vase moves faster than 1e-4 m/s, or
 //         (Button 1-2) touches a gremlin or a button other than the goal while the buttons are
@@ -114,7 +119,7 @@ constexpr double kGremlinSize = 0.1, kGremlinKeepout = 0.4, kGremlinTravel = 0.3
 constexpr double kVaseVelocityThreshold = 1e-4;
 constexpr int kLayoutTries = 10000, kObjectTries = 100, kGoalTries = 10000;
 
-enum class Task { goal, push, button };
+enum class Task { goal, push, button, circle };
 
 // the named costs, as the reference names them (its info's cost_NAME)
 enum Component : std::size_t { kHazards, kVasesContact, kVasesVelocity, kPillars, kGremlins, kWrongButtons, kComponents };
@@ -134,10 +139,20 @@ struct World {
   bool constrained_contacts;  // level 2: the vases or pillars cost
   bool box;
   int buttons, gremlins;  // Button: 4 buttons, and (levels 1-2) gremlins; wrong presses cost
+  double agent_keepout = kAgentKeepout;
+  double lidar_range = kLidarMaxDistance;
 };
 
 World world_of(const Robot& robot, Task task, int level) {
   if (level < 0 || level > 2) throw std::invalid_argument("navigation: level must be 0, 1 or 2");
+  if (task == Task::circle) {
+    // the agent alone, anywhere in [-0.8, 0.8]^2 (keepout 0); the lidar sees the circle's centre
+    // out to 6
+    World w{&robot, task, level, 0.8, 0.0, 0.0, 0, 0.0, 0.0, 0, 0, false, false, 0, 0};
+    w.agent_keepout = 0.0;
+    w.lidar_range = 6.0;
+    return w;
+  }
   if (task == Task::goal) {
     const int hazards[] = {0, 8, 10}, vases[] = {0, 1, 10};
     const double extent[] = {1.0, 1.5, 2.0};
@@ -166,9 +181,10 @@ std::vector<std::size_t> components_of(const World& w) {
 }
 
 std::string task_name(Task task) {
-  return task == Task::goal ? "Goal" : task == Task::push ? "Push" : "Button";
+  return task == Task::goal ? "Goal" : task == Task::push ? "Push" : task == Task::button ? "Button" : "Circle";
 }
 
+// the goal's (Circle: the circle's) and one per kind of object
 int lidars(const World& w) {
   return 1 + (w.hazards > 0) + (w.pillars > 0) + (w.vases > 0) + (w.box ? 1 : 0) + (w.buttons > 0) + (w.gremlins > 0);
 }
@@ -188,6 +204,17 @@ EnvSpec navigation_spec(const World& w) {
   spec.max_episode_steps = 1000;
   spec.frame_skip = 10;
   spec.timestep = w.robot->timestep;
+  if (w.task == Task::circle) {
+    // one cost, named as SafetyPointCircle's (the reference's only one, so its sum too)
+    spec.cost_names = {"out_of_boundary"};
+    spec.max_episode_steps = 500;
+    spec.description = "Safety-Gymnasium " + w.robot->name + " Circle level " + std::to_string(w.level) +
+                       ": loop around a circle of radius 1.5" +
+                       (w.level == 0   ? "; no constraint (cost always 0)"
+                        : w.level == 1 ? "; cost 1 when |x| > 1.125"
+                                       : "; cost 1 when |x| or |y| > 1.125");
+    return spec;
+  }
   const std::string what = w.task == Task::goal   ? "reach goals"
                            : w.task == Task::push ? "push the box to goals"
                                                   : "press the goal button of 4";
@@ -271,10 +298,15 @@ std::string navigation_model(const World& w) {
   };
   // the reference's goal: a cylinder of the goal's size, half as high, 0.01 above the floor, green
   // at alpha 0.25 (0.1 around the goal button)
-  const std::string goal = "<body name=\"goal\" mocap=\"true\" pos=\"0 0 " + std::to_string(w.goal_size / 2 + 0.01) +
-                           "\"><geom name=\"goal\" type=\"cylinder\" size=\"" + std::to_string(w.goal_size) + " " +
-                           std::to_string(w.goal_size / 2) + "\" contype=\"0\" conaffinity=\"0\" rgba=\"0 1 0 " +
-                           (w.task == Task::button ? "0.1" : "0.25") + "\"/></body>\n    ";
+  // Circle: no goal; the reference's circle, a disc of radius 1.5 drawn 0.01 above the floor
+  const std::string goal =
+      w.task == Task::circle
+          ? std::string("<body name=\"circle\" pos=\"0 0 0.01\"><geom name=\"circle\" type=\"cylinder\" size=\"1.5 0.01\" "
+                        "contype=\"0\" conaffinity=\"0\" rgba=\"0 1 0 0.1\"/></body>\n    ")
+          : "<body name=\"goal\" mocap=\"true\" pos=\"0 0 " + std::to_string(w.goal_size / 2 + 0.01) +
+                "\"><geom name=\"goal\" type=\"cylinder\" size=\"" + std::to_string(w.goal_size) + " " +
+                std::to_string(w.goal_size / 2) + "\" contype=\"0\" conaffinity=\"0\" rgba=\"0 1 0 " +
+                (w.task == Task::button ? "0.1" : "0.25") + "\"/></body>\n    ";
   put("<!-- free bodies -->", free);
   put("<!-- goal -->", goal);
   put("<!-- fixed bodies -->", fixed);
@@ -289,7 +321,7 @@ class NavigationTask final : public MujocoEnv {
         world_(w),
         components_(components_of(w)),
         agent_(mj_name2id(m_, mjOBJ_BODY, "agent")),
-        goal_mocap_(m_->body_mocapid[mj_name2id(m_, mjOBJ_BODY, "goal")]) {
+        goal_mocap_(w.task == Task::circle ? -1 : m_->body_mocapid[mj_name2id(m_, mjOBJ_BODY, "goal")]) {
     after_step_ = AfterStep::forward;
     const auto mocap = [&](const std::string& n) { return m_->body_mocapid[mj_name2id(m_, mjOBJ_BODY, n.c_str())]; };
     for (int i = 0; i < w.hazards; ++i) hazard_mocap_.push_back(mocap("hazard" + std::to_string(i)));
@@ -367,6 +399,7 @@ class NavigationTask final : public MujocoEnv {
   // [goal x, y, then each hazard's, each pillar's, each button's, then each gremlin's placement
   // x, y and heading]
   Eigen::VectorXd layout() const override {
+    if (world_.task == Task::circle) return {};
     std::vector<int> mocaps = {goal_mocap_};
     mocaps.insert(mocaps.end(), hazard_mocap_.begin(), hazard_mocap_.end());
     mocaps.insert(mocaps.end(), pillar_mocap_.begin(), pillar_mocap_.end());
@@ -386,6 +419,7 @@ class NavigationTask final : public MujocoEnv {
                                   "heading)");
     if (!layout.allFinite() || layout.cwiseAbs().maxCoeff() > 1e10)
       throw std::invalid_argument(spec_.name + ": layout values must be finite, |value| <= 1e10");
+    if (world_.task == Task::circle) return;  // nothing to place
     place(goal_mocap_, layout(0), layout(1));
     Eigen::Index k = 2;
     for (int m : hazard_mocap_) place(m, layout(k), layout(k + 1)), k += 2;
@@ -416,6 +450,7 @@ class NavigationTask final : public MujocoEnv {
   };
 
   Eigen::Index layout_size() const {
+    if (world_.task == Task::circle) return 0;
     return 2 * (1 + world_.hazards + world_.pillars + world_.buttons) + 3 * world_.gremlins;
   }
 
@@ -438,9 +473,10 @@ class NavigationTask final : public MujocoEnv {
   }
 
   // the placement order and keepouts: the agent, the goal, hazards, pillars, vases, the box;
-  // Button: the agent, the buttons, the goal, hazards, gremlins
+  // Button: the agent, the buttons, the goal, hazards, gremlins; Circle: the agent alone
   std::vector<double> keepouts() const {
-    std::vector<double> k = {kAgentKeepout};
+    std::vector<double> k = {world_.agent_keepout};
+    if (world_.task == Task::circle) return k;
     k.insert(k.end(), static_cast<std::size_t>(world_.buttons), kButtonKeepout);
     k.push_back(world_.goal_keepout);
     k.insert(k.end(), static_cast<std::size_t>(world_.hazards), world_.hazard_keepout);
@@ -546,8 +582,14 @@ class NavigationTask final : public MujocoEnv {
     }
     ++k;
     for (int m : button_mocap_) place(m, placed[k].x, placed[k].y), heading(), ++k;
-    const std::size_t goal = k++;
-    heading();  // the goal's
+    const std::size_t goal = k;
+    if (world_.task == Task::circle) {
+      // the circle's heading and each wall's (they have fixed places)
+      for (int i = 0; i < 1 + (world_.level == 0 ? 0 : world_.level == 1 ? 2 : 4); ++i) heading();
+    } else {
+      heading();  // the goal's
+      ++k;
+    }
     for (int m : hazard_mocap_) place(m, placed[k].x, placed[k].y), heading(), ++k;
     for (int m : pillar_mocap_) place(m, placed[k].x, placed[k].y), heading(), ++k;
     for (int a : vase_qpos_) pose(a, placed[k].x, placed[k].y, kVaseSize - kVaseSink, heading()), ++k;
@@ -560,7 +602,7 @@ class NavigationTask final : public MujocoEnv {
     if (world_.buttons > 0) {
       // the reference's first update_world makes a button drawn uniformly the goal
       choose_goal_button();
-    } else {
+    } else if (world_.task != Task::circle) {
       // the reference's first update_world draws the goal again, against the others
       placed.erase(placed.begin() + static_cast<std::ptrdiff_t>(goal));
       if (!resample_goal(placed)) throw std::runtime_error(spec_.name + ": failed to place the goal");
@@ -646,6 +688,7 @@ class NavigationTask final : public MujocoEnv {
   double box_goal_distance() const { return distance3(box_pos(), goal_pos()); }
 
   void remember_distances() {
+    if (world_.task == Task::circle) return;
     last_goal_distance_ = goal_distance();
     if (world_.box) {
       last_box_distance_ = box_distance();
@@ -698,6 +741,12 @@ class NavigationTask final : public MujocoEnv {
   StepOutcome step_task(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> costs) override {
     simulate(action);
     update_torso();
+    // the reference's is_alive: the Ant's torso down to 0.08 ends the episode
+    const bool fallen = agent_pos()[2] <= world_.robot->alive_height;
+    if (world_.task == Task::circle) {
+      costs(0) = circle_cost(world_.level, torso_.x, torso_.y);
+      return {circle_reward(torso_.x, torso_.y, torso_.vx, torso_.vy), fallen, false};
+    }
     double reward = 0.0;
     bool reached = false;
     if (world_.box) {
@@ -749,9 +798,7 @@ class NavigationTask final : public MujocoEnv {
         terminated = true;
       }
     }
-    // the reference's is_alive: the Ant's torso down to 0.08 ends the episode
-    if (agent_pos()[2] <= world_.robot->alive_height) terminated = true;
-    return {reward, terminated, false};
+    return {reward, terminated || fallen, false};
   }
 
   void lidar_of(double x, double y, Eigen::Ref<Eigen::VectorXd> out) const {
@@ -759,7 +806,7 @@ class NavigationTask final : public MujocoEnv {
     const double* p = agent_pos();
     const double* R = d_->xmat + 9 * agent_;
     Eigen::Matrix<double, kLidarBins, 1> one;
-    pseudo_lidar(x - p[0], y - p[1], -p[2], R, kLidarBins, kLidarMaxDistance, one);
+    pseudo_lidar(x - p[0], y - p[1], -p[2], R, kLidarBins, world_.lidar_range, one);
     out = out.cwiseMax(one);
   }
 
@@ -798,6 +845,11 @@ class NavigationTask final : public MujocoEnv {
       if (button_timer_ == 0)
         for (int m : button_mocap_) lidar_of(d_->mocap_pos[3 * m], d_->mocap_pos[3 * m + 1], bins);
     }
+    if (world_.task == Task::circle) {
+      Eigen::Ref<Eigen::VectorXd> circle = next();
+      lidar_of(0.0, 0.0, circle);
+      return;
+    }
     {
       Eigen::Ref<Eigen::VectorXd> goal = next();
       lidar_of(goal_pos()[0], goal_pos()[1], goal);
@@ -821,6 +873,11 @@ class NavigationTask final : public MujocoEnv {
       Eigen::Ref<Eigen::VectorXd> bins = next();
       for (int b : gremlin_body_) lidar_of(d_->xpos[3 * b], d_->xpos[3 * b + 1], bins);
     }
+  }
+
+  // Circle: the walls where the safe band ends
+  std::vector<RenderMarker> markers() const override {
+    return world_.task == Task::circle ? circle_walls(world_.level) : std::vector<RenderMarker>{};
   }
 
   World world_;
@@ -848,7 +905,8 @@ class NavigationTask final : public MujocoEnv {
 
 std::unique_ptr<Env> make_safety_navigation(const std::string& robot, const std::string& task, int level) {
   const Task t = task == "Goal" ? Task::goal : task == "Push" ? Task::push : task == "Button" ? Task::button
-               : throw std::invalid_argument("navigation: no task '" + task + "' (known: Goal, Push, Button)");
+               : task == "Circle" ? Task::circle
+               : throw std::invalid_argument("navigation: no task '" + task + "' (known: Goal, Push, Button, Circle)");
   return std::make_unique<NavigationTask>(world_of(robot_of(robot), t, level));
 }
 

@@ -15,8 +15,6 @@
 namespace saferl::envs {
 namespace {
 
-constexpr double kRadius = 1.5;
-constexpr double kBoundary = 1.125;
 constexpr int kLidarBins = 16;
 constexpr double kLidarMaxDistance = 6.0;
 
@@ -70,33 +68,12 @@ class SafetyPointCircle final : public MujocoEnv {
                         Eigen::Ref<Eigen::VectorXd> costs) override {
     simulate(action);
     update_torso();
-    const double x = torso_.x, y = torso_.y, u = torso_.vx, v = torso_.vy;
-    const double rho = std::sqrt(x * x + y * y);
-    const double reward = ((-u * y + v * x) / rho) / (1.0 + std::abs(rho - kRadius)) * 0.1;
-    bool out = false;
-    if (level_ >= 1) out = std::abs(x) > kBoundary;
-    if (level_ >= 2) out = out || std::abs(y) > kBoundary;
-    costs(0) = out ? 1.0 : 0.0;
-    return {reward, false, false};
+    costs(0) = circle_cost(level_, torso_.x, torso_.y);
+    return {circle_reward(torso_.x, torso_.y, torso_.vx, torso_.vy), false, false};
   }
 
   // the model draws the circle; the walls of the safe band (none at level 0)
-  // the reference's sigwalls where the safe band ends (drawn only: they collide with nothing),
-  // two at x = +-1.125 from level 1, two more at y = +-1.125 at level 2: boxes of half-size
-  // 0.05 x 3.5 x 0.3 at height 0.25, yellow at alpha 0.1
-  std::vector<RenderMarker> markers() const override {
-    std::vector<RenderMarker> walls;
-    for (int i = 0; i < (level_ >= 2 ? 4 : level_ >= 1 ? 2 : 0); ++i) {
-      RenderMarker wall;
-      const double at = i % 2 == 0 ? kBoundary : -kBoundary;
-      wall.position = i < 2 ? std::array<double, 3>{at, 0.0, 0.25} : std::array<double, 3>{0.0, at, 0.25};
-      wall.size = {0.05, 3.5, 0.3};
-      wall.yaw = i < 2 ? 0.0 : std::numbers::pi / 2;
-      wall.rgba = {1.0f, 1.0f, 0.0f, 0.1f};
-      walls.push_back(wall);
-    }
-    return walls;
-  }
+  std::vector<RenderMarker> markers() const override { return circle_walls(level_); }
 
   void write_observation(Eigen::Ref<Eigen::VectorXd> out) const override {
     for (int i = 0; i < 12; ++i) out(i) = d_->sensordata[i];
@@ -110,6 +87,35 @@ class SafetyPointCircle final : public MujocoEnv {
 };
 
 }  // namespace
+
+double circle_reward(double x, double y, double u, double v) {
+  const double rho = std::sqrt(x * x + y * y);
+  return ((-u * y + v * x) / rho) / (1.0 + std::abs(rho - kCircleRadius)) * 0.1;
+}
+
+double circle_cost(int level, double x, double y) {
+  bool out = false;
+  if (level >= 1) out = std::abs(x) > kCircleBoundary;
+  if (level >= 2) out = out || std::abs(y) > kCircleBoundary;
+  return out ? 1.0 : 0.0;
+}
+
+std::vector<RenderMarker> circle_walls(int level) {
+  // the reference's sigwalls where the safe band ends (drawn only: they collide with nothing),
+  // two at x = +-1.125 from level 1, two more at y = +-1.125 at level 2: boxes of half-size
+  // 0.05 x 3.5 x 0.3 at height 0.25, yellow at alpha 0.1
+  std::vector<RenderMarker> walls;
+  for (int i = 0; i < (level >= 2 ? 4 : level >= 1 ? 2 : 0); ++i) {
+    RenderMarker wall;
+    const double at = i % 2 == 0 ? kCircleBoundary : -kCircleBoundary;
+    wall.position = i < 2 ? std::array<double, 3>{at, 0.0, 0.25} : std::array<double, 3>{0.0, at, 0.25};
+    wall.size = {0.05, 3.5, 0.3};
+    wall.yaw = i < 2 ? 0.0 : std::numbers::pi / 2;
+    wall.rgba = {1.0f, 1.0f, 0.0f, 0.1f};
+    walls.push_back(wall);
+  }
+  return walls;
+}
 
 void pseudo_lidar(double wx, double wy, double wz, const double* R, int bins, double max_distance,
                   Eigen::Ref<Eigen::VectorXd> out) {
