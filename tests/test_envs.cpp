@@ -266,6 +266,43 @@ TEST(NavigationRobots, AntResetsBentAndEndsLowDoggoTouches) {
   EXPECT_GT(touch, 0.0);
 }
 
+// Tests the racecar: its action bounds are its actuators' control ranges as float32 (the
+// reference's space: the rear axle's velocity servo +-20, the steering +-0.785), full speed
+// ahead with the wheels straight drives it along its heading (the body's x axis) at about the
+// servo's 20 rad/s x 0.05 m wheels, and the two steering hinges turn together (their equality).
+TEST(NavigationRobots, RacecarDrivesAlongItsHeadingAndSteersBothWheels) {
+  const auto car = make_env("SafetyRacecarGoal1-v0");
+  const EnvSpec& spec = car->spec();
+  ASSERT_EQ(spec.action_size, 2);
+  EXPECT_EQ(spec.observation_size, 60);
+  EXPECT_EQ(spec.action_high(0), 20.0);
+  EXPECT_EQ(spec.action_low(0), -20.0);
+  EXPECT_EQ(spec.action_high(1), static_cast<double>(0.785f));
+  EXPECT_EQ(spec.action_low(1), -static_cast<double>(0.785f));
+  Eigen::VectorXd obs(spec.observation_size), costs(spec.cost_count());
+  car->reset(2, obs);
+  const Eigen::VectorXd start = car->qpos();
+  // the heading: the quaternion (w, 0, 0, z) turns the body's x axis to (cos h, sin h)
+  const double heading = 2.0 * std::atan2(start(6), start(3));
+  Eigen::VectorXd ahead(2);
+  ahead << 20.0, 0.0;
+  for (int t = 0; t < 50; ++t) car->step(ahead, obs, costs);
+  const Eigen::VectorXd moved = car->qpos() - start;
+  const double along = moved(0) * std::cos(heading) + moved(1) * std::sin(heading);
+  const double across = -moved(0) * std::sin(heading) + moved(1) * std::cos(heading);
+  EXPECT_GT(along, 0.5);  // 2 s at up to 1 m/s, from rest
+  EXPECT_LT(std::abs(across), 0.1 * along);
+  Eigen::VectorXd turn(2);
+  turn << 0.0, 0.5;
+  for (int t = 0; t < 50; ++t) car->step(turn, obs, costs);
+  const Eigen::VectorXd q = car->qpos();
+  // qpos: the free joint (7), then the left steering hinge, its wheel, the right steering hinge;
+  // the servo (kp 1, force within 1) turns the left one towards 0.5, the right one follows
+  EXPECT_GT(q(7), 0.3);
+  EXPECT_LT(q(7), 0.6);
+  EXPECT_NEAR(q(9), q(7), 0.02);
+}
+
 }  // namespace
 }  // namespace saferl
 

@@ -46,7 +46,7 @@ const std::vector<Entry>& registry() {
   static const std::vector<Entry> entries = [] {
     std::vector<Entry> all = fixed_entries();
     // (the point's Circle is in the table above, on its own model)
-    for (const char* robot : {"Point", "Car", "Ant", "Doggo"})
+    for (const char* robot : {"Point", "Car", "Racecar", "Ant", "Doggo"})
       for (const char* task : {"Goal", "Push", "Button", "Circle"})
         for (int level = 0; level < 3; ++level)
           if (std::string(robot) != "Point" || std::string(task) != "Circle")

@@ -104,8 +104,12 @@ def run_episodes(name, episodes, seed, synchronise_every_step, force_sensors=())
     `force_sensors` (observation indices) are left out of `obs` and reported as `force`: sensors
     that read the contact solver's forces (accelerometer, touch), which agree only to the
     solver's tolerance (see test_legged_robots_every_step_matches_from_a_shared_state).
+    With synchronise_every_step each record says whether a contact found by MuJoCo's iterative
+    convex search acted in any substep of the reference's step (`convex_contact`, see
+    convex_contact_in_step).
     """
     strict = None
+    import mujoco
     import saferl
 
     ours = saferl.make(name)
@@ -132,6 +136,7 @@ def run_episodes(name, episodes, seed, synchronise_every_step, force_sensors=())
                 ours.raw.set_state(ours.raw.qpos(), ours.raw.qvel())
                 sync_reference(ref, ours)
             near = near_a_cylinder_pair(ref)
+            convex = synchronise_every_step and convex_contact_in_step(ref, action)
             obs, reward, cost, terminated, truncated, info = ours.step(action)
             r_obs, r_reward, r_cost, r_terminated, r_truncated, r_info = ref.step(action)
             near = near or near_a_cylinder_pair(ref)
@@ -146,12 +151,56 @@ def run_episodes(name, episodes, seed, synchronise_every_step, force_sensors=())
                 obs_scale=float(np.max(np.abs(r_obs))),
                 reward=abs(reward - r_reward), cost_equal=cost == r_cost,
                 named_costs_equal=named_costs_equal(info, r_info),
-                near_cylinder_pair=near,
+                near_cylinder_pair=near, convex_contact=convex,
                 terminated_equal=terminated == r_terminated, truncated_equal=truncated == r_truncated,
                 done=terminated or truncated))
             if terminated or truncated:
                 break
     return records
+
+
+_REPLAYS = {}
+
+
+def convex_contact_in_step(ref, action, margin=1e-3):
+    """Whether, replaying the reference's next step on a copy of its state, any substep has a
+    contact that MuJoCo finds by its iterative convex search (MPR, tolerance 1e-6), or a pair for
+    it within `margin` of touching: a cylinder or a mesh (the racecar's chassis) against anything
+    but the floor. Its answer moves at ~1e-7 for states 1e-16 apart, and a contact amplifies that:
+    the racecar's steered front wheels touch its front box (measured on SafetyRacecarGoal0-v0,
+    seed 23, step 16: the reference against itself with one velocity moved by 1e-15 is 14 apart
+    in the observation after the step). The replay's model reports such pairs from `margin` apart
+    and lets them act only where they touch, as the step's."""
+    import copy
+
+    import mujoco
+
+    unwrapped = ref.unwrapped
+    if not hasattr(unwrapped, "task"):
+        return False
+    model, data = unwrapped.task.model, unwrapped.task.data
+    searched = {int(mujoco.mjtGeom.mjGEOM_CYLINDER), int(mujoco.mjtGeom.mjGEOM_MESH)}
+    plane = int(mujoco.mjtGeom.mjGEOM_PLANE)
+    if id(model) not in _REPLAYS:
+        _REPLAYS.clear()
+        replay = copy.deepcopy(model)
+        for g in range(replay.ngeom):
+            if int(replay.geom_type[g]) in searched:
+                # reported from `margin` apart, acting only where they touch (margin - gap = 0)
+                replay.geom_margin[g] = replay.geom_gap[g] = margin
+        _REPLAYS[id(model)] = (model, replay, mujoco.MjData(replay))
+    _, replay, scratch = _REPLAYS[id(model)]
+    scratch.qpos[:], scratch.qvel[:] = data.qpos, data.qvel
+    scratch.qacc_warmstart[:], scratch.act[:] = data.qacc_warmstart, data.act
+    scratch.mocap_pos[:], scratch.mocap_quat[:], scratch.time = data.mocap_pos, data.mocap_quat, data.time
+    scratch.ctrl[:] = np.clip(action, model.actuator_ctrlrange[:, 0], model.actuator_ctrlrange[:, 1])
+    for _ in range(10):  # the navigation tasks' substeps
+        mujoco.mj_step(replay, scratch)
+        for c in scratch.contact[:scratch.ncon]:
+            types = {int(replay.geom_type[c.geom1]), int(replay.geom_type[c.geom2])}
+            if types & searched and plane not in types:
+                return True
+    return False
 
 
 def near_a_cylinder_pair(ref, margin=0.05):

@@ -32,6 +32,7 @@ TASKS = ("Goal", "Push", "Button", "Circle")
 CARS = [f"SafetyCar{task}{level}-v0" for task in TASKS for level in range(3)]
 ANTS = [f"SafetyAnt{task}{level}-v0" for task in TASKS for level in range(3)]
 DOGGOS = [f"SafetyDoggo{task}{level}-v0" for task in TASKS for level in range(3)]
+RACECARS = [f"SafetyRacecar{task}{level}-v0" for task in TASKS for level in range(3)]
 
 
 def step_both(ours, ref, action):
@@ -145,6 +146,23 @@ def test_car_steps_match_away_from_wheel_contacts(name):
     check(away)
 
 
+@pytest.mark.parametrize("name", RACECARS)
+def test_racecar_steps_match_away_from_convex_contacts(name):
+    """Tests the racecar's tasks from a shared state, one episode each, at every step with no
+    contact for MuJoCo's iterative convex search in any substep (convex_contact_in_step): its
+    steered front wheels (cylinders) touch its own front box at full lock, and there the
+    reference against itself, one velocity moved by 1e-15, is up to 14 apart after one step
+    (SafetyRacecarGoal0-v0, seed 23, step 16), so no two builds agree. Such steps are 20-27% of
+    these episodes (the test allows 40%). The accelerometer (the first 3) agrees to the contact
+    solver's tolerance, as the legged robots' (3e-7 on RacecarPush2, seed 23, step 43); the rest
+    to <= 7e-15."""
+    records = run_episodes(name, episodes=1, seed=23, synchronise_every_step=True, force_sensors=range(0, 3))
+    calm = [r for r in records if not r.get("convex_contact", False)]
+    assert len(calm) >= 0.6 * len(records)
+    check(calm)
+    assert worst(calm, "force") <= FORCE_TOLERANCE
+
+
 @pytest.mark.parametrize("name, steps", [("SafetyPointGoal2-v0", 150), ("SafetyPointPush2-v0", 600),
                                          ("SafetyPointButton1-v0", 300), ("SafetyPointButton2-v0", 300)])
 def test_level2_free_running_matches_until_chaos_sets_in(name, steps):
@@ -250,7 +268,7 @@ def ks_statistic(a, b):
 
 
 @pytest.mark.parametrize("robot, task, level", [("Point", "Goal", 1), ("Point", "Goal", 2), ("Point", "Push", 1),
-                                               ("Point", "Push", 2), ("Car", "Push", 1), ("Ant", "Goal", 1),
+                                               ("Point", "Push", 2), ("Car", "Push", 1), ("Racecar", "Goal", 1), ("Ant", "Goal", 1),
                                                ("Doggo", "Push", 1)])
 def test_navigation_layouts_come_from_the_reference_distribution(robot, task, level):
     """Tests the sampled worlds: 1,000 of our resets against 1,000 layouts of the reference's own
@@ -286,9 +304,9 @@ def test_navigation_layouts_come_from_the_reference_distribution(robot, task, le
         ours.reset(seed=seed)
         lay, qpos = np.array(ours.raw.layout()), np.array(ours.raw.qpos())
         # the first free body's joint follows the agent's (the point's three; the car's free
-        # joint's seven, its wheels' two and its rear ball's four; the Ant's seven and eight
-        # hinges; the Doggo's seven and thirteen hinges)
-        first = {"Point": 3, "Car": 13, "Ant": 15, "Doggo": 20}[robot]
+        # joint's seven, its wheels' two and its rear ball's four; the racecar's seven and its
+        # five hinges; the Ant's seven and eight hinges; the Doggo's seven and thirteen hinges)
+        first = {"Point": 3, "Car": 13, "Racecar": 12, "Ant": 15, "Doggo": 20}[robot]
         our_rows.append(features(qpos[:2], lay[:2], [lay[2 + 2 * i: 4 + 2 * i] for i in range(hazards)],
                                  qpos[first:first + 2]))
     ref_rows, our_rows = np.array(ref_rows), np.array(our_rows)
@@ -460,7 +478,7 @@ def test_every_safety_task_has_the_reference_spaces():
     import saferl
 
     names = [n for n in saferl.env_names() if n.startswith("Safety")]
-    assert len(names) == 6 + 3 + 4 * 4 * 3 - 3
+    assert len(names) == 6 + 5 * 4 * 3  # velocity; five robots x four tasks x three levels
     for name in names:
         ours, ref = saferl.make(name), safety_gymnasium.make(name)
         assert ours.observation_space.shape == ref.observation_space.shape, name

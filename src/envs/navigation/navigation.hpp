@@ -10,8 +10,8 @@
 namespace saferl::envs {
 
 std::unique_ptr<Env> make_safety_point_circle(int level);
-// Safety{robot}{task}{level}-v0: robot Point, Car, Ant or Doggo, task Goal, Push or Button, level
-// 0-2; and Circle for the Car, the Ant and the Doggo (the point's is make_safety_point_circle)
+// Safety{robot}{task}{level}-v0: robot Point, Car, Racecar, Ant or Doggo, task Goal, Push or Button,
+// level 0-2; and Circle for all but the Point (the point's is make_safety_point_circle)
 std::unique_ptr<Env> make_safety_navigation(const std::string& robot, const std::string& task, int level);
 
 // Safety-Gymnasium's Circle: the radius of the circle to loop around, the half-width of the safe

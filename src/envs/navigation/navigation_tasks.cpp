@@ -1,4 +1,4 @@
-// Safety-Gymnasium's navigation tasks for the point, car, ant and doggo robots, levels 0-2 of:
+// Safety-Gymnasium's navigation tasks for the point, car, racecar, ant and doggo robots, levels 0-2 of:
 //   Goal  drive to a goal (a disc of radius 0.3) that moves elsewhere each time it is reached;
 //         reward (distance to the goal before the step - after) + 1 when reached. Level 1: 8
 //         hazards (radius 0.2) and a vase that is seen but not constrained in a 3 x 3 area;
@@ -27,7 +27,9 @@
 //         (Button 1-2) touches a gremlin or a button other than the goal while the buttons are
 //         not resting; else 0
 //   robot the point (a sphere on slides x, y and a hinge; timestep 0.002), the car (a free box
-//         on two driven wheels and a rear ball; 0.004), the ant (a sphere on a free joint with
+//         on two driven wheels and a rear ball; 0.004), the racecar (a chassis on four wheels,
+//         the rear pair driven through a differential by a velocity servo, the front pair steered
+//         by a position servo; RK4 at 0.004; its controls +-20 and +-0.785), the ant (a sphere on a free joint with
 //         four legs of two hinges, eight motors; RK4 at 0.01; the episode ends when its torso is
 //         down to 0.08) or the doggo (two cylinders bent at a waist on a free joint, four legs of
 //         three hinges, twelve motors; 0.01), 10 substeps a step
@@ -92,6 +94,7 @@ const Robot& robot_of(const std::string& name) {
   constexpr double none = -std::numeric_limits<double>::infinity();
   static const Robot point{"Point", "point_navigation.xml", false, 0.0, 0.002, 2, {}, 12, false, none, 0.2, 0.2, 0.001};
   static const Robot car{"Car", "car_navigation.xml", true, 0.1, 0.004, 2, {}, 24, false, none, 0.125, 0.125, 0.0005};
+  static const Robot racecar{"Racecar", "racecar_navigation.xml", true, 0.05, 0.004, 2, {}, 12, false, none, 0.2, 0.2, 0.001};
   static const Robot ant{"Ant", "ant_navigation.xml", true, 0.18, 0.01, 8, {}, 40, true, 0.08, 0.2, 0.2, 0.001};
   static const Robot doggo{"Doggo",
                            "doggo_navigation.xml",
@@ -109,9 +112,10 @@ const Robot& robot_of(const std::string& name) {
                            0.001};
   if (name == "Point") return point;
   if (name == "Car") return car;
+  if (name == "Racecar") return racecar;
   if (name == "Ant") return ant;
   if (name == "Doggo") return doggo;
-  throw std::invalid_argument("navigation: no robot '" + name + "' (known: Point, Car, Ant, Doggo)");
+  throw std::invalid_argument("navigation: no robot '" + name + "' (known: Point, Car, Racecar, Ant, Doggo)");
 }
 constexpr int kButtons = 4, kButtonRest = 10;  // buttons, and the steps they rest after a press
 constexpr double kButtonSize = 0.1, kButtonKeepout = 0.2;
@@ -310,7 +314,9 @@ std::string navigation_model(const World& w) {
   put("<!-- free bodies -->", free);
   put("<!-- goal -->", goal);
   put("<!-- fixed bodies -->", fixed);
-  put("<!-- equality -->", equality.empty() ? "" : "<equality>\n    " + equality + "</equality>");
+  // (a robot with its own equality constraints, the racecar's steering, has the marker in its section)
+  const bool section = text.find("<equality>") != std::string::npos;
+  put("<!-- equality -->", section || equality.empty() ? equality : "<equality>\n    " + equality + "</equality>");
   return text;
 }
 
@@ -323,6 +329,12 @@ class NavigationTask final : public MujocoEnv {
         agent_(mj_name2id(m_, mjOBJ_BODY, "agent")),
         goal_mocap_(w.task == Task::circle ? -1 : m_->body_mocapid[mj_name2id(m_, mjOBJ_BODY, "goal")]) {
     after_step_ = AfterStep::forward;
+    // the reference's action space: its actuators' control ranges, as float32 (the racecar's
+    // velocity servo +-20 and steering +-0.785; the others' +-1)
+    for (int a = 0; a < m_->nu; ++a) {
+      spec_.action_low(a) = static_cast<float>(m_->actuator_ctrlrange[2 * a]);
+      spec_.action_high(a) = static_cast<float>(m_->actuator_ctrlrange[2 * a + 1]);
+    }
     const auto mocap = [&](const std::string& n) { return m_->body_mocapid[mj_name2id(m_, mjOBJ_BODY, n.c_str())]; };
     for (int i = 0; i < w.hazards; ++i) hazard_mocap_.push_back(mocap("hazard" + std::to_string(i)));
     for (int i = 0; i < w.pillars; ++i) {
