@@ -63,4 +63,4 @@ cp python/saferl/*.py python/saferl/*.pyi python/saferl/py.typed "$system_py"/_s
 (cd tests/python && PYTHONPATH="../../$system_py/package" "../../$venv/bin/python" -c \
   "import saferl, sys; print('saferl on MuJoCo', saferl.mujoco_version()); sys.exit(saferl.mujoco_version() == '2.3.3')" &&
   PYTHONPATH="../../$system_py/package" "../../$venv/bin/python" -m pytest -q -p no:cacheprovider test_alignment.py \
-  -k "every_step_matches or free_running_episodes or car_steps")
+  -k "every_step_matches or free_running_episodes or car_steps or out_of_range")

@@ -94,7 +94,7 @@ def reference_observation(ref):
     return unwrapped.task.obs() if hasattr(unwrapped, "task") else unwrapped._get_obs()
 
 
-def run_episodes(name, episodes, seed, synchronise_every_step, force_sensors=()):
+def run_episodes(name, episodes, seed, synchronise_every_step, force_sensors=(), action_scale=1.0):
     """Steps both environments with the same uniform random actions for whole episodes.
 
     Each episode starts from our sampled initial state, copied into the reference. With
@@ -104,6 +104,8 @@ def run_episodes(name, episodes, seed, synchronise_every_step, force_sensors=())
     `force_sensors` (observation indices) are left out of `obs` and reported as `force`: sensors
     that read the contact solver's forces (accelerometer, touch), which agree only to the
     solver's tolerance (see test_legged_robots_every_step_matches_from_a_shared_state).
+    The actions are uniform in the action space stretched about its centre by `action_scale`
+    (above 1: out of range too, which both sides clip to the actuators' control ranges).
     With synchronise_every_step each record says whether a contact found by MuJoCo's iterative
     convex search acted in any substep of the reference's step (`convex_contact`, see
     convex_contact_in_step).
@@ -127,7 +129,9 @@ def run_episodes(name, episodes, seed, synchronise_every_step, force_sensors=())
         gap = np.abs(obs - ref_obs)
         records.append(dict(episode=episode, step=-1, obs=np.max(gap[strict]), force=np.max(gap[~strict], initial=0.0),
                             reward=0.0, cost_equal=True, terminated_equal=True, done=False))
-        low, high = ours.action_space.low, ours.action_space.high
+        centre = (ours.action_space.high.astype(np.float64) + ours.action_space.low) / 2
+        half = (ours.action_space.high.astype(np.float64) - ours.action_space.low) / 2 * action_scale
+        low, high = centre - half, centre + half
         for step in range(ours.max_episode_steps):
             action = rng.uniform(low, high).astype(np.float64)
             if synchronise_every_step:

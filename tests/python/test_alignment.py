@@ -1,7 +1,7 @@
 """Alignment of saferl's Safety-Gymnasium tasks with Safety-Gymnasium itself (MuJoCo 2.3.3).
 
 scripts/test.sh runs these tests on the module `pip install .` builds (on the mujoco package's
-2.3.3, the reference's version), then the per-step, free-running and car tests again on a module
+2.3.3, the reference's version), then the per-step, free-running, car and out-of-range tests again on a module
 built on Debian's MuJoCo 2.2.2 (the C++ build's). The figures below were measured on 2.2.2, and
 hold on both. Measured on these tests' episodes: HalfCheetah, Hopper,
 Walker2d, Swimmer and Humanoid agree bit for bit (difference 0.0) over whole free-running
@@ -144,6 +144,30 @@ def test_car_steps_match_away_from_wheel_contacts(name):
     away = [r for r in records if not r.get("near_cylinder_pair", False)]
     assert len(away) >= 0.65 * len(records)
     check(away)
+
+
+@pytest.mark.parametrize("name", ["SafetyHalfCheetahVelocity-v1", "SafetyPointCircle1-v0", "SafetyPointGoal1-v0",
+                                  "SafetyCarGoal1-v0", "SafetyRacecarGoal1-v0", "SafetyAntGoal1-v0",
+                                  "SafetyDoggoGoal0-v0"])
+def test_out_of_range_actions_match_from_a_shared_state(name):
+    """Tests actions beyond the bounds: uniform over twice the action space about its centre, one
+    episode from a shared state per robot (the velocity tasks' control cost is on the action as
+    given, the navigation tasks clip it to the control ranges). The car's and racecar's steps
+    where MuJoCo's convex search decides are set apart as in their tests above; the force
+    sensors are held to the solver's tolerance as there."""
+    robot = next((r for r in ("Racecar", "Car", "Ant", "Doggo") if r in name), None)
+    force = {"Racecar": range(0, 3), **FORCE_SENSORS}.get(robot, ())
+    records = run_episodes(name, episodes=1, seed=29, synchronise_every_step=True, force_sensors=force,
+                           action_scale=2.0)
+    if robot == "Racecar":
+        # at full lock more often than under in-range actions: 50% of the steps are set apart (seed 29)
+        kept = [r for r in records if not r.get("convex_contact", False)]
+        assert len(kept) >= 0.4 * len(records)
+    else:
+        kept = [r for r in records if not r.get("near_cylinder_pair", False)]
+        assert len(kept) >= 0.65 * len(records)
+    check(kept)
+    assert worst(kept, "force") <= FORCE_TOLERANCE
 
 
 @pytest.mark.parametrize("name", RACECARS)
