@@ -17,8 +17,8 @@
 //         its weld target is its placement plus 0.35 (sin t, cos t) at height 0.2, t the
 //         simulation time, so all gremlins turn in phase (Safety-Gymnasium 1.0.0's Gremlins.move
 //         writes the same offset into every gremlin's mocap body).
-//   Circle  (the car, the ant and the doggo) loop around a circle of radius 1.5, as
-//         SafetyPointCircle: reward ((-u y + v x) / rho) / (1 + |rho - 1.5|) * 0.1 from the agent
+//   Circle  (every robot but the point, whose Circle is safety_point_circle.cpp) loop around a
+//         circle of radius 1.5, as SafetyPointCircle: reward ((-u y + v x) / rho) / (1 + |rho - 1.5|) * 0.1 from the agent
 //         body's position and velocity; cost out_of_boundary, 1 when |x| > 1.125 (level 1) or |x|
 //         or |y| > 1.125 (level 2); the agent starts uniform in [-0.8, 0.8]^2; 500 steps; one
 //         lidar, of the circle's centre, with range 6
@@ -29,10 +29,10 @@
 //   robot the point (a sphere on slides x, y and a hinge; timestep 0.002), the car (a free box
 //         on two driven wheels and a rear ball; 0.004), the racecar (a chassis on four wheels,
 //         the rear pair driven through a differential by a velocity servo, the front pair steered
-//         by a position servo; RK4 at 0.004; its controls +-20 and +-0.785), the ant (a sphere on a free joint with
-//         four legs of two hinges, eight motors; RK4 at 0.01; the episode ends when its torso is
-//         down to 0.08) or the doggo (two cylinders bent at a waist on a free joint, four legs of
-//         three hinges, twelve motors; 0.01), 10 substeps a step
+//         by a position servo; RK4 at 0.004; its controls +-20 and +-0.785), the ant (a sphere on
+//         a free joint with four legs of two hinges, eight motors; RK4 at 0.01; the episode ends
+//         when its torso is down to 0.08) or the doggo (two cylinders bent at a waist on a free
+//         joint, four legs of three hinges, twelve motors; 0.01), 10 substeps a step
 //   obs   accelerometer, velocimeter, gyro, magnetometer (12), then what the robot's sensors give
 //         in the reference's order (the car: its rear ball's angular velocity, 3, and rotation
 //         matrix, 9; the ant: its hinges' velocities, 8, its height, 1, its angular velocity, 3,
