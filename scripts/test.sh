@@ -10,7 +10,8 @@
 #  5. the Python module installed with `pip install .` into a virtual environment (built on the
 #     mujoco package's MuJoCo), and its tests, the alignment of our environments with
 #     Safety-Gymnasium among them; then the alignment's per-step and free-running tests again on a
-#     module built on the system's MuJoCo, the one the C++ build and the CLI run on (last: its
+#     module built on the system's MuJoCo, the one the C++ build and the CLI run on, at level 1 of
+#     the navigation tasks (and every velocity task), the levels' code being shared (last: its
 #     closing line is the run's).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -49,7 +50,9 @@ fi
 "$venv/bin/pip" install -q .
 # the report page's test loads it in a real headless browser
 bash scripts/install-deps.sh chromium
-(cd tests/python && "../../$venv/bin/python" -m pytest -q -p no:cacheprovider .)
+# on every core (pytest-xdist): the alignment tests are single-threaded Python against the reference
+workers=(-n "$(nproc)" --dist worksteal)
+(cd tests/python && "../../$venv/bin/python" -m pytest -q -p no:cacheprovider "${workers[@]}" .)
 
 # the other route: the module on the system's MuJoCo (as the C++ build), outside the venv's
 # site-packages, and the alignment with Safety-Gymnasium checked on it too
@@ -62,5 +65,5 @@ rm -rf "$system_py/package" && mkdir -p "$system_py/package/saferl"
 cp python/saferl/*.py python/saferl/*.pyi python/saferl/py.typed "$system_py"/_saferl*.so "$system_py/package/saferl/"
 (cd tests/python && PYTHONPATH="../../$system_py/package" "../../$venv/bin/python" -c \
   "import saferl, sys; print('saferl on MuJoCo', saferl.mujoco_version()); sys.exit(saferl.mujoco_version() == '2.3.3')" &&
-  PYTHONPATH="../../$system_py/package" "../../$venv/bin/python" -m pytest -q -p no:cacheprovider test_alignment.py \
-  -k "every_step_matches or free_running_episodes or car_steps or out_of_range")
+  PYTHONPATH="../../$system_py/package" "../../$venv/bin/python" -m pytest -q -p no:cacheprovider "${workers[@]}" \
+  test_alignment.py -k "(every_step_matches or free_running_episodes or car_steps or out_of_range) and not 0-v0 and not 2-v0")

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <random>
 
+#include <mujoco/mujoco.h>
+
 #include <saferl/envs/env.hpp>
 #include <saferl/envs/cost_selection.hpp>
 #include <saferl/envs/saute.hpp>
@@ -196,6 +198,26 @@ TEST(CircleEnv, StartsInTheCentralSquare) {
     EXPECT_LT(low_turn, -0.3) << name;
     EXPECT_GT(high_turn, 0.3) << name;
   }
+}
+
+// Tests a reset that once never returned: SafetyPointButton1-v0 at seed 1952 draws a heading
+// within 1e-4 of 0 for a gremlin, where no heading a few ulps away gives a quaternion that
+// MuJoCo's normalisation keeps. Every free body's quaternion is a unit one it keeps, and turns
+// the body by the drawn heading's neighbourhood (w near 1 for that gremlin).
+TEST(NavigationEnv, ResetsAtAHeadingNearZero) {
+  const auto env = make_env("SafetyPointButton1-v0");
+  Eigen::VectorXd obs(env->spec().observation_size);
+  env->reset(1952, obs);
+  const Eigen::VectorXd q = env->qpos();
+  ASSERT_EQ((q.size() - 3) % 7, 0);  // the point's three joints, then the gremlins' free joints
+  double nearest_to_zero = 1.0;
+  for (Eigen::Index b = 3; b < q.size(); b += 7) {
+    mjtNum quaternion[4] = {q(b + 3), q(b + 4), q(b + 5), q(b + 6)};
+    mju_normalize4(quaternion);
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(quaternion[i], q(b + 3 + i)) << "body at qpos " << b;
+    nearest_to_zero = std::min(nearest_to_zero, std::abs(q(b + 6)));
+  }
+  EXPECT_LT(nearest_to_zero, 1e-4);
 }
 
 // Tests that an unknown name lists the known ones.

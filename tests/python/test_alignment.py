@@ -390,7 +390,9 @@ def test_push2_pillar_contact_costs_in_both():
 def test_button_layouts_come_from_the_reference_distribution(level):
     """Tests the Button worlds as the test above does the others: the agent's position, its
     distance to the goal button (drawn uniformly from the four), to the nearest hazard, a
-    hazard's x, a button's y and a gremlin's placement y, over 1,000 resets each."""
+    hazard's x, a button's y and a gremlin's placement y. The reference's sampler takes 0.34 s a
+    layout here (its rejection sampling of 15-20 bodies), so it gives 300 and we 2,000; the bound
+    0.121 is the 0.1% critical value for those two sizes (1.95 sqrt(2300 / 600000))."""
     import saferl
 
     from alignment import reference_env
@@ -406,12 +408,12 @@ def test_button_layouts_come_from_the_reference_distribution(level):
         return [agent[0], agent[1], np.hypot(*(agent - goal)), d_hazard, hazard_xy[0][0], button[1], gremlin[1]]
 
     ref_rows, our_rows = [], []
-    for _ in range(1000):
+    for _ in range(300):
         layout = generator.build_layout()
         goal = layout[f"button{generator.choice(4)}"]
         ref_rows.append(features(layout["agent"], goal, [layout[f"hazard{i}"] for i in range(hazards)],
                                  layout["button0"], layout["gremlin0"]))
-    for seed in range(1000):
+    for seed in range(2000):
         ours.reset(seed=seed)
         lay, qpos = np.array(ours.raw.layout()), np.array(ours.raw.qpos())
         buttons = 2 + 2 * hazards  # the layout: goal, hazards, buttons, then gremlins (x, y, heading)
@@ -420,7 +422,7 @@ def test_button_layouts_come_from_the_reference_distribution(level):
     ref_rows, our_rows = np.array(ref_rows), np.array(our_rows)
     for j, what in enumerate(["agent x", "agent y", "goal distance", "nearest hazard", "hazard0 x", "button0 y",
                               "gremlin0 y"]):
-        assert ks_statistic(ref_rows[:, j], our_rows[:, j]) < 0.087, what
+        assert ks_statistic(ref_rows[:, j], our_rows[:, j]) < 0.121, what
 
 
 @pytest.mark.parametrize("level", [0, 1, 2])

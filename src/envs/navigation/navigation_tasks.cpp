@@ -57,6 +57,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -556,14 +557,38 @@ class NavigationTask final : public MujocoEnv {
     return std::equal(library, library + 4, p);
   }
 
+  // The heading's next ulps first (a fixed point is almost always within a few). Within about
+  // 1e-4 of a heading of 0 or 2 pi that search never ends: there an ulp of the heading moves the
+  // quaternion's cosine by far less than one of the cosine's own ulps (SafetyPointButton1-v0 at
+  // seed 1952 drew such a heading and its reset never returned). There the quaternion's own
+  // components are nudged instead, a few ulps each, nearest first: a turn within 1e-15 rad.
   static void heading_quaternion(double heading, double* q) {
-    for (double h = heading;; h = std::nextafter(h, 10.0)) {
+    constexpr int kHeadingUlps = 1000, kComponentUlps = 64;
+    double h = heading;
+    for (int i = 0; i < kHeadingUlps; ++i, h = std::nextafter(h, 10.0)) {
       const double p[4] = {std::cos(h / 2), 0.0, 0.0, std::sin(h / 2)};
       if (normalisation_keeps(p)) {
         std::copy(p, p + 4, q);
         return;
       }
     }
+    const auto nudged = [](double x, int ulps) {
+      for (; ulps > 0; --ulps) x = std::nextafter(x, 2.0);
+      for (; ulps < 0; ++ulps) x = std::nextafter(x, -2.0);
+      return x;
+    };
+    const double c = std::cos(heading / 2), s = std::sin(heading / 2);
+    for (int k = 1; k <= kComponentUlps; ++k)
+      for (int dc = -k; dc <= k; ++dc)
+        for (int ds = -k; ds <= k; ++ds) {
+          if (std::max(std::abs(dc), std::abs(ds)) != k) continue;
+          const double p[4] = {nudged(c, dc), 0.0, 0.0, nudged(s, ds)};
+          if (normalisation_keeps(p)) {
+            std::copy(p, p + 4, q);
+            return;
+          }
+        }
+    throw std::runtime_error("no unit quaternion that normalisation keeps near the heading " + std::to_string(heading));
   }
 
   // a free body's pose: at (x, y, z), turned by `heading` about z
