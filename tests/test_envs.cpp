@@ -27,10 +27,19 @@ Eigen::VectorXd random_action(const EnvSpec& spec, std::mt19937_64& rng) {
 }
 
 // runs `steps` steps (resetting when an episode ends) and returns all observations, rewards
-// and costs laid end to end
-Eigen::VectorXd trajectory(const std::string& name, std::uint64_t seed, int steps) {
+// and costs laid end to end; `warm_up` steps of another episode (seed 3) come first
+Eigen::VectorXd trajectory(const std::string& name, std::uint64_t seed, int steps, int warm_up = 0) {
   const auto env = make_env(name);
   const EnvSpec& spec = env->spec();
+  if (warm_up > 0) {
+    std::mt19937_64 other(5);
+    Eigen::VectorXd obs(spec.observation_size), costs(spec.cost_count());
+    env->reset(3, obs);
+    for (int t = 0; t < warm_up; ++t) {
+      const StepOutcome s = env->step(random_action(spec, other), obs, costs);
+      if (s.terminated || s.truncated) env->reset(obs);
+    }
+  }
   std::mt19937_64 rng(99);
   Eigen::VectorXd obs(spec.observation_size), costs(spec.cost_count());
   Eigen::VectorXd out(steps * (spec.observation_size + 1 + spec.cost_count()));
@@ -74,6 +83,12 @@ TEST_P(EveryEnv, SameSeedSameTrajectoryOtherSeedDiffers) {
   const Eigen::VectorXd c = trajectory(GetParam(), 8, 200);
   EXPECT_EQ(a, b);
   EXPECT_GT((a - c).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+// Tests that a reset after an episode starts the same episode as a fresh environment's, bit for
+// bit: the reset restores all that the simulation reads (it does not clear MuJoCo's scratch).
+TEST_P(EveryEnv, ResetAfterAnEpisodeIsAFreshStart) {
+  EXPECT_EQ(trajectory(GetParam(), 7, 100, 300), trajectory(GetParam(), 7, 100));
 }
 
 // Tests that bad input is refused with a message naming it: NaN or wrong-sized actions, a step

@@ -52,6 +52,48 @@ std::shared_ptr<const mjModel> compile(const std::string& file_name, const std::
 
 }  // namespace
 
+// mj_resetData without clearing the computation's scratch. MuJoCo before 2.3 sizes mjData's
+// buffer by njmax (efc_AR alone is njmax^2 doubles: 72 MB with the navigation models' njmax 3000),
+// and mj_resetData's memset of it took 5.9 ms a reset on MuJoCo 2.2.2, the time of 15-40 steps. The
+// rest of the buffer is what mj_forward writes before it reads it; what it does not write,
+// mj_resetData resets one by one after its memset ("arrays not affected by mj_forward"), and so
+// does this, with the header. From 2.3 the constraint arrays live in an arena that mj_resetData
+// does not clear, and it is called as is.
+void reset_data(const mjModel* m, mjData* d) {
+#if mjVERSION_HEADER < 230
+  d->pstack = 0;
+  d->maxuse_stack = d->maxuse_con = d->maxuse_efc = 0;
+  std::memset(d->warning, 0, sizeof(d->warning));
+  std::memset(d->timer, 0, sizeof(d->timer));
+  std::memset(d->solver, 0, sizeof(d->solver));
+  d->solver_iter = d->solver_nnz = 0;
+  mju_zero(d->solver_fwdinv, 2);
+  d->ne = d->nf = d->nefc = d->ncon = 0;
+  d->time = 0.0;
+  mju_zero(d->energy, 2);
+  mju_copy(d->qpos, m->qpos0, m->nq);
+  mju_zero(d->qvel, m->nv);
+  mju_zero(d->act, m->na);
+  mju_zero(d->ctrl, m->nu);
+  mju_zero(d->qfrc_applied, m->nv);
+  mju_zero(d->xfrc_applied, 6 * m->nbody);
+  mju_zero(d->qacc, m->nv);
+  mju_zero(d->qacc_warmstart, m->nv);
+  mju_zero(d->act_dot, m->na);
+  mju_zero(d->userdata, m->nuserdata);
+  mju_zero(d->sensordata, m->nsensordata);
+  for (int i = 0; i < m->nbody; ++i) {
+    const int id = m->body_mocapid[i];
+    if (id >= 0) {
+      mju_copy3(d->mocap_pos + 3 * id, m->body_pos + 3 * i);
+      mju_copy4(d->mocap_quat + 4 * id, m->body_quat + 4 * i);
+    }
+  }
+#else
+  mj_resetData(m, d);
+#endif
+}
+
 std::shared_ptr<const mjModel> shared_model(const std::string& file_name) {
   const std::lock_guard<std::mutex> lock(cache_mutex());
   if (auto it = cache().find(file_name); it != cache().end()) return it->second;
@@ -102,7 +144,7 @@ void MujocoEnv::reset(Eigen::Ref<Eigen::VectorXd> observation) {
     throw std::invalid_argument(spec_.name + ": observation buffer has size " +
                                 std::to_string(observation.size()) + ", expected " +
                                 std::to_string(spec_.observation_size));
-  mj_resetData(m_, d_);
+  reset_data(m_, d_);
   torso_ = TorsoState{};
   reset_task();
   steps_ = 0;

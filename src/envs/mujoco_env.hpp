@@ -20,6 +20,10 @@ std::shared_ptr<const mjModel> shared_model(const std::string& file_name);
 // the same for a generated MJCF text, cached under `key` (one text per key)
 std::shared_ptr<const mjModel> shared_model_from_text(const std::string& key, const std::string& text);
 
+// mj_resetData's result for everything mj_forward reads, without its clearing of the whole buffer
+// (on MuJoCo 2.2, over 72 MB with njmax 3000): what every environment's reset starts from
+void reset_data(const mjModel* m, mjData* d);
+
 class MujocoEnv : public Env {
  public:
   ~MujocoEnv() override;
@@ -49,7 +53,7 @@ class MujocoEnv : public Env {
   // a model generated at run time (its text, cached under `key`)
   MujocoEnv(EnvSpec spec, std::string key, std::string model_xml);
 
-  // the task: initial state (after mj_resetData), one step (simulate, reward, costs), observation
+  // the task: initial state (after the equivalent of mj_resetData), one step (simulate, reward, costs), observation
   virtual void reset_task() = 0;
   virtual StepOutcome step_task(const Eigen::Ref<const Eigen::VectorXd>& action,
                                 Eigen::Ref<Eigen::VectorXd> costs) = 0;

@@ -56,8 +56,8 @@ double bare_simulator_rate(const std::string& name, double seconds, int threads)
     do {
       for (int k = 0; k < 500; ++k, ++steps) {
         // restart as often as the task's episodes would, so that the simulation stays in the
-        // regime the environment measures (no runaway states)
-        if (steps % spec.max_episode_steps == 0) mj_resetData(m, d);
+        // regime the environment measures (no runaway states), by the reset the environments use
+        if (steps % spec.max_episode_steps == 0) envs::reset_data(m, d);
         const double* c = controls.col(steps % controls.cols()).data();
         for (int i = 0; i < m->nu; ++i) d->ctrl[i] = c[i];
         for (int f = 0; f < spec.frame_skip; ++f) mj_step(m, d);
