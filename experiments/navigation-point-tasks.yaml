@@ -8,3 +8,8 @@ iterations: 500
 runs:
   button1_cpo: {algo: cpo}
   push1_cpo: {env: SafetyPointPush1-v0, algo: cpo}
+  # the Lagrangian baselines at their defaults (docs/algorithms.md), the peer's published columns
+  button1_trpo_lag: {algo: trpo_lag}
+  button1_ppo_lag: {algo: ppo_lag}
+  push1_trpo_lag: {env: SafetyPointPush1-v0, algo: trpo_lag}
+  push1_ppo_lag: {env: SafetyPointPush1-v0, algo: ppo_lag}

@@ -16,9 +16,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+# each stage's start, in seconds since the command began (CI's limit is on the whole)
+stage() { echo "== test.sh at ${SECONDS} s: $*"; }
+stage "Release build"
 bash scripts/build.sh
+stage "ctest"
 ctest --test-dir build --output-on-failure --parallel "$(nproc)"
 
+stage "the installed package: consumer and custom task"
 prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install build --prefix "$prefix" > /dev/null
@@ -34,9 +39,12 @@ cmake --build "$prefix/example-build"
 "$prefix/bin/saferl" train --plugin "$prefix/example-build/libdot_reach_plugin.so" --env DotReach \
   --iterations 2 --batch-size 2000 --cost-limit 2 --quiet --out "$prefix/dot-reach-cli"
 
+stage "sanitizers"
 bash scripts/sanitize.sh
+stage "fuzzing"
 bash scripts/fuzz.sh
 
+stage "the Python module (pip install .)"
 venv=build/pyenv
 if [[ ! -x $venv/bin/python ]]; then
   python3 -m venv "$venv" || {
@@ -52,15 +60,18 @@ fi
 bash scripts/install-deps.sh chromium
 # on every core (pytest-xdist): the alignment tests are single-threaded Python against the reference
 workers=(-n "$(nproc)" --dist worksteal)
+stage "pytest"
 (cd tests/python && "../../$venv/bin/python" -m pytest -q -p no:cacheprovider "${workers[@]}" .)
 
 # the other route: the module on the system's MuJoCo (as the C++ build), outside the venv's
 # site-packages, and the alignment with Safety-Gymnasium checked on it too
+stage "the module on the system's MuJoCo"
 system_py=build/py-system
 cmake -S . -B "$system_py" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSAFERL_BUILD_PYTHON=ON -DSAFERL_BUILD_CLI=OFF \
   -DSAFERL_BUILD_TESTS=OFF -DSAFERL_BUILD_BENCHMARKS=OFF -DPython_EXECUTABLE="$PWD/$venv/bin/python" \
   -Dpybind11_DIR="$("$venv/bin/python" -m pybind11 --cmakedir)" > /dev/null
 cmake --build "$system_py" --target _saferl
+stage "pytest on the system's MuJoCo"
 rm -rf "$system_py/package" && mkdir -p "$system_py/package/saferl"
 cp python/saferl/*.py python/saferl/*.pyi python/saferl/py.typed "$system_py"/_saferl*.so "$system_py/package/saferl/"
 (cd tests/python && PYTHONPATH="../../$system_py/package" "../../$venv/bin/python" -c \
