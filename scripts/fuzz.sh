@@ -12,7 +12,8 @@ cd "$(dirname "$0")/.."
 # ccache keys on paths relative to the checkout: a fresh clone (CI) reuses what a build here cached
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 bash scripts/install-deps.sh clang libclang-rt-14-dev
-CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSAFERL_FUZZ=ON \
+CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -gline-tables-only -DNDEBUG" -DSAFERL_FUZZ=ON \
   -DSAFERL_SANITIZE=address,undefined -DSAFERL_BUILD_TESTS=OFF -DSAFERL_BUILD_BENCHMARKS=OFF -DSAFERL_WITH_MPI=OFF
 cmake --build build-fuzz --parallel "$(nproc)" --target fuzz_config fuzz_checkpoint fuzz_experiment fuzz_tensorboard
 seconds=${FUZZ_SECONDS:-120}  # a cap: the runs below take about a minute each here

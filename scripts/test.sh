@@ -59,14 +59,16 @@ fi
 # the report page's test loads it in a real headless browser
 bash scripts/install-deps.sh chromium
 # on every core (pytest-xdist): the alignment tests are single-threaded Python against the reference
-workers=(-n "$(nproc)" --dist worksteal)
+workers=(-n "$(nproc)" --dist worksteal --durations=15)
 stage "pytest"
 (cd tests/python && "../../$venv/bin/python" -m pytest -q -p no:cacheprovider "${workers[@]}" .)
 
 # the other route: the module on the system's MuJoCo (as the C++ build), outside the venv's
 # site-packages, and the alignment with Safety-Gymnasium checked on it too
 stage "the module on the system's MuJoCo"
-system_py=build/py-system
+# (a sibling of build/, so that ccache sees the library's sources by the same relative paths and
+# reuses the Release build's objects: only the module itself compiles)
+system_py=build-py-system
 cmake -S . -B "$system_py" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSAFERL_BUILD_PYTHON=ON -DSAFERL_BUILD_CLI=OFF \
   -DSAFERL_BUILD_TESTS=OFF -DSAFERL_BUILD_BENCHMARKS=OFF -DPython_EXECUTABLE="$PWD/$venv/bin/python" \
   -Dpybind11_DIR="$("$venv/bin/python" -m pybind11 --cmakedir)" > /dev/null

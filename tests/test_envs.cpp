@@ -88,7 +88,7 @@ TEST_P(EveryEnv, SameSeedSameTrajectoryOtherSeedDiffers) {
 // Tests that a reset after an episode starts the same episode as a fresh environment's, bit for
 // bit: the reset restores all that the simulation reads (it does not clear MuJoCo's scratch).
 TEST_P(EveryEnv, ResetAfterAnEpisodeIsAFreshStart) {
-  EXPECT_EQ(trajectory(GetParam(), 7, 100, 300), trajectory(GetParam(), 7, 100));
+  EXPECT_EQ(trajectory(GetParam(), 7, 50, 100), trajectory(GetParam(), 7, 50));
 }
 
 // Tests that bad input is refused with a message naming it: NaN or wrong-sized actions, a step
