@@ -26,8 +26,9 @@ Eigen::VectorXd random_action(const EnvSpec& spec, std::mt19937_64& rng) {
   return a;
 }
 
-// runs `steps` steps (resetting when an episode ends) and returns all observations, rewards
-// and costs laid end to end; `warm_up` steps of another episode (seed 3) come first
+// runs `steps` steps (resetting when an episode ends) and returns the first observation, then
+// all observations, rewards and costs laid end to end; `warm_up` steps of another episode (seed 3)
+// come first
 Eigen::VectorXd trajectory(const std::string& name, std::uint64_t seed, int steps, int warm_up = 0) {
   const auto env = make_env(name);
   const EnvSpec& spec = env->spec();
@@ -42,9 +43,10 @@ Eigen::VectorXd trajectory(const std::string& name, std::uint64_t seed, int step
   }
   std::mt19937_64 rng(99);
   Eigen::VectorXd obs(spec.observation_size), costs(spec.cost_count());
-  Eigen::VectorXd out(steps * (spec.observation_size + 1 + spec.cost_count()));
+  Eigen::VectorXd out((steps + 1) * spec.observation_size + steps * (1 + spec.cost_count()));
   env->reset(seed, obs);
-  Eigen::Index k = 0;
+  out.head(obs.size()) = obs;
+  Eigen::Index k = obs.size();
   for (int t = 0; t < steps; ++t) {
     const StepOutcome s = env->step(random_action(spec, rng), obs, costs);
     out.segment(k, obs.size()) = obs;

@@ -54,11 +54,14 @@ std::shared_ptr<const mjModel> compile(const std::string& file_name, const std::
 
 // mj_resetData without clearing the computation's scratch. MuJoCo before 2.3 sizes mjData's
 // buffer by njmax (efc_AR alone is njmax^2 doubles: 72 MB with the navigation models' njmax 3000),
-// and mj_resetData's memset of it took 5.9 ms a reset on MuJoCo 2.2.2, the time of 15-40 steps. The
+// and mj_resetData's memset of it took 2-3 ms a reset on MuJoCo 2.2.2, the time of 15-40 steps. The
 // rest of the buffer is what mj_forward writes before it reads it; what it does not write,
 // mj_resetData resets one by one after its memset ("arrays not affected by mj_forward"), and so
-// does this, with the header. From 2.3 the constraint arrays live in an arena that mj_resetData
-// does not clear, and it is called as is.
+// does this, with the header. Zeroed too, as the memset left them: what mj_forward computes only
+// for some models (mj_rnePostConstraint's accelerations and forces, for acceleration and force
+// sensors; the subtree velocities, for their sensors) or never (mj_inverse's force), since an
+// observation may read them before the first step (the humanoid's reads cfrc_ext). From 2.3 the
+// constraint arrays live in an arena that mj_resetData does not clear, and it is called as is.
 void reset_data(const mjModel* m, mjData* d) {
 #if mjVERSION_HEADER < 230
   d->pstack = 0;
@@ -82,6 +85,12 @@ void reset_data(const mjModel* m, mjData* d) {
   mju_zero(d->act_dot, m->na);
   mju_zero(d->userdata, m->nuserdata);
   mju_zero(d->sensordata, m->nsensordata);
+  mju_zero(d->cacc, 6 * m->nbody);
+  mju_zero(d->cfrc_int, 6 * m->nbody);
+  mju_zero(d->cfrc_ext, 6 * m->nbody);
+  mju_zero(d->subtree_linvel, 3 * m->nbody);
+  mju_zero(d->subtree_angmom, 3 * m->nbody);
+  mju_zero(d->qfrc_inverse, m->nv);
   for (int i = 0; i < m->nbody; ++i) {
     const int id = m->body_mocapid[i];
     if (id >= 0) {
