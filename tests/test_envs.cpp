@@ -87,8 +87,9 @@ TEST_P(EveryEnv, SameSeedSameTrajectoryOtherSeedDiffers) {
   EXPECT_GT((a - c).cwiseAbs().maxCoeff(), 1e-6);
 }
 
-// Tests that a reset after an episode starts the same episode as a fresh environment's, bit for
-// bit: the reset restores all that the simulation reads (it does not clear MuJoCo's scratch).
+// Tests that a reset after an episode starts the same episode as a fresh environment's, first
+// observation included, bit for bit: the reset restores all that the simulation and the first
+// observation read (it does not clear MuJoCo's scratch).
 TEST_P(EveryEnv, ResetAfterAnEpisodeIsAFreshStart) {
   EXPECT_EQ(trajectory(GetParam(), 7, 50, 100), trajectory(GetParam(), 7, 50));
 }
