@@ -301,6 +301,10 @@ TEST(Files, ConfigIsParsedOnceAndExactly) {
   EXPECT_NE(refused("policy_hidden: [100000000]\n").find("policy_hidden: every entry must be in [1, 65536]"),
             std::string::npos);
   EXPECT_NE(refused("batch_size: 1000000000000\n").find("GiB"), std::string::npos);
+  EXPECT_NE(refused("fit_precision: half\n").find("fit_precision: 'half' is not one of double, float"),
+            std::string::npos) << refused("fit_precision: half\n");
+  EXPECT_EQ(resolve_config({"c.yaml", "fit_precision: float\n", {}, {}}).fit_precision, Precision::float32);
+  EXPECT_EQ(default_config("PointCircle").fit_precision, Precision::float64);
   const std::string dir = temp_dir("config-dir");
   fs::create_directories(dir);
   EXPECT_NE(message([&] { config_file_text(dir); }).find("is not a file"), std::string::npos);

@@ -96,6 +96,42 @@ INSTANTIATE_TEST_SUITE_P(
       return name + to_string(param_info.param.hidden) + "_" + to_string(param_info.param.output);
     });
 
+// Tests that the float32 network (MlpFloat, the fits' fit_precision: float) computes what the
+// float64 one does, to float rounding: outputs, parameter and input gradients, and the
+// Jacobian-vector product, on every architecture above, from the same parameters.
+TEST_P(MlpDerivatives, FloatNetworkMatchesTheDoubleOne) {
+  const MlpCase& param = GetParam();
+  std::mt19937_64 rng(7);
+  Mlp net(MlpSpec{param.sizes, param.hidden, param.output});
+  net.initialize_glorot(rng);
+  net.set_parameters(net.parameters() + 0.1 * random_matrix(rng, net.parameter_count(), 1));
+  MlpFloat single(net.spec());
+  single.set_parameters(net.parameters().cast<float>());
+  // values exactly representable in float, so that the inputs are the same numbers
+  const Eigen::MatrixXd x = random_matrix(rng, net.input_size(), 300).cast<float>().cast<double>();
+  const Eigen::MatrixXd dy = random_matrix(rng, net.output_size(), 300).cast<float>().cast<double>();
+  const Eigen::VectorXd v = random_matrix(rng, net.parameter_count(), 1).cast<float>().cast<double>();
+  const Eigen::MatrixXf xf = x.cast<float>(), dyf = dy.cast<float>();
+  MlpWorkspace ws;
+  MlpFloatWorkspace wsf;
+  const Eigen::MatrixXd y = net.forward(x, ws);
+  const Eigen::MatrixXd yf = single.forward(xf, wsf).cast<double>();
+  EXPECT_LE(relative_error(yf, y), 1e-5);
+  Eigen::VectorXd grad(net.parameter_count());
+  Eigen::VectorXf gradf(net.parameter_count());
+  Eigen::MatrixXd input_grad;
+  Eigen::MatrixXf input_gradf;
+  net.backward(x, ws, dy, grad, &input_grad);
+  single.backward(xf, wsf, dyf, gradf, &input_gradf);
+  EXPECT_LE(relative_error(gradf.cast<double>(), grad), 1e-5);
+  EXPECT_LE(relative_error(input_gradf.cast<double>(), input_grad), 1e-5);
+  const Eigen::MatrixXd jv = net.jvp(x, ws, v);
+  const Eigen::MatrixXd jvf = single.jvp(xf, wsf, v.cast<float>()).cast<double>();
+  EXPECT_LE(relative_error(jvf, jv), 1e-5);
+  // and float rounding is there: the two are not the same computation
+  EXPECT_GT(relative_error(yf, y), 0.0);
+}
+
 // Tests that the flat parameter view round-trips, its layout is [W (column-major), b] per layer,
 // and the forward pass equals the layer formula written out by hand.
 TEST(Mlp, FlatParametersAndForwardFormula) {

@@ -132,6 +132,60 @@ TEST(GaussianPolicyInit, OutputScaleShrinksTheLastLayerOnly) {
   EXPECT_THROW(GaussianPolicy{spec}, std::invalid_argument);
 }
 
+// Tests fit_precision: float for the value fit: the same fit as in double up to float rounding
+// (its predictions after six fits within 1e-5 of the double fit's, 4e-7 here, while those fits
+// move them by 1.9), the parameters and Adam still in double, and it repeats exactly.
+TEST(ValueFunction, FloatFitTracksTheDoubleFit) {
+  Eigen::MatrixXd obs = Eigen::MatrixXd::Random(4, 2000);
+  const Eigen::VectorXd targets = (obs.row(0).array() + 0.5 * obs.row(1).array().square()).matrix().transpose();
+  ValueFitOptions single_options{5, 64, 1e-2, 1e-3};
+  single_options.precision = Precision::float32;
+  std::mt19937_64 init_d(8), init_f(8), init_g(8);
+  ValueFunction d(4, {32, 32}, Activation::tanh, ValueFitOptions{5, 64, 1e-2, 1e-3}, init_d);
+  ValueFunction f(4, {32, 32}, Activation::tanh, single_options, init_f);
+  ValueFunction g(4, {32, 32}, Activation::tanh, single_options, init_g);
+  Eigen::VectorXd start, vd, vf;
+  d.predict(obs, start);
+  double first_d = 0, first_f = 0;
+  for (int round = 0; round < 6; ++round) {
+    const double ld = d.fit(obs, targets, 11 + round), lf = f.fit(obs, targets, 11 + round);
+    g.fit(obs, targets, 11 + round);
+    if (round == 0) first_d = ld, first_f = lf;
+  }
+  EXPECT_EQ(first_f, first_d);  // the loss before fitting is a double prediction in both
+  d.predict(obs, vd);
+  f.predict(obs, vf);
+  EXPECT_GT((vd - start).cwiseAbs().maxCoeff(), 0.5);
+  EXPECT_LT((vf - vd).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_NE(f.network().parameters(), d.network().parameters());  // float rounding did happen
+  EXPECT_EQ(f.network().parameters(), g.network().parameters());
+}
+
+// Tests fit_precision: float for the failure predictor: the same Adam steps as in double up to
+// float rounding (predictions within 1e-6, 2e-8 here, after 200 steps that move them by 0.7).
+TEST(FailurePredictor, FloatFitTracksTheDoubleFit) {
+  Eigen::MatrixXd obs = Eigen::MatrixXd::Random(6, 3000);
+  Eigen::VectorXd labels = (obs.row(0).array() > 0.3).cast<double>().matrix().transpose();
+  FailurePredictorOptions options{5, 1.0, 200, 1e-2};
+  FailurePredictorOptions single_options = options;
+  single_options.precision = Precision::float32;
+  std::mt19937_64 init_d(4), init_f(4);
+  FailurePredictor d(6, options, init_d), f(6, single_options, init_f);
+  Eigen::VectorXd start;
+  {
+    MlpWorkspace ws;
+    start = d.network().forward(obs, ws).row(0).transpose();
+  }
+  const double ld = d.fit(obs, labels), lf = f.fit(obs, labels);
+  EXPECT_NEAR(lf, ld, 1e-6 * ld);
+  Eigen::VectorXd pd, pf;
+  d.predict(obs, pd);
+  f.predict(obs, pf);
+  EXPECT_GT((pd - start).cwiseAbs().maxCoeff(), 0.05);
+  EXPECT_LT((pf - pd).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_NE(f.network().parameters(), d.network().parameters());
+}
+
 }  // namespace
 }  // namespace saferl
 

@@ -203,41 +203,54 @@ std::vector<std::string> without_timing(const std::vector<Row>& rows) {
 
 // Tests that the thread count does not change results: one and two threads (sampler copies, and
 // the policy update, value fits and predictor fit running side by side) give the same progress
-// rows (timings aside) and the same final state, bit for bit.
+// rows (timings aside) and the same final state, bit for bit, with the fits in either precision.
 TEST(Training, ResultsDoNotDependOnTheThreadCount) {
-  const std::string a = temp_dir("threads1"), b = temp_dir("threads2");
-  TrainConfig c = point_circle("cpo", 3, 3000);
-  c.threads = 1;
-  Trainer ta(c, a);
-  ta.run(nullptr);
-  c.threads = 2;
-  Trainer tb(c, b);
-  tb.run(nullptr);
-  EXPECT_EQ(without_timing(read_progress(a)), without_timing(read_progress(b)));
-  EXPECT_EQ(ta.policy().parameters(), tb.policy().parameters());
-  EXPECT_EQ(ta.state_hash(), tb.state_hash());
-  fs::remove_all(a);
-  fs::remove_all(b);
+  for (const Precision precision : {Precision::float64, Precision::float32}) {
+    SCOPED_TRACE(precision == Precision::float32 ? "fit_precision float" : "fit_precision double");
+    const std::string a = temp_dir("threads1"), b = temp_dir("threads2");
+    TrainConfig c = point_circle("cpo", 3, 3000);
+    c.fit_precision = precision;
+    c.threads = 1;
+    Trainer ta(c, a);
+    ta.run(nullptr);
+    c.threads = 2;
+    Trainer tb(c, b);
+    tb.run(nullptr);
+    EXPECT_EQ(without_timing(read_progress(a)), without_timing(read_progress(b)));
+    EXPECT_EQ(ta.policy().parameters(), tb.policy().parameters());
+    EXPECT_EQ(ta.state_hash(), tb.state_hash());
+    fs::remove_all(a);
+    fs::remove_all(b);
+  }
 }
 
 // Tests exact resumption: a run stopped after its checkpoint at iteration 2 (with a third
 // iteration's row already written, as a kill after the checkpoint leaves it) and resumed to 5
-// writes the same progress rows, timings aside, as the same run uninterrupted.
+// writes the same progress rows, timings aside, as the same run uninterrupted; with the fits in
+// either precision (float32 passes are set from the double parameters, which the checkpoint
+// holds), and the two precisions' runs differ.
 TEST(Training, ResumedRunEqualsUninterruptedRun) {
-  const std::string full = temp_dir("full"), part = temp_dir("part");
-  TrainConfig c = point_circle("cpo", 5, 3000);
-  c.checkpoint_every = 2;
-  Trainer(c, full).run(nullptr);
-  {
-    Trainer t(c, part);
-    for (int i = 0; i < 3; ++i) t.iterate(nullptr);  // checkpoint at 2, then one more row
+  std::vector<std::vector<std::string>> runs;
+  for (const Precision precision : {Precision::float64, Precision::float32}) {
+    SCOPED_TRACE(precision == Precision::float32 ? "fit_precision float" : "fit_precision double");
+    const std::string full = temp_dir("full"), part = temp_dir("part");
+    TrainConfig c = point_circle("cpo", 5, 3000);
+    c.checkpoint_every = 2;
+    c.fit_precision = precision;
+    Trainer(c, full).run(nullptr);
+    {
+      Trainer t(c, part);
+      for (int i = 0; i < 3; ++i) t.iterate(nullptr);  // checkpoint at 2, then one more row
+    }
+    auto resumed = Trainer::resume(part, {{"test", "threads", "1"}});
+    EXPECT_EQ(resumed->iteration(), 2);
+    resumed->run(nullptr);
+    runs.push_back(without_timing(read_progress(full)));
+    EXPECT_EQ(runs.back(), without_timing(read_progress(part)));
+    fs::remove_all(full);
+    fs::remove_all(part);
   }
-  auto resumed = Trainer::resume(part, {{"test", "threads", "1"}});
-  EXPECT_EQ(resumed->iteration(), 2);
-  resumed->run(nullptr);
-  EXPECT_EQ(without_timing(read_progress(full)), without_timing(read_progress(part)));
-  fs::remove_all(full);
-  fs::remove_all(part);
+  EXPECT_NE(runs[0], runs[1]);
 }
 
 // Tests resuming a run whose progress.csv an older saferl wrote, without the columns added since

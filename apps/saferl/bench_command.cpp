@@ -126,10 +126,12 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
   }
 
   // the update's kernels on one thread of rank 0, against the machine's matrix multiply
-  double gemm = 0, fvp_rate = 0, value_rate = 0, fvp_flops = 0, value_flops = 0;
+  double gemm = 0, gemm_float = 0, fvp_rate = 0, fvp_flops = 0, value_flops = 0;
+  double value_rate[2] = {0, 0};  // the value fit in double, in float
   Eigen::Index fisher_batch = 0;
   if (root) {
     gemm = matmul_rate(512, o.seconds);
+    gemm_float = matmul_rate(512, o.seconds, Precision::float32);
     GaussianPolicy policy(GaussianPolicySpec{spec.observation_size, spec.action_size, config.policy_hidden,
                                              config.activation, config.initial_std, config.policy_output_scale});
     std::mt19937_64 rng(config.seed);
@@ -157,35 +159,44 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
     fvp_flops = fisher_vector_product_flops(policy.mean_network().spec()) * static_cast<double>(fisher_batch);
     fvp_rate = fvp_flops * static_cast<double>(products) / since(t0);
 
-    ValueFunction value(spec.observation_size, config.value_hidden, config.activation,
-                        ValueFitOptions{config.value_epochs, config.value_minibatch, config.value_lr, config.value_l2}, rng);
+    // the value fit in both precisions (fit_precision), from the same initial network
     const Eigen::VectorXd targets = Eigen::VectorXd::Random(obs.cols());
-    const MlpSpec& vspec = value.network().spec();
-    const Eigen::Index used = obs.cols() / config.value_minibatch * config.value_minibatch;  // whole minibatches
-    value_flops = forward_flops(vspec) * static_cast<double>(obs.cols()) +
-                  training_step_flops(vspec) * static_cast<double>(used) * config.value_epochs;
-    t0 = Clock::now();
-    value.fit(obs, targets, 1);
-    value_rate = value_flops / since(t0);
-    std::printf("\nupdate kernels, one thread (double precision; GFLOP/s and share of the matrix multiply)\n");
-    std::printf("  matrix multiply 512^3:          %7.2f GFLOP/s\n", gemm * 1e-9);
-    std::printf("  Fisher-vector product (%6lld samples, %.3g FLOP): %7.2f GFLOP/s  %5.1f%%\n",
+    for (const Precision precision : {Precision::float64, Precision::float32}) {
+      std::mt19937_64 init(config.seed);
+      ValueFunction value(spec.observation_size, config.value_hidden, config.activation,
+                          ValueFitOptions{config.value_epochs, config.value_minibatch, config.value_lr, config.value_l2,
+                                          precision},
+                          init);
+      const MlpSpec& vspec = value.network().spec();
+      const Eigen::Index used = obs.cols() / config.value_minibatch * config.value_minibatch;  // whole minibatches
+      value_flops = forward_flops(vspec) * static_cast<double>(obs.cols()) +
+                    training_step_flops(vspec) * static_cast<double>(used) * config.value_epochs;
+      t0 = Clock::now();
+      value.fit(obs, targets, 1);
+      value_rate[precision == Precision::float32] = value_flops / since(t0);
+    }
+    std::printf("\nupdate kernels, one thread (GFLOP/s and share of the matrix multiply in the same precision)\n");
+    std::printf("  matrix multiply 512^3:          %7.2f GFLOP/s double, %7.2f float\n", gemm * 1e-9, gemm_float * 1e-9);
+    std::printf("  Fisher-vector product, double (%6lld samples, %.3g FLOP): %7.2f GFLOP/s  %5.1f%%\n",
                 static_cast<long long>(fisher_batch), fvp_flops, fvp_rate * 1e-9, 100 * fvp_rate / gemm);
-    std::printf("  value fit (%lld samples x %d epochs, minibatch %d, %.3g FLOP): %7.2f GFLOP/s  %5.1f%%\n",
-                static_cast<long long>(obs.cols()), config.value_epochs, config.value_minibatch, value_flops,
-                value_rate * 1e-9, 100 * value_rate / gemm);
+    std::printf("  value fit (%lld samples x %d epochs, minibatch %d, %.3g FLOP):\n", static_cast<long long>(obs.cols()),
+                config.value_epochs, config.value_minibatch, value_flops);
+    std::printf("    fit_precision double: %7.2f GFLOP/s  %5.1f%%\n", value_rate[0] * 1e-9, 100 * value_rate[0] / gemm);
+    std::printf("    fit_precision float:  %7.2f GFLOP/s  %5.1f%% (%.2fx the double fit)\n", value_rate[1] * 1e-9,
+                100 * value_rate[1] / gemm_float, value_rate[1] / value_rate[0]);
   }
 
   if (root && !o.out.empty()) {
     std::ostringstream csv;
     csv << "env,algo,batch,ranks,threads,bare_sim_steps_s,env_steps_s,sampler_steps_s,training_steps_s,"
-           "iteration_s,sample_s,update_s,shaping_s,advantages_s,policy_s,value_s,matmul_flops,fvp_flops_s,value_fit_flops_s\n";
+           "iteration_s,sample_s,update_s,shaping_s,advantages_s,policy_s,value_s,matmul_flops,fvp_flops_s,value_fit_flops_s,"
+           "matmul_float_flops,value_fit_float_flops_s\n";
     for (const Row& r : rows)
       csv << config.env << ',' << config.algo << ',' << config.batch_size << ',' << comm.size() << ',' << r.threads << ','
           << r.bare << ',' << r.env << ',' << r.sampler << ',' << r.iteration_rate << ',' << r.iteration.total() << ','
           << r.iteration.sample << ',' << r.iteration.update() << ',' << r.iteration.shaping << ',' << r.iteration.advantages << ','
-          << r.iteration.policy << ',' << r.iteration.value << ',' << gemm << ',' << fvp_rate << ',' << value_rate
-          << '\n';
+          << r.iteration.policy << ',' << r.iteration.value << ',' << gemm << ',' << fvp_rate << ',' << value_rate[0]
+          << ',' << gemm_float << ',' << value_rate[1] << '\n';
     write_file_atomically(o.out, csv.str());
     std::printf("wrote %s\n", o.out.c_str());
   }

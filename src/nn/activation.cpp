@@ -23,28 +23,47 @@ std::string to_string(Activation activation) {
   return "unknown";
 }
 
-void apply_activation(Activation activation, Eigen::Ref<Eigen::MatrixXd> x) {
+namespace {
+template <class Matrix>
+void apply(Activation activation, Eigen::Ref<Matrix> x) {
+  using Scalar = typename Matrix::Scalar;
+  const Scalar one(1), two(2), zero(0);
   switch (activation) {
-    // tanh(x) = 1 - 2 / (exp(2x) + 1): Eigen vectorises exp for doubles but not tanh, and the
-    // scalar tanh was most of a forward pass (measured: bench BM_PolicyForward). The error is a
-    // few ulp of 1 in absolute terms (<= 4e-16), which is all an activation needs; exp overflow
+    // tanh(x) = 1 - 2 / (exp(2x) + 1): Eigen vectorises exp but not tanh, and the scalar tanh
+    // was most of a forward pass (measured: bench BM_PolicyForward). The error is a few ulp of 1
+    // in absolute terms (<= 4e-16 in double), which is all an activation needs; exp overflow
     // gives exactly +-1 and NaN stays NaN.
-    case Activation::tanh: x = 1.0 - 2.0 / ((2.0 * x.array()).exp() + 1.0); break;
-    case Activation::relu: x = x.array().max(0.0); break;
-    case Activation::sigmoid: x = (1.0 + (-x.array()).exp()).inverse(); break;
+    case Activation::tanh: x = one - two / ((two * x.array()).exp() + one); break;
+    case Activation::relu: x = x.array().max(zero); break;
+    case Activation::sigmoid: x = (one + (-x.array()).exp()).inverse(); break;
     case Activation::identity: break;
   }
 }
 
-void multiply_by_derivative(Activation activation, const Eigen::Ref<const Eigen::MatrixXd>& z,
-                            const Eigen::Ref<const Eigen::MatrixXd>& y,
-                            Eigen::Ref<Eigen::MatrixXd> grad) {
+template <class Matrix>
+void derivative(Activation activation, const Eigen::Ref<const Matrix>& z, const Eigen::Ref<const Matrix>& y,
+                Eigen::Ref<Matrix> grad) {
+  using Scalar = typename Matrix::Scalar;
+  const Scalar one(1), zero(0);
   switch (activation) {
-    case Activation::tanh: grad.array() *= 1.0 - y.array().square(); break;
-    case Activation::relu: grad.array() *= (z.array() > 0.0).cast<double>(); break;
-    case Activation::sigmoid: grad.array() *= y.array() * (1.0 - y.array()); break;
+    case Activation::tanh: grad.array() *= one - y.array().square(); break;
+    case Activation::relu: grad.array() *= (z.array() > zero).template cast<Scalar>(); break;
+    case Activation::sigmoid: grad.array() *= y.array() * (one - y.array()); break;
     case Activation::identity: break;
   }
+}
+}  // namespace
+
+void apply_activation(Activation activation, Eigen::Ref<Eigen::MatrixXd> x) { apply<Eigen::MatrixXd>(activation, x); }
+void apply_activation(Activation activation, Eigen::Ref<Eigen::MatrixXf> x) { apply<Eigen::MatrixXf>(activation, x); }
+
+void multiply_by_derivative(Activation activation, const Eigen::Ref<const Eigen::MatrixXd>& z,
+                            const Eigen::Ref<const Eigen::MatrixXd>& y, Eigen::Ref<Eigen::MatrixXd> grad) {
+  derivative<Eigen::MatrixXd>(activation, z, y, grad);
+}
+void multiply_by_derivative(Activation activation, const Eigen::Ref<const Eigen::MatrixXf>& z,
+                            const Eigen::Ref<const Eigen::MatrixXf>& y, Eigen::Ref<Eigen::MatrixXf> grad) {
+  derivative<Eigen::MatrixXf>(activation, z, y, grad);
 }
 
 }  // namespace saferl

@@ -15,8 +15,8 @@ namespace {
 constexpr Eigen::Index kColumnBlock = 128;
 constexpr Eigen::Index kTile = 64;
 
-template <class In, class Out>
-void tiled_product(const Eigen::Map<const Eigen::MatrixXd>& W, const In& in, Out&& out) {
+template <class Weights, class In, class Out>
+void tiled_product(const Weights& W, const In& in, Out&& out) {
   for (Eigen::Index r0 = 0; r0 < W.rows(); r0 += kTile) {
     const Eigen::Index rows = std::min(kTile, W.rows() - r0);
     for (Eigen::Index k0 = 0; k0 < W.cols(); k0 += kTile) {
@@ -31,7 +31,8 @@ void tiled_product(const Eigen::Map<const Eigen::MatrixXd>& W, const In& in, Out
 }
 }  // namespace
 
-Mlp::Mlp(MlpSpec spec) : spec_(std::move(spec)) {
+template <class Scalar>
+BasicMlp<Scalar>::BasicMlp(MlpSpec spec) : spec_(std::move(spec)) {
   if (spec_.layer_sizes.size() < 2)
     throw std::invalid_argument("Mlp: layer_sizes needs at least an input and an output size");
   Eigen::Index total = 0;
@@ -46,27 +47,30 @@ Mlp::Mlp(MlpSpec spec) : spec_(std::move(spec)) {
     const Eigen::Index out = spec_.layer_sizes[static_cast<std::size_t>(l) + 1];
     total += out * in + out;
   }
-  parameters_ = Eigen::VectorXd::Zero(total);
+  parameters_ = Vector::Zero(total);
 }
 
-Eigen::Index Mlp::bias_offset(int layer) const {
+template <class Scalar>
+Eigen::Index BasicMlp<Scalar>::bias_offset(int layer) const {
   const auto l = static_cast<std::size_t>(layer);
   return offsets_[l] + Eigen::Index{spec_.layer_sizes[l]} * spec_.layer_sizes[l + 1];
 }
 
-void Mlp::initialize_glorot(std::mt19937_64& rng) {
+template <class Scalar>
+void BasicMlp<Scalar>::initialize_glorot(std::mt19937_64& rng) {
   for (int l = 0; l < layer_count(); ++l) {
     const auto i = static_cast<std::size_t>(l);
     const double fan_in = spec_.layer_sizes[i], fan_out = spec_.layer_sizes[i + 1];
     const double limit = std::sqrt(6.0 / (fan_in + fan_out));
     std::uniform_real_distribution<double> uniform(-limit, limit);
     const Eigen::Index n = Eigen::Index{spec_.layer_sizes[i]} * spec_.layer_sizes[i + 1];
-    for (Eigen::Index k = 0; k < n; ++k) parameters_(weight_offset(l) + k) = uniform(rng);
+    for (Eigen::Index k = 0; k < n; ++k) parameters_(weight_offset(l) + k) = static_cast<Scalar>(uniform(rng));
     parameters_.segment(bias_offset(l), spec_.layer_sizes[i + 1]).setZero();
   }
 }
 
-void Mlp::set_parameters(const Eigen::Ref<const Eigen::VectorXd>& parameters) {
+template <class Scalar>
+void BasicMlp<Scalar>::set_parameters(const Eigen::Ref<const Vector>& parameters) {
   if (parameters.size() != parameters_.size())
     throw std::invalid_argument("Mlp::set_parameters: got " + std::to_string(parameters.size()) +
                                 " values, the network has " +
@@ -74,18 +78,21 @@ void Mlp::set_parameters(const Eigen::Ref<const Eigen::VectorXd>& parameters) {
   parameters_ = parameters;
 }
 
-Eigen::Map<const Eigen::MatrixXd> Mlp::weight(int layer) const {
+template <class Scalar>
+Eigen::Map<const typename BasicMlp<Scalar>::Matrix> BasicMlp<Scalar>::weight(int layer) const {
   const auto l = static_cast<std::size_t>(layer);
   return {parameters_.data() + weight_offset(layer), spec_.layer_sizes[l + 1],
           spec_.layer_sizes[l]};
 }
 
-Eigen::Map<const Eigen::VectorXd> Mlp::bias(int layer) const {
+template <class Scalar>
+Eigen::Map<const typename BasicMlp<Scalar>::Vector> BasicMlp<Scalar>::bias(int layer) const {
   return {parameters_.data() + bias_offset(layer),
           spec_.layer_sizes[static_cast<std::size_t>(layer) + 1]};
 }
 
-void Mlp::prepare(MlpWorkspace& workspace, Eigen::Index batch_size) const {
+template <class Scalar>
+void BasicMlp<Scalar>::prepare(Workspace& workspace, Eigen::Index batch_size) const {
   const auto layers = static_cast<std::size_t>(layer_count());
   if (workspace.batch_size == batch_size && workspace.pre.size() == layers &&
       workspace.pre.front().rows() == spec_.layer_sizes[1] &&
@@ -105,8 +112,9 @@ void Mlp::prepare(MlpWorkspace& workspace, Eigen::Index batch_size) const {
   workspace.batch_size = batch_size;
 }
 
-const Eigen::MatrixXd& Mlp::forward(const Eigen::Ref<const Eigen::MatrixXd>& inputs,
-                                    MlpWorkspace& workspace) const {
+template <class Scalar>
+const typename BasicMlp<Scalar>::Matrix& BasicMlp<Scalar>::forward(const Eigen::Ref<const Matrix>& inputs,
+                                                                   Workspace& workspace) const {
   if (inputs.rows() != input_size())
     throw std::invalid_argument("Mlp::forward: inputs have " + std::to_string(inputs.rows()) +
                                 " rows, the network takes " + std::to_string(input_size()));
@@ -132,10 +140,10 @@ const Eigen::MatrixXd& Mlp::forward(const Eigen::Ref<const Eigen::MatrixXd>& inp
   return workspace.post.back();
 }
 
-void Mlp::backward(const Eigen::Ref<const Eigen::MatrixXd>& inputs, MlpWorkspace& workspace,
-                   const Eigen::Ref<const Eigen::MatrixXd>& output_gradient,
-                   Eigen::Ref<Eigen::VectorXd> parameter_gradient,
-                   Eigen::MatrixXd* input_gradient) const {
+template <class Scalar>
+void BasicMlp<Scalar>::backward(const Eigen::Ref<const Matrix>& inputs, Workspace& workspace,
+                                const Eigen::Ref<const Matrix>& output_gradient, Eigen::Ref<Vector> parameter_gradient,
+                                Matrix* input_gradient) const {
   const Eigen::Index n = inputs.cols();
   if (workspace.batch_size != n || output_gradient.cols() != n ||
       output_gradient.rows() != output_size())
@@ -146,12 +154,12 @@ void Mlp::backward(const Eigen::Ref<const Eigen::MatrixXd>& inputs, MlpWorkspace
   const int layers = layer_count();
   for (int l = layers - 1; l >= 0; --l) {
     const auto i = static_cast<std::size_t>(l);
-    Eigen::MatrixXd& dz = workspace.adjoint[i];  // holds dL/da_l, turned into dL/dz_l
+    Matrix& dz = workspace.adjoint[i];  // holds dL/da_l, turned into dL/dz_l
     if (l == layers - 1) dz = output_gradient;
     multiply_by_derivative(l + 1 == layers ? spec_.output_activation : spec_.hidden_activation,
                            workspace.pre[i], workspace.post[i], dz);
     const Eigen::Index rows = spec_.layer_sizes[i + 1], cols = spec_.layer_sizes[i];
-    Eigen::Map<Eigen::MatrixXd> grad_w(parameter_gradient.data() + weight_offset(l), rows, cols);
+    Eigen::Map<Matrix> grad_w(parameter_gradient.data() + weight_offset(l), rows, cols);
     if (l == 0) {
       grad_w.noalias() = dz * inputs.transpose();
     } else {
@@ -166,9 +174,10 @@ void Mlp::backward(const Eigen::Ref<const Eigen::MatrixXd>& inputs, MlpWorkspace
   }
 }
 
-const Eigen::MatrixXd& Mlp::jvp(const Eigen::Ref<const Eigen::MatrixXd>& inputs,
-                                MlpWorkspace& workspace,
-                                const Eigen::Ref<const Eigen::VectorXd>& direction) const {
+template <class Scalar>
+const typename BasicMlp<Scalar>::Matrix& BasicMlp<Scalar>::jvp(const Eigen::Ref<const Matrix>& inputs,
+                                                               Workspace& workspace,
+                                                               const Eigen::Ref<const Vector>& direction) const {
   const Eigen::Index n = inputs.cols();
   if (workspace.batch_size != n)
     throw std::invalid_argument("Mlp::jvp: call forward on the same batch first");
@@ -178,9 +187,9 @@ const Eigen::MatrixXd& Mlp::jvp(const Eigen::Ref<const Eigen::MatrixXd>& inputs,
   for (int l = 0; l < layers; ++l) {
     const auto i = static_cast<std::size_t>(l);
     const Eigen::Index rows = spec_.layer_sizes[i + 1], cols = spec_.layer_sizes[i];
-    Eigen::Map<const Eigen::MatrixXd> dw(direction.data() + weight_offset(l), rows, cols);
-    Eigen::Map<const Eigen::VectorXd> db(direction.data() + bias_offset(l), rows);
-    Eigen::MatrixXd& t = workspace.tangent[i];
+    Eigen::Map<const Matrix> dw(direction.data() + weight_offset(l), rows, cols);
+    Eigen::Map<const Vector> db(direction.data() + bias_offset(l), rows);
+    Matrix& t = workspace.tangent[i];
     // d z_l = W_l d a_{l-1} + dW_l a_{l-1} + db_l, then d a_l = f'(z_l) d z_l
     if (l == 0) {
       t.noalias() = dw * inputs;
@@ -194,5 +203,8 @@ const Eigen::MatrixXd& Mlp::jvp(const Eigen::Ref<const Eigen::MatrixXd>& inputs,
   }
   return workspace.tangent.back();
 }
+
+template class BasicMlp<double>;
+template class BasicMlp<float>;
 
 }  // namespace saferl

@@ -1,6 +1,8 @@
 #include "saferl/rl/failure_predictor.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+#include <type_traits>
 
 namespace saferl {
 
@@ -8,7 +10,8 @@ FailurePredictor::FailurePredictor(int observation_size, const FailurePredictorO
                                    std::mt19937_64& init_rng)
     : options_(options),
       net_(MlpSpec{{observation_size, 32, 1}, Activation::sigmoid, Activation::sigmoid}),
-      adam_(net_.parameter_count(), AdamOptions{options.learning_rate}) {
+      adam_(net_.parameter_count(), AdamOptions{options.learning_rate}),
+      float_net_(net_.spec()) {
   if (options.horizon < 1) throw std::invalid_argument("failure predictor: horizon must be >= 1");
   if (options.steps < 0) throw std::invalid_argument("failure predictor: steps must be >= 0");
   if (!(options.alpha >= 0)) throw std::invalid_argument("failure predictor: alpha must be >= 0");
@@ -42,36 +45,59 @@ double FailurePredictor::fit(const Eigen::Ref<const Eigen::MatrixXd>& observatio
   return fit(observations, labels, single_process(), observations.cols());
 }
 
+template <class Scalar>
+double FailurePredictor::batch_pass(
+    const BasicMlp<Scalar>& net, Passes<Scalar>& passes,
+    const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>& observations,
+    const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>& labels, double total, bool gradient) {
+  // over blocks of columns, so that a block's activations stay in cache between the forward and
+  // the reverse pass (measured: the full-batch passes were memory-bound); gradients add up
+  const Eigen::Index cols = observations.cols();
+  if (gradient) gradient_.setZero();
+  passes.block_gradient.resize(net.parameter_count());
+  double squared_error = 0.0;
+  for (Eigen::Index start = 0; start < cols; start += kBlock) {
+    const Eigen::Index width = std::min(kBlock, cols - start);
+    const auto block = observations.middleCols(start, width);
+    const auto& p = net.forward(block, passes.workspace);
+    passes.residual = p.row(0) - labels.segment(start, width).transpose();
+    squared_error += static_cast<double>(passes.residual.squaredNorm());
+    if (!gradient) continue;
+    passes.residual *= static_cast<Scalar>(2.0 / total);
+    net.backward(block, passes.workspace, passes.residual, passes.block_gradient);
+    if constexpr (std::is_same_v<Scalar, double>) {
+      gradient_ += passes.block_gradient;
+    } else {
+      gradient_ += passes.block_gradient.template cast<double>();
+    }
+  }
+  return squared_error;
+}
+
 double FailurePredictor::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
                              const Eigen::Ref<const Eigen::VectorXd>& labels, const Communicator& comm,
                              Eigen::Index total) {
   const auto n = static_cast<double>(total);
-  const Eigen::Index cols = observations.cols();
   gradient_.resize(net_.parameter_count());
-  block_gradient_.resize(net_.parameter_count());
+  const bool single = options_.precision == Precision::float32;
+  if (single) {
+    float_passes_.observations = observations.cast<float>();
+    float_passes_.labels = labels.cast<float>();
+    float_net_.set_parameters(net_.parameters().cast<float>());
+  }
   double loss_before = 0.0;
   for (int k = 0; k < options_.steps || k == 0; ++k) {
-    // over blocks of columns, so that a block's activations stay in cache between the forward and
-    // the reverse pass (measured: the full-batch passes were memory-bound); gradients add up
-    gradient_.setZero();
-    double squared_error = 0.0;
-    for (Eigen::Index start = 0; start < cols; start += kBlock) {
-      const Eigen::Index width = std::min(kBlock, cols - start);
-      const auto block = observations.middleCols(start, width);
-      const Eigen::MatrixXd& p = net_.forward(block, ws_);
-      residual_ = p.row(0) - labels.segment(start, width).transpose();
-      squared_error += residual_.squaredNorm();
-      if (k >= options_.steps) continue;
-      residual_ *= 2.0 / n;
-      net_.backward(block, ws_, residual_, block_gradient_);
-      gradient_ += block_gradient_;
-    }
+    const bool step = k < options_.steps;
+    const double squared_error =
+        single ? batch_pass<float>(float_net_, float_passes_, float_passes_.observations, float_passes_.labels, n, step)
+               : batch_pass<double>(net_, double_passes_, observations, labels, n, step);
     if (k == 0) loss_before = comm.sum(squared_error) / n;
-    if (k >= options_.steps) break;
+    if (!step) break;
     comm.sum(gradient_);
     theta_ = net_.parameters();
     adam_.step(theta_, gradient_);
     net_.set_parameters(theta_);
+    if (single) float_net_.set_parameters(theta_.cast<float>());
   }
   return loss_before;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>
+#include <type_traits>
 
 namespace saferl {
 
@@ -21,7 +22,8 @@ ValueFunction::ValueFunction(int observation_size, const std::vector<int>& hidde
                              const ValueFitOptions& options, std::mt19937_64& init_rng)
     : net_(value_spec(observation_size, hidden, activation)),
       adam_(net_.parameter_count(), AdamOptions{options.learning_rate}),
-      options_(options) {
+      options_(options),
+      float_net_(net_.spec()) {
   if (options.epochs < 0 || options.minibatch < 1)
     throw std::invalid_argument("value function: epochs must be >= 0 and minibatch >= 1");
   net_.initialize_glorot(init_rng);
@@ -34,6 +36,44 @@ void ValueFunction::predict(const Eigen::Ref<const Eigen::MatrixXd>& observation
 double ValueFunction::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
                           const Eigen::Ref<const Eigen::VectorXd>& targets, std::uint64_t shuffle_seed) {
   return fit(observations, targets, shuffle_seed, single_process(), 0, observations.cols());
+}
+
+template <class Scalar>
+void ValueFunction::minibatch_gradient(
+    const BasicMlp<Scalar>& net, Passes<Scalar>& passes,
+    const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>& observations,
+    const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>& targets, const std::vector<Eigen::Index>& order,
+    Eigen::Index start, Eigen::Index minibatch, Eigen::Index offset) {
+  const Eigen::Index n = observations.cols();
+  // the minibatch's members held here, in minibatch order
+  Eigen::Index held = 0;
+  for (Eigen::Index j = 0; j < minibatch; ++j) {
+    const Eigen::Index col = order[static_cast<std::size_t>(start + j)] - offset;
+    if (col >= 0 && col < n) ++held;
+  }
+  if (held == 0) {
+    gradient_.setZero();
+    return;
+  }
+  passes.minibatch.resize(observations.rows(), held);
+  passes.minibatch_targets.resize(held);
+  for (Eigen::Index j = 0, k = 0; j < minibatch; ++j) {
+    const Eigen::Index col = order[static_cast<std::size_t>(start + j)] - offset;
+    if (col < 0 || col >= n) continue;
+    passes.minibatch.col(k) = observations.col(col);
+    passes.minibatch_targets(k++) = targets(col);
+  }
+  const auto& pred = net.forward(passes.minibatch, passes.workspace);
+  // d/dV of mean (V - y)^2 = 2 (V - y) / mb
+  passes.output_gradient =
+      (Scalar(2) / static_cast<Scalar>(minibatch)) * (pred.row(0) - passes.minibatch_targets.transpose());
+  if constexpr (std::is_same_v<Scalar, double>) {
+    net.backward(passes.minibatch, passes.workspace, passes.output_gradient, gradient_);
+  } else {
+    passes.gradient.resize(net.parameter_count());
+    net.backward(passes.minibatch, passes.workspace, passes.output_gradient, passes.gradient);
+    gradient_ = passes.gradient.template cast<double>();
+  }
 }
 
 double ValueFunction::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
@@ -49,37 +89,27 @@ double ValueFunction::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
   std::mt19937_64 rng(shuffle_seed);
   const Eigen::Index mb = std::min<Eigen::Index>(options_.minibatch, total);
   gradient_.resize(net_.parameter_count());
-  Eigen::VectorXd y;
+  const bool single = options_.precision == Precision::float32;
+  if (single) {
+    float_passes_.observations = observations.cast<float>();
+    float_passes_.targets = targets.cast<float>();
+    float_net_.set_parameters(net_.parameters().cast<float>());
+  }
   for (int epoch = 0; epoch < options_.epochs; ++epoch) {
     std::shuffle(order.begin(), order.end(), rng);
     for (Eigen::Index s = 0; s + mb <= total; s += mb) {
-      // the minibatch's members held here, in minibatch order
-      Eigen::Index held = 0;
-      for (Eigen::Index j = 0; j < mb; ++j) {
-        const Eigen::Index col = order[static_cast<std::size_t>(s + j)] - offset;
-        if (col >= 0 && col < n) ++held;
-      }
-      minibatch_obs_.resize(observations.rows(), held);
-      y.resize(held);
-      for (Eigen::Index j = 0, k = 0; j < mb; ++j) {
-        const Eigen::Index col = order[static_cast<std::size_t>(s + j)] - offset;
-        if (col < 0 || col >= n) continue;
-        minibatch_obs_.col(k) = observations.col(col);
-        y(k++) = targets(col);
-      }
-      if (held > 0) {
-        const Eigen::MatrixXd& pred = net_.forward(minibatch_obs_, minibatch_ws_);
-        // d/dV of mean (V - y)^2 = 2 (V - y) / mb
-        gradient_out_ = (2.0 / static_cast<double>(mb)) * (pred.row(0) - y.transpose());
-        net_.backward(minibatch_obs_, minibatch_ws_, gradient_out_, gradient_);
+      if (single) {
+        minibatch_gradient<float>(float_net_, float_passes_, float_passes_.observations, float_passes_.targets, order, s, mb,
+                           offset);
       } else {
-        gradient_.setZero();
+        minibatch_gradient<double>(net_, double_passes_, observations, targets, order, s, mb, offset);
       }
       comm.sum(gradient_);
       theta_ = net_.parameters();
       if (options_.l2 > 0) gradient_ += options_.l2 * theta_;
       adam_.step(theta_, gradient_);
       net_.set_parameters(theta_);
+      if (single) float_net_.set_parameters(theta_.cast<float>());
     }
   }
   return loss_before;

@@ -108,9 +108,11 @@ double sampler_rate(const TrainConfig& config, Eigen::Index batch, int threads, 
   return static_cast<double>(steps) / since(t0);
 }
 
-double matmul_rate(int n, double seconds) {
-  const Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n), b = Eigen::MatrixXd::Random(n, n);
-  Eigen::MatrixXd c(n, n);
+namespace {
+template <class Matrix>
+double matmul_rate_in(int n, double seconds) {
+  const Matrix a = Matrix::Random(n, n), b = Matrix::Random(n, n);
+  Matrix c(n, n);
   c.noalias() = a * b;  // warm-up
   long products = 0;
   const auto t0 = Clock::now();
@@ -120,6 +122,12 @@ double matmul_rate(int n, double seconds) {
   } while (since(t0) < seconds);
   const double rate = 2.0 * n * n * static_cast<double>(n) * static_cast<double>(products) / since(t0);
   return c(0, 0) == c(0, 0) ? rate : 0.0;  // reads the result so the products stay
+}
+}  // namespace
+
+double matmul_rate(int n, double seconds, Precision precision) {
+  return precision == Precision::float32 ? matmul_rate_in<Eigen::MatrixXf>(n, seconds)
+                                         : matmul_rate_in<Eigen::MatrixXd>(n, seconds);
 }
 
 namespace {

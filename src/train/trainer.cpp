@@ -284,7 +284,8 @@ void Trainer::build() {
       GaussianPolicySpec{spec_.observation_size, spec_.action_size, config_.policy_hidden, act, config_.initial_std,
                          config_.policy_output_scale});
   policy_->initialize(init);
-  const ValueFitOptions vf{config_.value_epochs, config_.value_minibatch, config_.value_lr, config_.value_l2};
+  const ValueFitOptions vf{config_.value_epochs, config_.value_minibatch, config_.value_lr, config_.value_l2,
+                           config_.fit_precision};
   reward_value_ = std::make_unique<ValueFunction>(spec_.observation_size, config_.value_hidden, act, vf, init);
   cost_values_.clear();
   predictors_.clear();
@@ -293,7 +294,8 @@ void Trainer::build() {
     if (config_.shaping)
       predictors_.push_back(std::make_unique<FailurePredictor>(
           spec_.observation_size,
-          FailurePredictorOptions{config_.shaping_horizon, config_.shaping_alpha, config_.shaping_steps, config_.shaping_lr},
+          FailurePredictorOptions{config_.shaping_horizon, config_.shaping_alpha, config_.shaping_steps, config_.shaping_lr,
+                                  config_.fit_precision},
           init));
   }
   AlgorithmContext options;

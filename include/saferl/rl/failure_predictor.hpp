@@ -20,6 +20,9 @@ struct FailurePredictorOptions {
   double alpha = 1.0;       // bonus coefficient
   int steps = 25;           // Adam steps per iteration
   double learning_rate = 1e-3;
+  // the fit's passes in float32 or float64 (Adam and the parameters stay in double; predictions,
+  // the shaping bonus, in double)
+  Precision precision = Precision::float64;
 };
 
 class FailurePredictor {
@@ -50,9 +53,27 @@ class FailurePredictor {
   Mlp net_;
   Adam adam_;
   static constexpr Eigen::Index kBlock = 1024;  // columns per pass in fit
+  // one precision's buffers for the fit's passes
+  template <class Scalar>
+  struct Passes {
+    BasicMlpWorkspace<Scalar> workspace;
+    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> observations;  // float32: the batch's copy
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> labels, block_gradient;
+    Eigen::Matrix<Scalar, 1, Eigen::Dynamic> residual;
+  };
+  // one pass over the batch in blocks: the sum of squared errors, and (when `gradient`) the
+  // gradient of the mean squared error over `total` columns into gradient_
+  template <class Scalar>
+  double batch_pass(const BasicMlp<Scalar>& net, Passes<Scalar>& passes,
+                    const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>& observations,
+                    const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>& labels, double total,
+                    bool gradient);
+
   MlpWorkspace ws_;
-  Eigen::RowVectorXd residual_;
-  Eigen::VectorXd gradient_, block_gradient_, theta_;
+  MlpFloat float_net_;  // the float32 passes' copy of net_
+  Passes<double> double_passes_;
+  Passes<float> float_passes_;
+  Eigen::VectorXd gradient_, theta_;
 };
 
 }  // namespace saferl

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <random>
+#include <vector>
 
 #include "saferl/core/communicator.hpp"
 #include "saferl/nn/adam.hpp"
@@ -18,6 +19,9 @@ struct ValueFitOptions {
   int minibatch = 256;
   double learning_rate = 1e-3;
   double l2 = 0.0;  // weight on |theta|^2 / 2
+  // the minibatch passes (forward, gradient) in float32 or float64; Adam, its state and the
+  // parameters stay in double, and predictions (the advantages' baselines) are in double
+  Precision precision = Precision::float64;
 };
 
 class ValueFunction {
@@ -43,11 +47,30 @@ class ValueFunction {
   Adam& optimizer() { return adam_; }
 
  private:
+  // one precision's buffers for the minibatch passes (observations and targets: the batch's
+  // copies in float32; float64 passes read the caller's)
+  template <class Scalar>
+  struct Passes {
+    BasicMlpWorkspace<Scalar> workspace;
+    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> observations, minibatch, output_gradient;
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> targets, minibatch_targets, gradient;
+  };
+  // the gradient of the loss of the minibatch order[start, start + minibatch) over the members
+  // this rank holds (columns offset.. of the batch) into gradient_; zero when it holds none
+  template <class Scalar>
+  void minibatch_gradient(const BasicMlp<Scalar>& net, Passes<Scalar>& passes,
+                          const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>& observations,
+                          const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>& targets,
+                          const std::vector<Eigen::Index>& order, Eigen::Index start, Eigen::Index minibatch,
+                          Eigen::Index offset);
+
   Mlp net_;
   Adam adam_;
   ValueFitOptions options_;
-  MlpWorkspace ws_, minibatch_ws_;
-  Eigen::MatrixXd minibatch_obs_, gradient_out_;
+  MlpWorkspace ws_;
+  MlpFloat float_net_;  // the float32 passes' copy of net_, set from it at every step
+  Passes<double> double_passes_;
+  Passes<float> float_passes_;
   Eigen::VectorXd gradient_, theta_;
 };
 

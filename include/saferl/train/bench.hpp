@@ -23,8 +23,8 @@ double environment_rate(const std::string& env, double seconds, int threads);
 double sampler_rate(const TrainConfig& config, Eigen::Index batch, int threads, double seconds,
                     const CopyRange& range);
 
-// double-precision n x n x n matrix product (Eigen), FLOP/s
-double matmul_rate(int n, double seconds);
+// n x n x n matrix product (Eigen) in the given precision, FLOP/s
+double matmul_rate(int n, double seconds, Precision precision = Precision::float64);
 // floating-point operations of the matrix products of one pass over one sample
 double forward_flops(const MlpSpec& spec);
 double fisher_vector_product_flops(const MlpSpec& spec);  // forward-mode JVP + reverse pass

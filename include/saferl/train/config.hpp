@@ -11,6 +11,7 @@
 #include "saferl/algos/algorithm.hpp"
 #include "saferl/envs/env.hpp"
 #include "saferl/nn/activation.hpp"
+#include "saferl/nn/mlp.hpp"
 
 namespace saferl {
 
@@ -51,6 +52,8 @@ struct TrainConfig {
   int value_minibatch = 256;
   double value_lr = 1e-3;
   double value_l2 = 0.0;
+  // the value and failure-predictor fits' network passes (Adam, parameters and predictions stay double)
+  Precision fit_precision = Precision::float64;
   bool shaping = true;                // cost shaping with a learned failure predictor
   int shaping_horizon = 5;
   double shaping_alpha = 1.0;
