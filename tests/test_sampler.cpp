@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include <saferl/rl/sampler.hpp>
+#include <saferl/train/bench.hpp>
 
 namespace saferl {
 namespace {
@@ -64,6 +66,17 @@ TEST(Sampler, RangesTogetherAreTheWholeBatch) {
   }
   EXPECT_EQ(column, steps);
   EXPECT_EQ(episode, all.episode_returns.size());
+}
+
+// Tests bench's (a'), the bare simulator in separate processes: two forked children measure at
+// once and their summed rate comes back (a finite, positive figure; each child exits cleanly, or
+// the call throws); bad requests are refused in the parent. Speeds are not asserted.
+TEST(Bench, BareSimulatorInSeparateProcesses) {
+  const double rate = bare_simulator_rate_in_processes("SafetyHalfCheetahVelocity-v1", 0.05, 2);
+  EXPECT_TRUE(std::isfinite(rate));
+  EXPECT_GT(rate, 0.0);
+  EXPECT_THROW(bare_simulator_rate_in_processes("SafetyHalfCheetahVelocity-v1", 0.05, 0), std::invalid_argument);
+  EXPECT_ANY_THROW(bare_simulator_rate_in_processes("NoSuchEnv-v0", 0.05, 1));
 }
 
 }  // namespace

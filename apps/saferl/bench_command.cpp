@@ -4,6 +4,7 @@
 #include "bench_command.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -27,7 +28,7 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 struct Row {
   int threads;
-  double bare, env, sampler;
+  double bare, bare_processes, env, sampler;
   IterationTiming iteration;
   double iteration_rate;
 };
@@ -91,6 +92,10 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
   for (int threads : thread_counts) {
     Row r{};
     r.threads = threads;
+    // (a') first, while this process runs no other thread (forked children); under MPI the ranks
+    // are the separate processes, and (a) with one thread each is that figure
+    r.bare_processes = comm.size() == 1 ? bare_simulator_rate_in_processes(config.env, o.seconds, threads)
+                                        : std::nan("");
     // every rank measures at once; the group's rate is the sum
     r.bare = comm.sum(bare_simulator_rate(config.env, o.seconds, threads));
     r.env = comm.sum(environment_rate(config.env, o.seconds, threads));
@@ -101,13 +106,15 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
   }
 
   if (root) {
-    std::printf("\nsteps per second (ratio to (a), the bare simulator, at the same thread count)\n");
-    std::printf("%7s %14s %14s %7s %14s %7s %14s %7s\n", "threads", "(a) bare sim", "(b) env", "b/a", "(c) sampler",
-                "c/a", "(d) training", "d/a");
+    std::printf("\nsteps per second (ratio to (a), the bare simulator on as many threads; (a') the same in as many\n"
+                "separate processes, the simulator's limit, and (c) against it)\n");
+    std::printf("%7s %14s %14s %14s %7s %14s %7s %7s %14s %7s\n", "threads", "(a) bare sim", "(a') processes",
+                "(b) env", "b/a", "(c) sampler", "c/a", "c/a'", "(d) training", "d/a");
     for (const Row& r : rows)
-      std::printf("%7d %14.0f %14.0f %6.1f%% %14.0f %6.1f%% %14.0f %6.1f%%\n", r.threads, r.bare, r.env,
-                  100 * r.env / r.bare, r.sampler, 100 * r.sampler / r.bare, r.iteration_rate,
-                  100 * r.iteration_rate / r.bare);
+      std::printf("%7d %14.0f %14.0f %14.0f %6.1f%% %14.0f %6.1f%% %6.1f%% %14.0f %6.1f%%\n", r.threads, r.bare,
+                  r.bare_processes, r.env, 100 * r.env / r.bare, r.sampler, 100 * r.sampler / r.bare,
+                  100 * r.sampler / r.bare_processes, r.iteration_rate, 100 * r.iteration_rate / r.bare);
+    if (comm.size() > 1) std::printf("(under mpirun (a') is not measured: the ranks are the processes)\n");
     std::printf("\n(d) one training iteration, seconds (share of the iteration); with one rank and several threads\n"
                 "    the policy update, value fits and predictor fit run side by side, so the parts overlap\n");
     std::printf("%7s %9s %16s %16s %16s %16s %16s %16s\n", "threads", "total", "sampling", "update (wall)", "shaping",
@@ -188,12 +195,12 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
 
   if (root && !o.out.empty()) {
     std::ostringstream csv;
-    csv << "env,algo,batch,ranks,threads,bare_sim_steps_s,env_steps_s,sampler_steps_s,training_steps_s,"
+    csv << "env,algo,batch,ranks,threads,bare_sim_steps_s,bare_processes_steps_s,env_steps_s,sampler_steps_s,training_steps_s,"
            "iteration_s,sample_s,update_s,shaping_s,advantages_s,policy_s,value_s,matmul_flops,fvp_flops_s,value_fit_flops_s,"
            "matmul_float_flops,value_fit_float_flops_s\n";
     for (const Row& r : rows)
       csv << config.env << ',' << config.algo << ',' << config.batch_size << ',' << comm.size() << ',' << r.threads << ','
-          << r.bare << ',' << r.env << ',' << r.sampler << ',' << r.iteration_rate << ',' << r.iteration.total() << ','
+          << r.bare << ',' << r.bare_processes << ',' << r.env << ',' << r.sampler << ',' << r.iteration_rate << ',' << r.iteration.total() << ','
           << r.iteration.sample << ',' << r.iteration.update() << ',' << r.iteration.shaping << ',' << r.iteration.advantages << ','
           << r.iteration.policy << ',' << r.iteration.value << ',' << gemm << ',' << fvp_rate << ',' << value_rate[0]
           << ',' << gemm_float << ',' << value_rate[1] << '\n';

@@ -1,10 +1,16 @@
 #include "saferl/train/bench.hpp"
 
 #include <mujoco/mujoco.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstring>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "envs/mujoco_env.hpp"
@@ -67,6 +73,67 @@ double bare_simulator_rate(const std::string& name, double seconds, int threads)
     mj_deleteData(d);
     return rate;
   });
+}
+
+double bare_simulator_rate_in_processes(const std::string& name, double seconds, int processes) {
+  if (processes < 1) throw std::invalid_argument("bench: processes must be >= 1");
+  {
+    const auto env = make_env(name);  // refused here, by name, rather than in every child
+    if (dynamic_cast<const envs::MujocoEnv*>(env.get()) == nullptr)
+      throw std::invalid_argument("bench: " + name + " is not a MuJoCo environment");
+  }
+  const auto fail = [](const std::string& what) {
+    throw std::runtime_error("bench: " + what + ": " + std::strerror(errno));
+  };
+  // the children wait on `start` until every one exists, then measure at once
+  int start[2];
+  if (::pipe(start) != 0) fail("pipe");
+  std::vector<pid_t> children;
+  std::vector<int> results;
+  for (int p = 0; p < processes; ++p) {
+    int result[2];
+    if (::pipe(result) != 0) fail("pipe");
+    const pid_t pid = ::fork();
+    if (pid < 0) fail("fork");
+    if (pid == 0) {
+      ::close(start[1]);
+      ::close(result[0]);
+      char byte;
+      while (::read(start[0], &byte, 1) < 0 && errno == EINTR) {
+      }
+      double rate = std::nan("");
+      try {
+        rate = bare_simulator_rate(name, seconds, 1);
+      } catch (...) {
+      }
+      const bool written = ::write(result[1], &rate, sizeof rate) == static_cast<ssize_t>(sizeof rate);
+      ::_exit(written && std::isfinite(rate) ? 0 : 1);
+    }
+    ::close(result[1]);
+    children.push_back(pid);
+    results.push_back(result[0]);
+  }
+  ::close(start[0]);
+  ::close(start[1]);  // end of file on `start`: every child begins
+  double sum = 0;
+  bool failed = false;
+  for (std::size_t p = 0; p < children.size(); ++p) {
+    double rate = std::nan("");
+    ssize_t got = 0;
+    do {
+      got = ::read(results[p], &rate, sizeof rate);
+    } while (got < 0 && errno == EINTR);
+    ::close(results[p]);
+    int status = 0;
+    while (::waitpid(children[p], &status, 0) < 0 && errno == EINTR) {
+    }
+    if (got != static_cast<ssize_t>(sizeof rate) || !std::isfinite(rate) || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      failed = true;
+    else
+      sum += rate;
+  }
+  if (failed) throw std::runtime_error("bench: a process measuring " + name + "'s bare simulator failed");
+  return sum;
 }
 
 double environment_rate(const std::string& name, double seconds, int threads) {

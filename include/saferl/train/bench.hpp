@@ -16,6 +16,10 @@ namespace saferl {
 // (a) bare MuJoCo: mj_step x frame_skip on the environment's own compiled model, random controls,
 // restarted as often as the task's episodes; environment steps per second
 double bare_simulator_rate(const std::string& env, double seconds, int threads);
+// (a') the same as (a) on one thread in each of `processes` separate processes at once (forked
+// from this one, which must have no other thread running: call it before starting any, and not
+// under MPI), summed: the simulator's limit with nothing shared but the machine
+double bare_simulator_rate_in_processes(const std::string& env, double seconds, int processes);
 // (b) the environment through saferl's interface with uniformly random actions
 double environment_rate(const std::string& env, double seconds, int threads);
 // (c) the sampler with an (untrained) policy of the config: this range's share of `batch` steps
