@@ -26,7 +26,9 @@ cmake -S . -B build-tsan -G Ninja "${flags[@]}" -DSAFERL_SANITIZE=thread \
   -DSAFERL_BUILD_BENCHMARKS=OFF -DSAFERL_WITH_MPI=OFF
 cmake --build build-tsan --parallel "$(nproc)" --target test_sampler test_parallel test_training test_algorithms
 export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
-build-tsan/tests/test_sampler
+# (not bench's measurement in forked processes, which runs no thread: ThreadSanitizer's runtime and fork
+# do not mix reliably)
+build-tsan/tests/test_sampler --gtest_filter='-Bench.*'
 build-tsan/tests/test_parallel
 build-tsan/tests/test_algorithms
 build-tsan/tests/test_training --gtest_filter='Training.ResultsDoNotDependOnTheThreadCount:Training.ResumedRunEqualsUninterruptedRun'
