@@ -33,8 +33,10 @@ struct Row {
   double iteration_rate;
 };
 
-// the iteration's parts, averaged over `iterations` after a warm-up one, on this rank
-IterationTiming measure_iterations(const TrainConfig& base, int threads, int iterations, const Communicator& comm) {
+// the iteration's parts, averaged over `iterations` after a warm-up one, on this rank; `sizes`
+// gets the trainer's network sizes
+IterationTiming measure_iterations(const TrainConfig& base, int threads, int iterations, const Communicator& comm,
+                                   ModelSizes& sizes) {
   TrainConfig config = base;
   config.threads = threads;
   config.iterations = iterations + 1;
@@ -48,6 +50,7 @@ IterationTiming measure_iterations(const TrainConfig& base, int threads, int ite
   IterationTiming mean;
   {
     Trainer trainer(config, dir, comm);
+    sizes = trainer.sizes();
     trainer.iterate(nullptr);  // warm-up
     for (int i = 0; i < iterations; ++i) {
       trainer.iterate(nullptr);
@@ -89,6 +92,7 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
                 comm.size(), hardware);
 
   std::vector<Row> rows;
+  ModelSizes sizes;
   for (int threads : thread_counts) {
     Row r{};
     r.threads = threads;
@@ -100,7 +104,7 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
     r.bare = comm.sum(bare_simulator_rate(config.env, o.seconds, threads));
     r.env = comm.sum(environment_rate(config.env, o.seconds, threads));
     r.sampler = comm.sum(sampler_rate(config, config.batch_size, threads, o.seconds, range));
-    r.iteration = measure_iterations(config, threads, o.iterations, comm);
+    r.iteration = measure_iterations(config, threads, o.iterations, comm, sizes);
     r.iteration_rate = static_cast<double>(config.batch_size) / r.iteration.total();
     rows.push_back(r);
   }
@@ -195,15 +199,20 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
 
   if (root && !o.out.empty()) {
     std::ostringstream csv;
+    csv.precision(10);
     csv << "env,algo,batch,ranks,threads,bare_sim_steps_s,bare_processes_steps_s,env_steps_s,sampler_steps_s,training_steps_s,"
            "iteration_s,sample_s,update_s,shaping_s,advantages_s,policy_s,value_s,matmul_flops,fvp_flops_s,value_fit_flops_s,"
-           "matmul_float_flops,value_fit_float_flops_s\n";
+           "matmul_float_flops,value_fit_float_flops_s,copies,constraints,predictors,policy_parameters,value_parameters,"
+           "predictor_parameters,value_minibatch,value_epochs,cg_iterations,fvp_fraction,shaping_steps\n";
     for (const Row& r : rows)
       csv << config.env << ',' << config.algo << ',' << config.batch_size << ',' << comm.size() << ',' << r.threads << ','
           << r.bare << ',' << r.bare_processes << ',' << r.env << ',' << r.sampler << ',' << r.iteration_rate << ',' << r.iteration.total() << ','
           << r.iteration.sample << ',' << r.iteration.update() << ',' << r.iteration.shaping << ',' << r.iteration.advantages << ','
           << r.iteration.policy << ',' << r.iteration.value << ',' << gemm << ',' << fvp_rate << ',' << value_rate[0]
-          << ',' << gemm_float << ',' << value_rate[1] << '\n';
+          << ',' << gemm_float << ',' << value_rate[1] << ',' << config.envs << ',' << sizes.constraints << ','
+          << sizes.predictors << ',' << sizes.policy_parameters << ',' << sizes.value_parameters << ','
+          << sizes.predictor_parameters << ',' << config.value_minibatch << ',' << config.value_epochs << ','
+          << config.cg_iterations << ',' << config.fvp_fraction << ',' << config.shaping_steps << '\n';
     write_file_atomically(o.out, csv.str());
     std::printf("wrote %s\n", o.out.c_str());
   }

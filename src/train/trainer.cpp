@@ -506,6 +506,16 @@ void Trainer::fit(const Eigen::MatrixXd& obs, const Advantage& returns, Iteratio
   timing_.value = value_seconds + seconds_since(t);
 }
 
+ModelSizes Trainer::sizes() const {
+  ModelSizes s;
+  s.policy_parameters = policy_->parameter_count();
+  s.value_parameters = reward_value_->network().parameter_count();
+  s.constraints = static_cast<int>(cost_values_.size());
+  s.predictors = static_cast<int>(predictors_.size());
+  if (!predictors_.empty()) s.predictor_parameters = predictors_.front()->network().parameter_count();
+  return s;
+}
+
 void Trainer::check_ranks_agree(IterationRecord& record) const {
   // data-parallel ranks must hold the same state: compared every iteration, so a divergence is
   // caught where it happens

@@ -46,6 +46,7 @@ class FailurePredictor {
   bool fitted() const { return adam_.step_count() > 0; }
   const FailurePredictorOptions& options() const { return options_; }
   Mlp& network() { return net_; }
+  const Mlp& network() const { return net_; }
   Adam& optimizer() { return adam_; }
 
  private:

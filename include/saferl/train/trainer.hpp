@@ -33,6 +33,16 @@ namespace saferl {
 // wall-clock seconds of the parts of the last iteration (on this rank). With several threads and
 // one rank the policy update, the value fits and the failure predictor's fit run at the same time
 // (they are independent), so the parts can add up to more than update().
+// what one iteration moves around: the networks' sizes and how many of each (for the bench's
+// scaling model, scripts/scaling_model.py)
+struct ModelSizes {
+  Eigen::Index policy_parameters = 0;
+  Eigen::Index value_parameters = 0;      // each value network (1 + constraints of them)
+  Eigen::Index predictor_parameters = 0;  // each failure predictor (one per constraint with shaping, else none)
+  int constraints = 0;
+  int predictors = 0;
+};
+
 struct IterationTiming {
   double sample = 0;      // the sampler
   double shaping = 0;     // failure predictor: predictions and fit
@@ -72,6 +82,7 @@ class Trainer {
   const ObservationNormalizer& normalizer() const { return normalizer_; }
   const std::string& run_dir() const { return run_dir_; }
   const IterationTiming& last_timing() const { return timing_; }
+  ModelSizes sizes() const;
   // this rank's share of each batch, and the whole batch's size
   Eigen::Index share_size() const { return sampler_->share_size(config_.batch_size); }
   // FNV-1a over every parameter and statistic the next iteration depends on
