@@ -151,7 +151,9 @@ std::vector<std::string> progress_rows(const std::string& dir) {
 // Tests every registered algorithm on the two-constraint PointCircle2 (one constraint where its
 // paper has one, after the two are refused): it trains (finite rows),
 // and a run of 4 iterations stopped after 2 and resumed gives the rows of an uninterrupted run, so
-// whatever state the algorithm carries (multipliers, optimiser moments) is in its checkpoint.
+// whatever state the algorithm carries (multipliers, optimiser moments) is in its checkpoint. The
+// second half runs on 2 threads (the fits side by side, the update's passes in chunks) and the
+// uninterrupted run on one: the rows do not depend on the thread count either.
 TEST(Registry, EveryAlgorithmTrainsOnTwoConstraintsAndResumesExactly) {
   for (const AlgorithmEntry& a : algorithms()) {
     TrainConfig c = default_config("PointCircle2");
@@ -177,7 +179,7 @@ TEST(Registry, EveryAlgorithmTrainsOnTwoConstraintsAndResumesExactly) {
       first_half.iterate(nullptr);
       first_half.iterate(nullptr);  // checkpointed (checkpoint_every 2), then the process "stops"
     }
-    Trainer::resume(stopped)->run(nullptr);
+    Trainer::resume(stopped, {{"test", "threads", "2"}})->run(nullptr);
     const auto x = progress_rows(straight), y = progress_rows(stopped);
     ASSERT_EQ(x.size(), 4u) << a.name;
     EXPECT_EQ(x, y) << a.name;
