@@ -305,6 +305,10 @@ TEST(Files, ConfigIsParsedOnceAndExactly) {
             std::string::npos) << refused("fit_precision: half\n");
   EXPECT_EQ(resolve_config({"c.yaml", "fit_precision: float\n", {}, {}}).fit_precision, Precision::float32);
   EXPECT_EQ(default_config("PointCircle").fit_precision, Precision::float64);
+  EXPECT_NE(refused("fvp_precision: half\n").find("fvp_precision: 'half' is not one of double, float"),
+            std::string::npos) << refused("fvp_precision: half\n");
+  EXPECT_EQ(resolve_config({"c.yaml", "fvp_precision: float\n", {}, {}}).fvp_precision, Precision::float32);
+  EXPECT_EQ(default_config("PointCircle").fvp_precision, Precision::float64);
   const std::string dir = temp_dir("config-dir");
   fs::create_directories(dir);
   EXPECT_NE(message([&] { config_file_text(dir); }).find("is not a file"), std::string::npos);

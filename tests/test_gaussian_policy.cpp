@@ -211,6 +211,40 @@ TEST(GaussianPolicy, FisherVectorProductEqualsHessianOfMeanKl) {
 }
 
 // Tests that wrong sizes are refused with a message naming the argument.
+// Tests fvp_precision: float: the product in single precision is the double product up to float
+// rounding (relative error <= 2e-5, on the same networks and batches as above, damped as the
+// trainer's is), and it is computed in float (it is not bit-identical to the double one).
+TEST(GaussianPolicy, FloatFisherVectorProductMatchesTheDoubleOne) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal;
+  for (auto [obs_size, act_size, hidden, n] :
+       {std::tuple{9, 2, std::vector<int>{64, 32}, Eigen::Index{500}},
+        std::tuple{27, 8, std::vector<int>{64, 64}, Eigen::Index{1000}},
+        std::tuple{4, 3, std::vector<int>{8, 8}, Eigen::Index{130}}}) {
+    GaussianPolicy policy(GaussianPolicySpec{obs_size, act_size, hidden, Activation::tanh, 0.5});
+    policy.initialize(rng);
+    Eigen::VectorXd theta_k = policy.parameters();
+    for (Eigen::Index k = 0; k < theta_k.size(); ++k) theta_k(k) += 0.1 * normal(rng);
+    policy.set_parameters(theta_k);
+    Eigen::MatrixXd obs(obs_size, n);
+    for (Eigen::Index k = 0; k < obs.size(); ++k) obs.data()[k] = normal(rng);
+    FisherVectorProduct exact(policy, obs, 0.1), single(policy, obs, 0.1, Precision::float32);
+    EXPECT_EQ(single.precision(), Precision::float32);
+    for (int trial = 0; trial < 3; ++trial) {
+      Eigen::VectorXd v(theta_k.size());
+      for (Eigen::Index k = 0; k < v.size(); ++k) v(k) = normal(rng);
+      Eigen::VectorXd hv, hv_float;
+      exact.apply(v, hv);
+      single.apply(v, hv_float);
+      EXPECT_LE(relative_error(hv_float, hv), 2e-5);
+      EXPECT_NE(hv_float, hv);
+      // the mean block differs by float rounding; the log-std block is exact in both
+      const Eigen::Index a = policy.action_size();
+      EXPECT_EQ(hv_float.tail(a), hv.tail(a));
+    }
+  }
+}
+
 TEST(GaussianPolicy, WrongSizesAreRefused) {
   GaussianPolicy policy(GaussianPolicySpec{3, 2, {4}, Activation::tanh, 1.0});
   PolicyWorkspace ws;

@@ -203,13 +203,15 @@ std::vector<std::string> without_timing(const std::vector<Row>& rows) {
 
 // Tests that the thread count does not change results: one and two threads (sampler copies, and
 // the policy update, value fits and predictor fit running side by side) give the same progress
-// rows (timings aside) and the same final state, bit for bit, with the fits in either precision.
+// rows (timings aside) and the same final state, bit for bit, with the fits and the Fisher-vector
+// product in either precision.
 TEST(Training, ResultsDoNotDependOnTheThreadCount) {
   for (const Precision precision : {Precision::float64, Precision::float32}) {
-    SCOPED_TRACE(precision == Precision::float32 ? "fit_precision float" : "fit_precision double");
+    SCOPED_TRACE(precision == Precision::float32 ? "fit_precision and fvp_precision float" : "double");
     const std::string a = temp_dir("threads1"), b = temp_dir("threads2");
     TrainConfig c = point_circle("cpo", 3, 3000);
     c.fit_precision = precision;
+    c.fvp_precision = precision;
     c.threads = 1;
     Trainer ta(c, a);
     ta.run(nullptr);
@@ -226,17 +228,18 @@ TEST(Training, ResultsDoNotDependOnTheThreadCount) {
 
 // Tests exact resumption: a run stopped after its checkpoint at iteration 2 (with a third
 // iteration's row already written, as a kill after the checkpoint leaves it) and resumed to 5
-// writes the same progress rows, timings aside, as the same run uninterrupted; with the fits in
-// either precision (float32 passes are set from the double parameters, which the checkpoint
-// holds), and the two precisions' runs differ.
+// writes the same progress rows, timings aside, as the same run uninterrupted; with the fits and the
+// Fisher-vector product in either precision (float32 passes are set from the double parameters,
+// which the checkpoint holds), and the two precisions' runs differ.
 TEST(Training, ResumedRunEqualsUninterruptedRun) {
   std::vector<std::vector<std::string>> runs;
   for (const Precision precision : {Precision::float64, Precision::float32}) {
-    SCOPED_TRACE(precision == Precision::float32 ? "fit_precision float" : "fit_precision double");
+    SCOPED_TRACE(precision == Precision::float32 ? "fit_precision and fvp_precision float" : "double");
     const std::string full = temp_dir("full"), part = temp_dir("part");
     TrainConfig c = point_circle("cpo", 5, 3000);
     c.checkpoint_every = 2;
     c.fit_precision = precision;
+    c.fvp_precision = precision;
     Trainer(c, full).run(nullptr);
     {
       Trainer t(c, part);

@@ -137,7 +137,7 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
   }
 
   // the update's kernels on one thread of rank 0, against the machine's matrix multiply
-  double gemm = 0, gemm_float = 0, fvp_rate = 0, fvp_flops = 0, value_flops = 0;
+  double gemm = 0, gemm_float = 0, fvp_rate = 0, fvp_float_rate = 0, fvp_flops = 0, value_flops = 0;
   double value_rate[2] = {0, 0};  // the value fit in double, in float
   Eigen::Index fisher_batch = 0;
   if (root) {
@@ -158,17 +158,24 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
     Eigen::Index fisher_total = 0;
     const Eigen::MatrixXd fisher_obs = fisher_subsample(obs, config.fvp_fraction, 0, obs.cols(), fisher_total);
     fisher_batch = fisher_obs.cols();
-    FisherVectorProduct fvp(policy, fisher_obs, config.damping);
-    Eigen::VectorXd v = Eigen::VectorXd::Random(policy.parameter_count()), out;
-    fvp.apply(v, out);
-    long products = 0;
-    auto t0 = Clock::now();
-    do {
-      fvp.apply(v, out);
-      ++products;
-    } while (since(t0) < o.seconds);
     fvp_flops = fisher_vector_product_flops(policy.mean_network().spec()) * static_cast<double>(fisher_batch);
-    fvp_rate = fvp_flops * static_cast<double>(products) / since(t0);
+    const Eigen::VectorXd v = Eigen::VectorXd::Random(policy.parameter_count());
+    // the product in both precisions (fvp_precision), on the same subsample
+    const auto product_rate = [&](Precision precision) {
+      FisherVectorProduct fvp(policy, fisher_obs, config.damping, precision);
+      Eigen::VectorXd out;
+      fvp.apply(v, out);
+      long products = 0;
+      const auto start = Clock::now();
+      do {
+        fvp.apply(v, out);
+        ++products;
+      } while (since(start) < o.seconds);
+      return fvp_flops * static_cast<double>(products) / since(start);
+    };
+    fvp_rate = product_rate(Precision::float64);
+    fvp_float_rate = product_rate(Precision::float32);
+    auto t0 = Clock::now();
 
     // the value fit in both precisions (fit_precision), from the same initial network
     const Eigen::VectorXd targets = Eigen::VectorXd::Random(obs.cols());
@@ -188,8 +195,10 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
     }
     std::printf("\nupdate kernels, one thread (GFLOP/s and share of the matrix multiply in the same precision)\n");
     std::printf("  matrix multiply 512^3:          %7.2f GFLOP/s double, %7.2f float\n", gemm * 1e-9, gemm_float * 1e-9);
-    std::printf("  Fisher-vector product, double (%6lld samples, %.3g FLOP): %7.2f GFLOP/s  %5.1f%%\n",
-                static_cast<long long>(fisher_batch), fvp_flops, fvp_rate * 1e-9, 100 * fvp_rate / gemm);
+    std::printf("  Fisher-vector product (%lld samples, %.3g FLOP):\n", static_cast<long long>(fisher_batch), fvp_flops);
+    std::printf("    fvp_precision double: %7.2f GFLOP/s  %5.1f%%\n", fvp_rate * 1e-9, 100 * fvp_rate / gemm);
+    std::printf("    fvp_precision float:  %7.2f GFLOP/s  %5.1f%% (%.2fx the double product)\n", fvp_float_rate * 1e-9,
+                100 * fvp_float_rate / gemm_float, fvp_float_rate / fvp_rate);
     std::printf("  value fit (%lld samples x %d epochs, minibatch %d, %.3g FLOP):\n", static_cast<long long>(obs.cols()),
                 config.value_epochs, config.value_minibatch, value_flops);
     std::printf("    fit_precision double: %7.2f GFLOP/s  %5.1f%%\n", value_rate[0] * 1e-9, 100 * value_rate[0] / gemm);
@@ -203,7 +212,7 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
     csv << "env,algo,batch,ranks,threads,bare_sim_steps_s,bare_processes_steps_s,env_steps_s,sampler_steps_s,training_steps_s,"
            "iteration_s,sample_s,update_s,shaping_s,advantages_s,policy_s,value_s,matmul_flops,fvp_flops_s,value_fit_flops_s,"
            "matmul_float_flops,value_fit_float_flops_s,copies,constraints,predictors,policy_parameters,value_parameters,"
-           "predictor_parameters,value_minibatch,value_epochs,cg_iterations,fvp_fraction,shaping_steps\n";
+           "predictor_parameters,value_minibatch,value_epochs,cg_iterations,fvp_fraction,shaping_steps,fvp_float_flops_s\n";
     for (const Row& r : rows)
       csv << config.env << ',' << config.algo << ',' << config.batch_size << ',' << comm.size() << ',' << r.threads << ','
           << r.bare << ',' << r.bare_processes << ',' << r.env << ',' << r.sampler << ',' << r.iteration_rate << ',' << r.iteration.total() << ','
@@ -212,7 +221,7 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
           << ',' << gemm_float << ',' << value_rate[1] << ',' << config.envs << ',' << sizes.constraints << ','
           << sizes.predictors << ',' << sizes.policy_parameters << ',' << sizes.value_parameters << ','
           << sizes.predictor_parameters << ',' << config.value_minibatch << ',' << config.value_epochs << ','
-          << config.cg_iterations << ',' << config.fvp_fraction << ',' << config.shaping_steps << '\n';
+          << config.cg_iterations << ',' << config.fvp_fraction << ',' << config.shaping_steps << ',' << fvp_float_rate << '\n';
     write_file_atomically(o.out, csv.str());
     std::printf("wrote %s\n", o.out.c_str());
   }

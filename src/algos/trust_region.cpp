@@ -81,7 +81,8 @@ TrustRegion::TrustRegion(const GaussianPolicy& policy, const UpdateInput& input,
   for (Eigen::Index c = 0; c < fisher_count; ++c) {
     const Eigen::Index begin = even_share_start(fisher_obs.cols(), fisher_count, c);
     const Eigen::Index size = even_share_start(fisher_obs.cols(), fisher_count, c + 1) - begin;
-    fvps_.push_back(std::make_unique<FisherVectorProduct>(policy, fisher_obs.middleCols(begin, size), options.damping));
+    fvps_.push_back(std::make_unique<FisherVectorProduct>(policy, fisher_obs.middleCols(begin, size), options.damping,
+                                                         options.fvp_precision));
     fvp_weights_.push_back(static_cast<double>(size) / static_cast<double>(fisher_total));
   }
   fvp_outputs_.resize(fvps_.size());

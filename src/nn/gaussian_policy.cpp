@@ -218,17 +218,28 @@ double GaussianPolicy::mean_kl_of_means(const Eigen::Ref<const Eigen::MatrixXd>&
          0.5 * static_cast<double>(action_size());
 }
 
-FisherVectorProduct::FisherVectorProduct(const GaussianPolicy& policy,
-                                         Eigen::MatrixXd observations, double damping)
-    : policy_(policy), observations_(std::move(observations)), damping_(damping) {
+FisherVectorProduct::FisherVectorProduct(const GaussianPolicy& policy, Eigen::MatrixXd observations, double damping,
+                                         Precision precision)
+    : policy_(policy), observations_(std::move(observations)), damping_(damping), precision_(precision) {
   if (!(damping >= 0.0) || !std::isfinite(damping))
     throw std::invalid_argument("FisherVectorProduct: damping must be finite and >= 0");
   if (observations_.rows() != policy.observation_size() || observations_.cols() < 1)
     throw std::invalid_argument("FisherVectorProduct: observations must be observation_size x "
                                 "batch with a non-empty batch");
-  policy_.mean_network().forward(observations_, workspace_);
+  const Mlp& net = policy_.mean_network();
   inverse_variance_ = (-2.0 * policy_.log_std().array()).exp().matrix();
-  network_part_.resize(policy_.mean_network().parameter_count());
+  network_part_.resize(net.parameter_count());
+  if (precision_ == Precision::float64) {
+    net.forward(observations_, workspace_);
+    return;
+  }
+  network_float_ = std::make_unique<MlpFloat>(net.spec());
+  network_float_->set_parameters(net.parameters().cast<float>());
+  observations_float_ = observations_.cast<float>();
+  network_float_->forward(observations_float_, workspace_float_);
+  inverse_variance_float_ = inverse_variance_.cast<float>();
+  direction_float_.resize(net.parameter_count());
+  network_part_float_.resize(net.parameter_count());
 }
 
 void FisherVectorProduct::apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) {
@@ -239,10 +250,18 @@ void FisherVectorProduct::apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) 
     throw std::invalid_argument("FisherVectorProduct: vector has size " + std::to_string(v.size()) +
                                 ", expected " + std::to_string(n_net + n_act));
   // mean block: J_mu' diag(1/s^2) J_mu v / n
-  const Eigen::MatrixXd& jv = net.jvp(observations_, workspace_, v.head(n_net));
   const double inv_n = 1.0 / static_cast<double>(observations_.cols());
-  weighted_ = (jv.array().colwise() * (inverse_variance_.array() * inv_n)).matrix();
-  net.backward(observations_, workspace_, weighted_, network_part_);
+  if (precision_ == Precision::float64) {
+    const Eigen::MatrixXd& jv = net.jvp(observations_, workspace_, v.head(n_net));
+    weighted_ = (jv.array().colwise() * (inverse_variance_.array() * inv_n)).matrix();
+    net.backward(observations_, workspace_, weighted_, network_part_);
+  } else {
+    direction_float_ = v.head(n_net).cast<float>();
+    const Eigen::MatrixXf& jv = network_float_->jvp(observations_float_, workspace_float_, direction_float_);
+    weighted_float_ = (jv.array().colwise() * (inverse_variance_float_.array() * static_cast<float>(inv_n))).matrix();
+    network_float_->backward(observations_float_, workspace_float_, weighted_float_, network_part_float_);
+    network_part_ = network_part_float_.cast<double>();
+  }
   out.resize(v.size());
   out.head(n_net) = network_part_ + damping_ * v.head(n_net);
   // log-std block: the KL's second derivative in log s is 2 at theta_k, for every sample

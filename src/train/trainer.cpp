@@ -302,7 +302,7 @@ void Trainer::build() {
   options.trust_region = TrustRegionOptions{config_.target_kl, config_.damping, config_.cg_iterations,
                                             config_.cg_residual_tol, config_.fvp_fraction,
                                             LineSearchOptions{config_.line_search_ratio, config_.line_search_steps},
-                                            threads};
+                                            threads, config_.fvp_precision};
   options.cost_count = spec_.cost_count();
   options.parameters = config_.parameters;
   options.iterations = config_.iterations;

@@ -22,6 +22,7 @@ struct TrustRegionOptions {
   double fvp_fraction = 0.2;     // share of the batch the Fisher-vector product uses
   LineSearchOptions line_search{0.8, 15};
   int threads = 1;               // threads for the passes over the batch (results do not depend on it)
+  Precision fvp_precision = Precision::float64;  // the Fisher-vector product's network passes
 };
 
 // TRPO's step (natural gradient, then the line search: KL <= delta, surrogate improves) on the

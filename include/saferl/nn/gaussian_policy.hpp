@@ -3,6 +3,7 @@
 // log standard deviation. Flat parameters = [network parameters..., log_std...].
 
 #include <Eigen/Core>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -113,21 +114,33 @@ class GaussianPolicy {
 // The policy's parameters at construction are theta_k; the forward pass is done once here.
 class FisherVectorProduct {
  public:
-  FisherVectorProduct(const GaussianPolicy& policy, Eigen::MatrixXd observations, double damping);
+  // precision float32 runs the mean network's two passes (JVP, then the reverse pass) in single
+  // precision on a float copy of the network and the observations (fvp_precision: float); the
+  // product is returned, damped, in double, and conjugate gradient stays in double
+  FisherVectorProduct(const GaussianPolicy& policy, Eigen::MatrixXd observations, double damping,
+                      Precision precision = Precision::float64);
 
   void apply(const Eigen::VectorXd& v, Eigen::VectorXd& out);
   Eigen::Index size() const { return policy_.parameter_count(); }
   Eigen::Index batch_size() const { return observations_.cols(); }
   double damping() const { return damping_; }
+  Precision precision() const { return precision_; }
 
  private:
   const GaussianPolicy& policy_;
   Eigen::MatrixXd observations_;
   double damping_;
+  Precision precision_;
   MlpWorkspace workspace_;
   Eigen::VectorXd inverse_variance_;
   Eigen::MatrixXd weighted_;
   Eigen::VectorXd network_part_;
+  // float32: the mean network and what its passes use, in single precision
+  std::unique_ptr<MlpFloat> network_float_;
+  Eigen::MatrixXf observations_float_;
+  MlpFloatWorkspace workspace_float_;
+  Eigen::VectorXf inverse_variance_float_, direction_float_, network_part_float_;
+  Eigen::MatrixXf weighted_float_;
 };
 
 }  // namespace saferl

@@ -54,6 +54,7 @@ struct TrainConfig {
   double value_l2 = 0.0;
   // the value and failure-predictor fits' network passes (Adam, parameters and predictions stay double)
   Precision fit_precision = Precision::float64;
+  Precision fvp_precision = Precision::float64;
   bool shaping = true;                // cost shaping with a learned failure predictor
   int shaping_horizon = 5;
   double shaping_alpha = 1.0;
