@@ -138,6 +138,21 @@ TEST(GaussianPolicy, SamplingAndEntropy) {
   EXPECT_EQ(fresh.log_std().norm(), 0.0);
 }
 
+// a policy at a random theta_k (its initial parameters moved by N(0, 0.1^2) each) and a batch of
+// n standard-normal observations, drawn in that order from rng through `normal`
+std::pair<GaussianPolicy, Eigen::MatrixXd> policy_and_batch(std::mt19937_64& rng,
+                                                            std::normal_distribution<double>& normal,
+                                                            const GaussianPolicySpec& spec, Eigen::Index n) {
+  GaussianPolicy policy(spec);
+  policy.initialize(rng);
+  Eigen::VectorXd theta_k = policy.parameters();
+  for (Eigen::Index k = 0; k < theta_k.size(); ++k) theta_k(k) += 0.1 * normal(rng);
+  policy.set_parameters(theta_k);
+  Eigen::MatrixXd obs(spec.observation_size, n);
+  for (Eigen::Index k = 0; k < obs.size(); ++k) obs.data()[k] = normal(rng);
+  return {std::move(policy), std::move(obs)};
+}
+
 // Tests that the Fisher-vector product equals the finite-difference Hessian of the mean KL at
 // theta_k (relative error <= 1e-5), on random networks and batches: as whole vectors H v from
 // differences of the analytic KL gradient, and entry by entry from second differences of the
@@ -149,13 +164,10 @@ TEST(GaussianPolicy, FisherVectorProductEqualsHessianOfMeanKl) {
        {std::tuple{9, 2, std::vector<int>{64, 32}, Eigen::Index{500}},
         std::tuple{4, 3, std::vector<int>{8, 8}, Eigen::Index{130}},
         std::tuple{6, 1, std::vector<int>{5}, Eigen::Index{40}}}) {
-    GaussianPolicy policy(GaussianPolicySpec{obs_size, act_size, hidden, Activation::tanh, 1.0});
-    policy.initialize(rng);
-    Eigen::VectorXd theta_k = policy.parameters();
-    for (Eigen::Index k = 0; k < theta_k.size(); ++k) theta_k(k) += 0.1 * normal(rng);
-    policy.set_parameters(theta_k);
-    Eigen::MatrixXd obs(obs_size, n);
-    for (Eigen::Index k = 0; k < obs.size(); ++k) obs.data()[k] = normal(rng);
+    auto made = policy_and_batch(rng, normal, GaussianPolicySpec{obs_size, act_size, hidden, Activation::tanh, 1.0}, n);
+    GaussianPolicy& policy = made.first;
+    const Eigen::MatrixXd& obs = made.second;
+    const Eigen::VectorXd theta_k = policy.parameters();
     PolicyWorkspace ws;
     const Eigen::MatrixXd old_means = policy.mean(obs, ws);
     const Eigen::VectorXd old_log_std = policy.log_std();
@@ -221,17 +233,13 @@ TEST(GaussianPolicy, FloatFisherVectorProductMatchesTheDoubleOne) {
        {std::tuple{9, 2, std::vector<int>{64, 32}, Eigen::Index{500}},
         std::tuple{27, 8, std::vector<int>{64, 64}, Eigen::Index{1000}},
         std::tuple{4, 3, std::vector<int>{8, 8}, Eigen::Index{130}}}) {
-    GaussianPolicy policy(GaussianPolicySpec{obs_size, act_size, hidden, Activation::tanh, 0.5});
-    policy.initialize(rng);
-    Eigen::VectorXd theta_k = policy.parameters();
-    for (Eigen::Index k = 0; k < theta_k.size(); ++k) theta_k(k) += 0.1 * normal(rng);
-    policy.set_parameters(theta_k);
-    Eigen::MatrixXd obs(obs_size, n);
-    for (Eigen::Index k = 0; k < obs.size(); ++k) obs.data()[k] = normal(rng);
+    auto made = policy_and_batch(rng, normal, GaussianPolicySpec{obs_size, act_size, hidden, Activation::tanh, 0.5}, n);
+    GaussianPolicy& policy = made.first;
+    const Eigen::MatrixXd& obs = made.second;
     FisherVectorProduct exact(policy, obs, 0.1), single(policy, obs, 0.1, Precision::float32);
     EXPECT_EQ(single.precision(), Precision::float32);
     for (int trial = 0; trial < 3; ++trial) {
-      Eigen::VectorXd v(theta_k.size());
+      Eigen::VectorXd v(policy.parameter_count());
       for (Eigen::Index k = 0; k < v.size(); ++k) v(k) = normal(rng);
       Eigen::VectorXd hv, hv_float;
       exact.apply(v, hv);
