@@ -10,7 +10,9 @@ Run by scripts/peer_bench.sh, which installs the peer into build/peer-venv:
 
 Reports env steps per second of training: the peer's over its `learn()` call (its imports and
 setup left out), saferl's over the whole `saferl train` process (its start and final checkpoint
-included), so the ratio leans, if anywhere, the peer's way.
+included), so the ratio leans, if anywhere, the peer's way. saferl runs twice per round: with its
+defaults (every pass in double) and with the networks' passes in float (fit_precision and
+fvp_precision float; the peer computes everything in float32).
 """
 import argparse
 import json
@@ -57,12 +59,15 @@ def peer_rate(algo, env, epochs):
     return result["steps"] / result["seconds"]
 
 
-def saferl_rate(algo, env, epochs):
+FLOAT_PASSES = ["--set", "fit_precision=float", "--set", "fvp_precision=float"]
+
+
+def saferl_rate(algo, env, epochs, extra=()):
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()
         done = subprocess.run([SAFERL, "train", "--env", env, "--algo", algo, "--iterations", str(epochs),
                                "--batch-size", str(STEPS_PER_EPOCH), "--threads", "1", "--quiet",
-                               "--out", os.path.join(out, "run")], capture_output=True, text=True)
+                               "--out", os.path.join(out, "run"), *extra], capture_output=True, text=True)
         seconds = time.perf_counter() - t0
     if done.returncode != 0:
         sys.exit(f"saferl failed on {env}:\n{done.stderr[-3000:]}")
@@ -77,14 +82,17 @@ def main():
                         help="NAME:EPOCHS (default SafetyHalfCheetahVelocity-v1:2 and SafetyPointCircle1-v0:1)")
     args = parser.parse_args()
     tasks = args.task or ["SafetyHalfCheetahVelocity-v1:2", "SafetyPointCircle1-v0:1"]
-    print(f"| task | epochs of {STEPS_PER_EPOCH:,} | round | the peer's steps/s | saferl's steps/s | ratio |")
-    print("|---|---|---|---|---|---|")
+    print(f"| task | epochs of {STEPS_PER_EPOCH:,} | round | the peer's steps/s | saferl's steps/s | ratio |"
+          " saferl, float passes | ratio |")
+    print("|---|---|---|---|---|---|---|---|")
     for task in tasks:
         env, epochs = task.rsplit(":", 1)
         for r in range(args.rounds):
             peer = peer_rate(args.algo, env, int(epochs))
             ours = saferl_rate(args.algo, env, int(epochs))
-            print(f"| {env} | {epochs} | {r + 1} | {peer:,.0f} | {ours:,.0f} | {ours / peer:.1f}x |", flush=True)
+            single = saferl_rate(args.algo, env, int(epochs), FLOAT_PASSES)
+            print(f"| {env} | {epochs} | {r + 1} | {peer:,.0f} | {ours:,.0f} | {ours / peer:.1f}x | {single:,.0f} |"
+                  f" {single / peer:.1f}x |", flush=True)
 
 
 if __name__ == "__main__":
