@@ -148,15 +148,13 @@ def main():
     if not one:
         sys.exit("scaling_model: the CSV has no row of 1 rank and 1 thread (saferl bench --threads 1 ...)")
     two = [r for r in rows if r.get("threads") == "2"]
-    base = Iteration(one[0])
+    if a.copies is not None and a.copies < 1:
+        sys.exit("scaling_model: --copies must be >= 1")
+    p = None
     if two:
         # policy(2) = policy(1) (1 - p + p / 2)
-        p = 2 * (1 - number(two[0], "policy_s") / base.policy)
-        base = Iteration(one[0], min(1.0, max(0.0, p)))
-    if a.copies is not None:
-        if a.copies < 1:
-            sys.exit("scaling_model: --copies must be >= 1")
-        base = Iteration(one[0], base.p, a.copies)
+        p = min(1.0, max(0.0, 2 * (1 - number(two[0], "policy_s") / number(one[0], "policy_s"))))
+    base = Iteration(one[0], p, a.copies)
     copies = f"{base.copies} copies" + (f" (measured with {base.measured_copies})" if base.copies != base.measured_copies else "")
     print(f"{base.env}: batch {base.batch} over {copies}, {base.m} constraint(s), "
           f"{base.predictors} predictor(s); P = {base.P}, V = {base.V}, Q = {base.Q}; policy update "

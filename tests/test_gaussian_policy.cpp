@@ -164,7 +164,8 @@ TEST(GaussianPolicy, FisherVectorProductEqualsHessianOfMeanKl) {
        {std::tuple{9, 2, std::vector<int>{64, 32}, Eigen::Index{500}},
         std::tuple{4, 3, std::vector<int>{8, 8}, Eigen::Index{130}},
         std::tuple{6, 1, std::vector<int>{5}, Eigen::Index{40}}}) {
-    auto made = policy_and_batch(rng, normal, GaussianPolicySpec{obs_size, act_size, hidden, Activation::tanh, 1.0}, n);
+    auto made =
+        policy_and_batch(rng, normal, GaussianPolicySpec{obs_size, act_size, hidden, Activation::tanh, 1.0}, n);
     GaussianPolicy& policy = made.first;
     const Eigen::MatrixXd& obs = made.second;
     const Eigen::VectorXd theta_k = policy.parameters();
@@ -222,7 +223,6 @@ TEST(GaussianPolicy, FisherVectorProductEqualsHessianOfMeanKl) {
   }
 }
 
-// Tests that wrong sizes are refused with a message naming the argument.
 // Tests fvp_precision: float: the product in single precision is the double product up to float
 // rounding (relative error <= 2e-5, on the same networks and batches as above, damped as the
 // trainer's is), and it is computed in float (it is not bit-identical to the double one).
@@ -233,7 +233,8 @@ TEST(GaussianPolicy, FloatFisherVectorProductMatchesTheDoubleOne) {
        {std::tuple{9, 2, std::vector<int>{64, 32}, Eigen::Index{500}},
         std::tuple{27, 8, std::vector<int>{64, 64}, Eigen::Index{1000}},
         std::tuple{4, 3, std::vector<int>{8, 8}, Eigen::Index{130}}}) {
-    auto made = policy_and_batch(rng, normal, GaussianPolicySpec{obs_size, act_size, hidden, Activation::tanh, 0.5}, n);
+    auto made =
+        policy_and_batch(rng, normal, GaussianPolicySpec{obs_size, act_size, hidden, Activation::tanh, 0.5}, n);
     GaussianPolicy& policy = made.first;
     const Eigen::MatrixXd& obs = made.second;
     FisherVectorProduct exact(policy, obs, 0.1), single(policy, obs, 0.1, Precision::float32);
@@ -253,6 +254,7 @@ TEST(GaussianPolicy, FloatFisherVectorProductMatchesTheDoubleOne) {
   }
 }
 
+// Tests that wrong sizes are refused with a message naming the argument.
 TEST(GaussianPolicy, WrongSizesAreRefused) {
   GaussianPolicy policy(GaussianPolicySpec{3, 2, {4}, Activation::tanh, 1.0});
   PolicyWorkspace ws;

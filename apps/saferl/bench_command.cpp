@@ -175,7 +175,6 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
     };
     fvp_rate = product_rate(Precision::float64);
     fvp_float_rate = product_rate(Precision::float32);
-    auto t0 = Clock::now();
 
     // the value fit in both precisions (fit_precision), from the same initial network
     const Eigen::VectorXd targets = Eigen::VectorXd::Random(obs.cols());
@@ -189,7 +188,7 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
       const Eigen::Index used = obs.cols() / config.value_minibatch * config.value_minibatch;  // whole minibatches
       value_flops = forward_flops(vspec) * static_cast<double>(obs.cols()) +
                     training_step_flops(vspec) * static_cast<double>(used) * config.value_epochs;
-      t0 = Clock::now();
+      const auto t0 = Clock::now();
       value.fit(obs, targets, 1);
       value_rate[precision == Precision::float32] = value_flops / since(t0);
     }

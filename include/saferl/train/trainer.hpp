@@ -30,9 +30,6 @@
 
 namespace saferl {
 
-// wall-clock seconds of the parts of the last iteration (on this rank). With several threads and
-// one rank the policy update, the value fits and the failure predictor's fit run at the same time
-// (they are independent), so the parts can add up to more than update().
 // what one iteration moves around: the networks' sizes and how many of each (for the bench's
 // scaling model, scripts/scaling_model.py)
 struct ModelSizes {
@@ -43,6 +40,9 @@ struct ModelSizes {
   int predictors = 0;
 };
 
+// wall-clock seconds of the parts of the last iteration (on this rank). With several threads and
+// one rank the value fits and the failure predictor's fit run at the same time
+// (they are independent), so the parts can add up to more than update().
 struct IterationTiming {
   double sample = 0;      // the sampler
   double shaping = 0;     // failure predictor: predictions and fit
