@@ -54,4 +54,14 @@ def main(dirs):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    args = sys.argv[1:]
+    if any(a in ("-h", "--help") for a in args):
+        print(__doc__.strip())
+        sys.exit(0)
+    if not args:
+        sys.exit(__doc__.strip())
+    missing = [d for d in args if not os.path.isdir(d)]
+    if missing:
+        sys.exit("summarize.py: no experiment directory " + ", ".join(missing) +
+                 " (a sweep writes them under experiments/runs/)")
+    main(args)
