@@ -94,6 +94,32 @@ TEST_P(EveryEnv, ResetAfterAnEpisodeIsAFreshStart) {
   EXPECT_EQ(trajectory(GetParam(), 7, 50, 100), trajectory(GetParam(), 7, 50));
 }
 
+// Tests that no reset and no step of random actions fills MuJoCo's preallocated contact or
+// constraint buffers (MuJoCo 2.2 drops what does not fit and warns: the physics would silently
+// differ from the reference's). Ten episodes' starts with new layouts, 20 steps each (the racecar's
+// steps are slow); the warning counters are read after every reset and step (a reset clears them).
+TEST_P(EveryEnv, NoResetOrStepFillsTheSimulatorsBuffers) {
+  const auto env = make_env(GetParam());
+  const EnvSpec& spec = env->spec();
+  if (env->simulation_data() == nullptr) GTEST_SKIP() << "not a MuJoCo environment";
+  std::mt19937_64 rng(17);
+  Eigen::VectorXd obs(spec.observation_size), costs(spec.cost_count());
+  const auto check = [&](int episode, int t) {
+    const mjData* d = env->simulation_data();
+    for (const int w : {mjWARN_CONTACTFULL, mjWARN_CNSTRFULL})
+      ASSERT_EQ(d->warning[w].number, 0) << "warning " << w << " in episode " << episode << " at step " << t;
+  };
+  for (int episode = 0; episode < 10; ++episode) {
+    env->reset(static_cast<std::uint64_t>(100 + episode), obs);
+    check(episode, 0);
+    for (int t = 1; t <= 20; ++t) {
+      const StepOutcome s = env->step(random_action(spec, rng), obs, costs);
+      check(episode, t);
+      if (s.terminated || s.truncated) break;
+    }
+  }
+}
+
 // Tests that bad input is refused with a message naming it: NaN or wrong-sized actions, a step
 // without a running episode, wrong buffers.
 TEST_P(EveryEnv, BadActionsAreRefused) {
