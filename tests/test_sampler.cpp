@@ -68,6 +68,28 @@ TEST(Sampler, RangesTogetherAreTheWholeBatch) {
   EXPECT_EQ(episode, all.episode_returns.size());
 }
 
+// bench's FLOP counts (its kernel rates divide by them), by hand for a 3-4-1 network: a pass is
+// 2 in out per layer; the training step counts the first layer twice (forward, weight gradient)
+// and later ones three times (and the input gradient); the product four times after the first
+TEST(Bench, FlopCountsOfThePasses) {
+  MlpSpec spec;
+  spec.layer_sizes = {3, 4, 1};
+  EXPECT_DOUBLE_EQ(training_step_flops(spec), 2 * (2 * 3 * 4) + 3 * (2 * 4 * 1));
+  EXPECT_DOUBLE_EQ(fisher_vector_product_flops(spec), 2 * (2 * 3 * 4) + 4 * (2 * 4 * 1));
+}
+
+// the shortest of the runs, with at least the runs asked for and until their seconds add up
+TEST(Bench, FastestRunIsTheShortestOfEnoughRuns) {
+  const std::vector<double> durations = {0.3, 0.1, 0.2, 0.4, 0.05};
+  std::size_t calls = 0;
+  const auto run = [&] { return durations[calls++ % durations.size()]; };
+  EXPECT_DOUBLE_EQ(fastest_run_seconds(run, 0.0, 3), 0.1);  // three runs: 0.3, 0.1, 0.2
+  EXPECT_EQ(calls, 3u);
+  calls = 0;
+  EXPECT_DOUBLE_EQ(fastest_run_seconds(run, 1.01, 1), 0.05);  // 0.3 + 0.1 + 0.2 + 0.4 < 1.01
+  EXPECT_EQ(calls, 5u);
+}
+
 // Tests bench's (a'), the bare simulator in separate processes: two forked children measure at
 // once and their summed rate comes back (a finite, positive figure; each child exits cleanly, or
 // the call throws); bad requests are refused in the parent. Speeds are not asserted.

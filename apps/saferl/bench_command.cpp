@@ -164,14 +164,14 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
     const auto product_rate = [&](Precision precision) {
       FisherVectorProduct fvp(policy, fisher_obs, config.damping, precision);
       Eigen::VectorXd out;
-      fvp.apply(v, out);
-      long products = 0;
-      const auto start = Clock::now();
-      do {
-        fvp.apply(v, out);
-        ++products;
-      } while (since(start) < o.seconds);
-      return fvp_flops * static_cast<double>(products) / since(start);
+      fvp.apply(v, out);  // warm-up
+      return fvp_flops / fastest_run_seconds(
+                             [&] {
+                               const auto t0 = Clock::now();
+                               fvp.apply(v, out);
+                               return since(t0);
+                             },
+                             o.seconds);
     };
     fvp_rate = product_rate(Precision::float64);
     fvp_float_rate = product_rate(Precision::float32);
@@ -186,11 +186,20 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
                           init);
       const MlpSpec& vspec = value.network().spec();
       const Eigen::Index used = obs.cols() / config.value_minibatch * config.value_minibatch;  // whole minibatches
-      value_flops = forward_flops(vspec) * static_cast<double>(obs.cols()) +
-                    training_step_flops(vspec) * static_cast<double>(used) * config.value_epochs;
-      const auto t0 = Clock::now();
-      value.fit(obs, targets, 1);
-      value_rate[precision == Precision::float32] = value_flops / since(t0);
+      // the fit as a training calls it: its loss before comes from the advantages' predictions
+      value_flops = training_step_flops(vspec) * static_cast<double>(used) * config.value_epochs;
+      // as the product above: one untimed fit first (its first call sizes the fit's buffers, which
+      // a training allocates once), then the fastest of whole fits
+      Eigen::VectorXd before;
+      std::uint64_t seed = 1;
+      const auto fit = [&] {
+        value.predict(obs, before);
+        const auto t0 = Clock::now();
+        value.fit(obs, targets, seed++, single_process(), 0, obs.cols(), &before);
+        return since(t0);
+      };
+      fit();
+      value_rate[precision == Precision::float32] = value_flops / fastest_run_seconds(fit, o.seconds);
     }
     std::printf("\nupdate kernels, one thread (GFLOP/s and share of the matrix multiply in the same precision)\n");
     std::printf("  matrix multiply 512^3:          %7.2f GFLOP/s double, %7.2f float\n", gemm * 1e-9, gemm_float * 1e-9);

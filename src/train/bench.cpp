@@ -4,10 +4,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -175,19 +177,30 @@ double sampler_rate(const TrainConfig& config, Eigen::Index batch, int threads, 
   return static_cast<double>(steps) / since(t0);
 }
 
+double fastest_run_seconds(const std::function<double()>& timed_run, double seconds, int min_runs) {
+  double fastest = std::numeric_limits<double>::infinity(), total = 0;
+  for (int run = 0; run < min_runs || total < seconds; ++run) {
+    const double s = timed_run();
+    fastest = std::min(fastest, s);
+    total += s;
+  }
+  return fastest;
+}
+
 namespace {
 template <class Matrix>
 double matmul_rate_in(int n, double seconds) {
   const Matrix a = Matrix::Random(n, n), b = Matrix::Random(n, n);
   Matrix c(n, n);
   c.noalias() = a * b;  // warm-up
-  long products = 0;
-  const auto t0 = Clock::now();
-  do {
-    c.noalias() = a * b;
-    ++products;
-  } while (since(t0) < seconds);
-  const double rate = 2.0 * n * n * static_cast<double>(n) * static_cast<double>(products) / since(t0);
+  const double fastest = fastest_run_seconds(
+      [&] {
+        const auto t0 = Clock::now();
+        c.noalias() = a * b;
+        return since(t0);
+      },
+      seconds);
+  const double rate = 2.0 * n * n * static_cast<double>(n) / fastest;
   return c(0, 0) == c(0, 0) ? rate : 0.0;  // reads the result so the products stay
 }
 }  // namespace
@@ -207,7 +220,6 @@ double layer_flops(const MlpSpec& spec, double first, double other) {
 }
 }  // namespace
 
-double forward_flops(const MlpSpec& spec) { return layer_flops(spec, 1, 1); }
 // JVP: dW a (+ W t after the first layer); reverse: dz a' (+ W' dz after the first layer)
 double fisher_vector_product_flops(const MlpSpec& spec) { return layer_flops(spec, 2, 4); }
 // forward, then dz a' (+ W' dz after the first layer)

@@ -5,6 +5,7 @@
 // returns a rate; `threads` runs that many independent copies side by side (rates summed).
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 
 #include "saferl/nn/mlp.hpp"
@@ -27,10 +28,16 @@ double environment_rate(const std::string& env, double seconds, int threads);
 double sampler_rate(const TrainConfig& config, Eigen::Index batch, int threads, double seconds,
                     const CopyRange& range);
 
+// The shortest of repeated runs: `timed_run` does one run and returns the seconds it measured;
+// it is called at least `min_runs` times and until the runs' seconds add up to `seconds`. The
+// kernels' rates are taken from it, so that a run slowed by another process on a shared machine
+// does not count against the kernel, and the matrix multiply they are compared with is taken the
+// same way.
+double fastest_run_seconds(const std::function<double()>& timed_run, double seconds, int min_runs = 3);
+
 // n x n x n matrix product (Eigen) in the given precision, FLOP/s
 double matmul_rate(int n, double seconds, Precision precision = Precision::float64);
 // floating-point operations of the matrix products of one pass over one sample
-double forward_flops(const MlpSpec& spec);
 double fisher_vector_product_flops(const MlpSpec& spec);  // forward-mode JVP + reverse pass
 double training_step_flops(const MlpSpec& spec);          // forward + reverse pass (weights and inputs)
 
