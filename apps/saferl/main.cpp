@@ -5,6 +5,9 @@
 #include <exception>
 #include <string>
 #include <vector>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <saferl/saferl.hpp>
 #ifdef SAFERL_HAVE_MPI
@@ -19,7 +22,23 @@
 #include "plugins.hpp"
 #include "train_commands.hpp"
 
+namespace {
+// An iteration allocates and frees the same large buffers every time (the trust region's passes
+// over the batch, tens of MB). glibc's defaults hand blocks over ~128 KiB to the kernel when freed
+// and take them back as fresh pages, whose first touch (page faults, zeroing) measured 5-10% of the
+// policy update on SafetyHalfCheetahVelocity-v1 (docs/PERFORMANCE.md). A training keeps its
+// freed memory instead: blocks up to 32 MiB come from the heap, and the heap is not trimmed below
+// 1 GiB of free space. The peak memory is unchanged; it is not given back before the process ends.
+void keep_freed_memory() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  keep_freed_memory();
 #ifdef SAFERL_HAVE_MPI
   // MPI only when started by mpirun: a plain run never touches it
   saferl::MpiSession mpi(argc, argv);
