@@ -185,6 +185,43 @@ TEST(Activation, MatchesReferenceFunctions) {
   EXPECT_TRUE(std::isnan(nan(0, 0)));
 }
 
+// predict goes over the batch in chunks: every output is the whole-batch forward's, bit for bit,
+// for several outputs and a sigmoid output layer, and after a shorter batch; a wrong-sized output
+// is refused
+TEST(Mlp, PredictIsTheForwardOverTheWholeBatch) {
+  std::mt19937_64 rng(6);
+  Mlp net(MlpSpec{{5, 64, 3}, Activation::tanh, Activation::sigmoid});
+  net.initialize_glorot(rng);
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(5, 2500);  // two whole chunks and a part
+  MlpWorkspace whole_ws, ws;
+  const Eigen::MatrixXd whole = net.forward(x, whole_ws);
+  Eigen::MatrixXd out(3, 2500);
+  net.predict(x.leftCols(7), ws, out.leftCols(7));
+  net.predict(x, ws, out);
+  EXPECT_EQ(out, whole);
+  Eigen::MatrixXd wrong(3, 2499);
+  EXPECT_THROW(net.predict(x, ws, wrong), std::invalid_argument);
+}
+
+// The float tanh (Eigen's vectorised rational approximation) against the double std::tanh: within
+// 5e-7 absolute (a few float ulps of 1) over the whole range, +-1 in saturation, NaN kept; the
+// matrix is 8 x n, so the values go through the vector code as in a layer.
+TEST(Activation, FloatTanhIsWithinAFewUlps) {
+  const Eigen::ArrayXd x = Eigen::ArrayXd::LinSpaced(8 * 20001, -40.0, 40.0);
+  Eigen::MatrixXf t = Eigen::Map<const Eigen::MatrixXd>(x.data(), 8, 20001).cast<float>();
+  const Eigen::MatrixXf input = t;
+  apply_activation(Activation::tanh, t);
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < t.size(); ++i)
+    worst = std::max(worst, std::abs(static_cast<double>(t(i)) - std::tanh(static_cast<double>(input(i)))));
+  EXPECT_LE(worst, 5e-7);
+  EXPECT_EQ(t(0), -1.0f);
+  EXPECT_EQ(t(t.size() - 1), 1.0f);
+  Eigen::MatrixXf nan = Eigen::MatrixXf::Constant(8, 2, std::numeric_limits<float>::quiet_NaN());
+  apply_activation(Activation::tanh, nan);
+  EXPECT_TRUE(nan.array().isNaN().all());
+}
+
 // Tests Glorot-uniform initialisation: weights within +-sqrt(6/(fan_in+fan_out)), with the
 // variance of that uniform law (2/(fan_in+fan_out)), zero biases, and determinism per seed.
 TEST(Mlp, GlorotInitialisation) {

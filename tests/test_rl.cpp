@@ -237,5 +237,46 @@ TEST(ValueFunction, FitLowersTheErrorAndRepeatsExactly) {
   EXPECT_EQ(a.network().parameters(), b.network().parameters());
 }
 
+// predict goes over the batch in chunks: each value is the whole-batch forward's, bit for bit
+TEST(ValueFunction, PredictIsTheForwardOverTheWholeBatch) {
+  std::mt19937_64 init(4);
+  ValueFunction value(5, {64, 64}, Activation::tanh, ValueFitOptions{}, init);
+  const Eigen::MatrixXd obs = Eigen::MatrixXd::Random(5, 2500);  // two whole chunks and a part
+  MlpWorkspace ws;
+  const Eigen::VectorXd whole = value.network().forward(obs, ws).row(0).transpose();
+  Eigen::VectorXd chunked;
+  value.predict(obs, chunked);
+  EXPECT_EQ(chunked, whole);
+  value.predict(obs.leftCols(7), chunked);  // a short batch after a long one
+  MlpWorkspace short_ws;
+  EXPECT_EQ(chunked, value.network().forward(obs.leftCols(7), short_ws).row(0).transpose().eval());
+}
+
+// A trainer hands the fit the predictions it made for the advantages: the fit then skips its own
+// pass over the batch, and its loss and its steps are those of the fit that makes the pass.
+TEST(ValueFunction, FitFromTheCallersPredictionsIsTheSameFit) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd obs(4, 700);
+  for (Eigen::Index i = 0; i < obs.size(); ++i) obs.data()[i] = normal(rng);
+  const Eigen::VectorXd targets = obs.row(2).transpose();
+  for (const Precision precision : {Precision::float64, Precision::float32}) {
+    ValueFitOptions options{3, 64, 1e-2, 1e-3};
+    options.precision = precision;
+    std::mt19937_64 init_a(8), init_b(8);
+    ValueFunction a(4, {16, 16}, Activation::tanh, options, init_a), b(4, {16, 16}, Activation::tanh, options, init_b);
+    for (int round = 0; round < 3; ++round) {
+      Eigen::VectorXd before;
+      b.predict(obs, before);
+      const double la = a.fit(obs, targets, 20 + round);
+      const double lb = b.fit(obs, targets, 20 + round, single_process(), 0, obs.cols(), &before);
+      EXPECT_EQ(la, lb);
+      EXPECT_EQ(a.network().parameters(), b.network().parameters());
+    }
+    const Eigen::VectorXd wrong = Eigen::VectorXd::Zero(699);
+    EXPECT_THROW(b.fit(obs, targets, 1, single_process(), 0, obs.cols(), &wrong), std::invalid_argument);
+  }
+}
+
 }  // namespace
 }  // namespace saferl

@@ -1,6 +1,7 @@
 #include "saferl/nn/activation.hpp"
 
 #include <stdexcept>
+#include <type_traits>
 
 namespace saferl {
 
@@ -29,11 +30,19 @@ void apply(Activation activation, Eigen::Ref<Matrix> x) {
   using Scalar = typename Matrix::Scalar;
   const Scalar one(1), two(2), zero(0);
   switch (activation) {
-    // tanh(x) = 1 - 2 / (exp(2x) + 1): Eigen vectorises exp but not tanh, and the scalar tanh
-    // was most of a forward pass (measured: bench BM_PolicyForward). The error is a few ulp of 1
-    // in absolute terms (<= 4e-16 in double), which is all an activation needs; exp overflow
-    // gives exactly +-1 and NaN stays NaN.
-    case Activation::tanh: x = one - two / ((two * x.array()).exp() + one); break;
+    // double: tanh(x) = 1 - 2 / (exp(2x) + 1): Eigen vectorises exp but not tanh in double, and
+    // the scalar tanh was most of a forward pass (measured: bench BM_PolicyForward). The error is
+    // a few ulp of 1 in absolute terms (<= 4e-16), which is all an activation needs; exp overflow
+    // gives exactly +-1 and NaN stays NaN. float: Eigen's own vectorised tanh (a rational
+    // approximation, exact to a few ulp, +-1 beyond |x| ~ 8), which has no division by exp and
+    // made the float value fit faster (docs/PERFORMANCE.md, "The fits in single precision").
+    case Activation::tanh:
+      if constexpr (std::is_same_v<Scalar, float>) {
+        x = x.array().tanh();
+      } else {
+        x = one - two / ((two * x.array()).exp() + one);
+      }
+      break;
     case Activation::relu: x = x.array().max(zero); break;
     case Activation::sigmoid: x = (one + (-x.array()).exp()).inverse(); break;
     case Activation::identity: break;

@@ -12,7 +12,7 @@ namespace {
 // bounds the packing buffers of Eigen's matrix product (inner x rows and inner x columns) to
 // 64 KiB, under the 128 KiB it places on the stack: the forward pass then performs no heap
 // allocation at any batch size or layer width.
-constexpr Eigen::Index kColumnBlock = 128;
+constexpr Eigen::Index kColumnBlock = BasicMlp<double>::column_block;
 constexpr Eigen::Index kTile = 64;
 
 template <class Weights, class In, class Out>
@@ -138,6 +138,19 @@ const typename BasicMlp<Scalar>::Matrix& BasicMlp<Scalar>::forward(const Eigen::
     }
   }
   return workspace.post.back();
+}
+
+template <class Scalar>
+void BasicMlp<Scalar>::predict(const Eigen::Ref<const Matrix>& inputs, Workspace& workspace,
+                               Eigen::Ref<Matrix> outputs) const {
+  const Eigen::Index n = inputs.cols();
+  if (outputs.rows() != output_size() || outputs.cols() != n)
+    throw std::invalid_argument("Mlp::predict: outputs must be output_size x batch");
+  constexpr Eigen::Index kChunk = 8 * kColumnBlock;
+  for (Eigen::Index start = 0; start < n; start += kChunk) {
+    const Eigen::Index width = std::min(kChunk, n - start);
+    outputs.middleCols(start, width) = forward(inputs.middleCols(start, width), workspace);
+  }
 }
 
 template <class Scalar>

@@ -23,7 +23,8 @@ void FailurePredictor::predict(const Eigen::Ref<const Eigen::MatrixXd>& observat
     out.setZero(observations.cols());
     return;
   }
-  out = net_.forward(observations, ws_).row(0).transpose();
+  out.resize(observations.cols());
+  net_.predict(observations, ws_, Eigen::Map<Eigen::MatrixXd>(out.data(), 1, out.size()));
 }
 
 Eigen::VectorXd FailurePredictor::labels(const Batch& batch, int cost) const {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 namespace saferl {
@@ -30,7 +31,8 @@ ValueFunction::ValueFunction(int observation_size, const std::vector<int>& hidde
 }
 
 void ValueFunction::predict(const Eigen::Ref<const Eigen::MatrixXd>& observations, Eigen::VectorXd& out) {
-  out = net_.forward(observations, ws_).row(0).transpose();
+  out.resize(observations.cols());
+  net_.predict(observations, ws_, Eigen::Map<Eigen::MatrixXd>(out.data(), 1, out.size()));
 }
 
 double ValueFunction::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
@@ -78,12 +80,17 @@ void ValueFunction::minibatch_gradient(
 
 double ValueFunction::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
                           const Eigen::Ref<const Eigen::VectorXd>& targets, std::uint64_t shuffle_seed,
-                          const Communicator& comm, Eigen::Index offset, Eigen::Index total) {
+                          const Communicator& comm, Eigen::Index offset, Eigen::Index total,
+                          const Eigen::VectorXd* predictions) {
   const Eigen::Index n = observations.cols();
   if (offset < 0 || offset + n > total) throw std::invalid_argument("value function: the share is outside the batch");
+  if (predictions != nullptr && predictions->size() != n)
+    throw std::invalid_argument("value function: " + std::to_string(predictions->size()) + " predictions for " +
+                                std::to_string(n) + " observations");
   Eigen::VectorXd v;
-  predict(observations, v);
-  const double loss_before = comm.sum((v - targets).squaredNorm()) / static_cast<double>(total);
+  if (predictions == nullptr) predict(observations, v);
+  const Eigen::VectorXd& before = predictions != nullptr ? *predictions : v;
+  const double loss_before = comm.sum((before - targets).squaredNorm()) / static_cast<double>(total);
   std::vector<Eigen::Index> order(static_cast<std::size_t>(total));
   std::iota(order.begin(), order.end(), 0);
   std::mt19937_64 rng(shuffle_seed);

@@ -352,6 +352,9 @@ struct Trainer::EpisodeStatistics {
 struct Trainer::Advantage {
   Eigen::VectorXd reward_returns;
   std::vector<Eigen::VectorXd> cost_returns;
+  // the critics' predictions on the batch before their fits (the fits' losses before come from them)
+  Eigen::VectorXd reward_values;
+  std::vector<Eigen::VectorXd> cost_values;
 };
 
 // what one iteration produced: the progress row and the log line are made from this
@@ -424,6 +427,7 @@ UpdateInput Trainer::update_input(const Eigen::MatrixXd& obs, const Eigen::Matri
   reward_value_->predict(boot, v_boot);
   const Advantages reward = generalized_advantages(batch_, batch_.rewards, v, v_boot, config_.gamma, config_.gae_lambda);
   returns.reward_returns = reward.returns;
+  returns.reward_values = std::move(v);
   UpdateInput input;
   input.communicator = &comm_;
   input.batch_offset = sampler_->share_offset(total);
@@ -441,6 +445,7 @@ UpdateInput Trainer::update_input(const Eigen::MatrixXd& obs, const Eigen::Matri
   const double mean_length = episodes.mean_length(spec_.max_episode_steps);
   input.mean_episode_length = mean_length;
   returns.cost_returns.clear();
+  returns.cost_values.clear();
   for (int i = 0; i < m; ++i) {
     Eigen::VectorXd cv, cv_boot;
     cost_values_[static_cast<std::size_t>(i)]->predict(obs, cv);
@@ -451,6 +456,7 @@ UpdateInput Trainer::update_input(const Eigen::MatrixXd& obs, const Eigen::Matri
     input.raw_cost_advantages.col(i) = ca.advantages;
     input.cost_advantages.col(i) = ca.advantages.array() - input.batch_mean(ca.advantages);
     returns.cost_returns.push_back(ca.returns);
+    returns.cost_values.push_back(std::move(cv));
     // J_C of pi_k: the mean (shaped) cost of completed episodes; without one, the per-step mean
     // times the episode length
     input.episode_costs(i) = episodes.episodes > 0
@@ -478,13 +484,14 @@ void Trainer::fit(const Eigen::MatrixXd& obs, const Advantage& returns, Iteratio
   std::vector<Task> tasks;
   tasks.push_back({true, [&] {
     value_losses[0] = reward_value_->fit(obs, returns.reward_returns, mix_seed(config_.seed, k, 0xfa1), comm_, offset,
-                                         total);
+                                         total, &returns.reward_values);
   }});
   for (int i = 0; i < m; ++i)
     tasks.push_back({true, [&, i] {
       value_losses[static_cast<std::size_t>(i) + 1] = cost_values_[static_cast<std::size_t>(i)]->fit(
           obs, returns.cost_returns[static_cast<std::size_t>(i)],
-          mix_seed(config_.seed, k, 0xfa2 + static_cast<std::uint64_t>(i)), comm_, offset, total);
+          mix_seed(config_.seed, k, 0xfa2 + static_cast<std::uint64_t>(i)), comm_, offset, total,
+          &returns.cost_values[static_cast<std::size_t>(i)]);
     }});
   for (int i = 0; i < static_cast<int>(predictors_.size()); ++i)
     tasks.push_back({false, [&, i] {

@@ -67,8 +67,19 @@ class BasicMlp {
   // sizes the workspace for a batch (allocates only when the size changes)
   void prepare(Workspace& workspace, Eigen::Index batch_size) const;
 
-  // outputs (output_size x batch), held in the workspace; no heap allocation once prepared
+  // outputs (output_size x batch), held in the workspace; no heap allocation once prepared. The
+  // pass goes over blocks of `column_block` columns, each computed on its own: a forward over
+  // columns [a, b) of a batch, a a multiple of column_block and b one too or the batch's end, gives
+  // those columns bit for bit as the forward over the whole batch does (its blocks are the same;
+  // the products of a narrower block may round differently).
+  static constexpr Eigen::Index column_block = 128;
   const Matrix& forward(const Eigen::Ref<const Matrix>& inputs, Workspace& workspace) const;
+
+  // The outputs alone (output_size x batch, into `outputs`), for predictions: the forward pass over
+  // chunks of 8 column blocks with a workspace of one chunk, so each output is the whole-batch
+  // forward's bit for bit while no batch-wide activations are held (82 MB for a [64, 64] network
+  // on 20,000 samples, re-allocated whenever batches of different sizes alternated).
+  void predict(const Eigen::Ref<const Matrix>& inputs, Workspace& workspace, Eigen::Ref<Matrix> outputs) const;
 
   // after forward on the same inputs: given dL/d(outputs), writes dL/d(parameters) into
   // parameter_gradient (overwritten) and, when input_gradient is non-null, dL/d(inputs)

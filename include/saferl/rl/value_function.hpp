@@ -38,9 +38,13 @@ class ValueFunction {
   // `total` columns spread over the communicator's ranks. The minibatches are drawn from the whole
   // batch exactly as a single process would; each rank computes the gradient over the members it
   // holds, and the gradients are summed over ranks before every Adam step.
+  // `predictions`, when given, are predict(observations) of the network as it is now (a trainer has
+  // them from the advantages): the loss before fitting is computed from them instead of from
+  // another pass over the batch, which is the same number.
   double fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
              const Eigen::Ref<const Eigen::VectorXd>& targets, std::uint64_t shuffle_seed,
-             const Communicator& communicator, Eigen::Index offset, Eigen::Index total);
+             const Communicator& communicator, Eigen::Index offset, Eigen::Index total,
+             const Eigen::VectorXd* predictions = nullptr);
 
   Mlp& network() { return net_; }
   const Mlp& network() const { return net_; }
