@@ -5,35 +5,13 @@
 // dual step after the update).
 #include "saferl/algos/algorithm.hpp"
 #include "saferl/algos/lagrangian.hpp"
-#include "saferl/algos/trust_region.hpp"
 
 namespace saferl {
-namespace {
-
-class TrpoLag final : public Algorithm {
- public:
-  explicit TrpoLag(const AlgorithmContext& context)
-      : options_(context.trust_region), multiplier_(LagrangeMultiplier::from(context)) {}
-  std::string name() const override { return "trpo_lag"; }
-  UpdateStats update(GaussianPolicy& policy, const UpdateInput& in) override {
-    const Eigen::VectorXd lambda = multiplier_.update(in.episode_costs, in.cost_limits);
-    UpdateStats stats = trpo_step(policy, in, penalised_advantages(in, lambda), options_);
-    stats.nu = lambda;
-    return stats;
-  }
-  Eigen::VectorXd state() const override { return multiplier_.state(); }
-  void set_state(const Eigen::VectorXd& s) override { multiplier_.set_state(s); }
-
- private:
-  TrustRegionOptions options_;
-  LagrangeMultiplier multiplier_;
-};
-
-}  // namespace
 
 AlgorithmEntry trpo_lag_algorithm() {
+  using Update = PenalisedTrpo<LagrangeMultiplier>;
   return {"trpo_lag", "TRPO on the Lagrangian, multipliers by gradient ascent", "Ray, Achiam, Amodei 2019", true,
-          LagrangeMultiplier::parameters(), [](const AlgorithmContext& c) { return std::make_unique<TrpoLag>(c); }};
+          Update::parameters(), [](const AlgorithmContext& c) { return std::make_unique<Update>("trpo_lag", c); }};
 }
 
 }  // namespace saferl

@@ -1,6 +1,7 @@
 #pragma once
-// Lagrange multipliers for the Lagrangian methods, one per constraint, and the advantage they
-// train the policy on.
+// Lagrange multipliers for the Lagrangian methods, one per constraint, the advantage they
+// train the policy on, and the two updates on it (PenalisedPpo, PenalisedTrpo) that any
+// multiplier plugs into.
 //
 // LagrangeMultiplier: gradient ascent on the dual, the most-used peer's form for PPO-Lag and
 // TRPO-Lag: the loss -lambda_i (J_Ci - d_i) minimised by Adam (learning rate 0.035 by default),
@@ -124,6 +125,31 @@ class PenalisedPpo final : public Algorithm {
   std::string name_;
   MinibatchPolicyUpdate update_;
   MinibatchObjective objective_;
+  Multiplier multiplier_;
+};
+
+// TRPO's step (natural gradient, line search: KL <= delta, the surrogate improves) on the
+// penalised advantage, the multipliers from `Multiplier` updated with J_C(pi_k) first: TRPO-Lag,
+// TRPO-PID. The multipliers are its whole checkpoint state.
+template <class Multiplier>
+class PenalisedTrpo final : public Algorithm {
+ public:
+  PenalisedTrpo(std::string name, const AlgorithmContext& context)
+      : name_(std::move(name)), options_(context.trust_region), multiplier_(Multiplier::from(context)) {}
+  std::string name() const override { return name_; }
+  UpdateStats update(GaussianPolicy& policy, const UpdateInput& in) override {
+    const Eigen::VectorXd lambda = multiplier_.update(in.episode_costs, in.cost_limits);
+    UpdateStats stats = trpo_step(policy, in, penalised_advantages(in, lambda), options_);
+    stats.nu = lambda;
+    return stats;
+  }
+  Eigen::VectorXd state() const override { return multiplier_.state(); }
+  void set_state(const Eigen::VectorXd& s) override { multiplier_.set_state(s); }
+  static std::vector<AlgorithmParameter> parameters() { return Multiplier::parameters(); }
+
+ private:
+  std::string name_;
+  TrustRegionOptions options_;
   Multiplier multiplier_;
 };
 
