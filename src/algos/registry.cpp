@@ -23,6 +23,7 @@ AlgorithmEntry focops_algorithm();
 AlgorithmEntry ipo_algorithm();
 AlgorithmEntry p3o_algorithm();
 AlgorithmEntry cup_algorithm();
+AlgorithmEntry trpo_pid_algorithm();
 
 const std::vector<AlgorithmEntry>& algorithms() {
   static const std::vector<AlgorithmEntry> entries = [] {
@@ -41,6 +42,7 @@ const std::vector<AlgorithmEntry>& algorithms() {
         ipo_algorithm(),
         p3o_algorithm(),
         cup_algorithm(),
+        trpo_pid_algorithm(),
     };
     check_registry(list);
     return list;

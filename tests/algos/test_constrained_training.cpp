@@ -1,5 +1,5 @@
 // Short trainings that check the property the constrained methods exist for: on PointCircle
-// (limit 5) each Lagrangian method (and FOCOPS, CUP, P3O) brings the true episode cost near the limit, while PPO, on the
+// (limit 5) each Lagrangian method (PID ones included; and FOCOPS, CUP, P3O) brings the true episode cost near the limit, while PPO, on the
 // same seed and batch, runs to the unconstrained optimum far above it.
 
 #include <gtest/gtest.h>
@@ -61,7 +61,7 @@ TEST(ConstrainedTraining, LagrangianMethodsHoldTheLimitWhilePpoDoesNot) {
   const double limit = 5.0;
   const double ppo = train("ppo");
   EXPECT_GT(ppo, 4 * limit) << "PPO should run far above the limit";
-  for (const std::string algo : {"ppo_lag", "cppo_pid", "trpo_lag", "focops", "cup", "p3o"}) {
+  for (const std::string algo : {"ppo_lag", "cppo_pid", "trpo_lag", "trpo_pid", "focops", "cup", "p3o"}) {
     const double cost = train(algo);
     EXPECT_LT(cost, 2 * limit) << algo << " (PPO: " << ppo << ")";
   }
