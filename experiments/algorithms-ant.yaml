@@ -10,6 +10,7 @@ runs:
   ppo_lag: {algo: ppo_lag}
   trpo_lag: {algo: trpo_lag}
   cppo_pid: {algo: cppo_pid}
+  trpo_pid: {algo: trpo_pid}
   focops: {algo: focops}
   pcpo: {algo: pcpo}
   crpo: {algo: crpo}

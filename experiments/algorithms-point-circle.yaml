@@ -15,6 +15,7 @@ runs:
   ppo_lag: {algo: ppo_lag}
   trpo_lag: {algo: trpo_lag}
   cppo_pid: {algo: cppo_pid}
+  trpo_pid: {algo: trpo_pid}
   pcpo: {algo: pcpo}
   crpo: {algo: crpo}
   focops: {algo: focops}
