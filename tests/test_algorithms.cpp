@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <saferl/algos/algorithm.hpp>
 #include <saferl/core/cpo_dual.hpp>
@@ -33,6 +34,64 @@ TEST(CpoUpdate, CaseOneAcceptsAStepThatLowersTheReward) {
   EXPECT_LE(stats.cost_change_surrogate(0), 0.0);  // the cost surrogate did not rise
   EXPECT_LE(stats.kl, options.trust_region.target_kl);
   EXPECT_NE(batch.policy.parameters(), theta_k);
+}
+
+
+// Tests cost_margin against its definition by another route: CPO with k standard errors of margin
+// on a batch whose J_C has standard error e takes exactly the step of the paper's CPO on the same
+// batch with J_C raised by k e (same c, same parameters after the update).
+TEST(CpoUpdate, MarginIsThePapersStepOnTheRaisedCost) {
+  SyntheticBatch batch(3000, 5);
+  batch.set_cost(0.5, -0.02, 6);
+  batch.input.episode_cost_errors = Eigen::VectorXd::Constant(1, 0.015);
+  const GaussianPolicy start = batch.policy;
+  AlgorithmContext margin;
+  margin.parameters["cost_margin"] = 2.0;
+  const UpdateStats with = make_algorithm("cpo", margin)->update(batch.policy, batch.input);
+  const Eigen::VectorXd after_margin = batch.policy.parameters();
+
+  batch.policy = start;
+  batch.input.episode_costs(0) += 2.0 * 0.015;
+  const UpdateStats paper = make_algorithm("cpo", AlgorithmContext{})->update(batch.policy, batch.input);
+  EXPECT_DOUBLE_EQ(with.c(0), -0.02 + 0.03);
+  EXPECT_DOUBLE_EQ(paper.c(0), with.c(0));
+  EXPECT_EQ(paper.cpo_case, with.cpo_case);
+  EXPECT_EQ(batch.policy.parameters(), after_margin);
+  EXPECT_GT(with.c(0), 0.0);  // the margin made this feasible point an infeasible one
+}
+
+// Tests cost_integral against its recurrence written out by hand: I_k = clamp(I_k-1 + e_k, 0,
+// d / K), c_k = e_k + K I_k with e_k = J_C - d; the sum survives a checkpoint through state().
+TEST(CpoUpdate, IntegralFollowsItsRecurrenceAndItsState) {
+  SyntheticBatch batch(2000, 7);
+  batch.set_cost(0.5, 0.0, 8);
+  const double d = 1.0, K = 0.5;
+  batch.input.cost_limits(0) = d;
+  AlgorithmContext context;
+  context.parameters["cost_integral"] = K;
+  auto cpo = make_algorithm("cpo", context);
+  ASSERT_EQ(cpo->state().size(), 1);
+  const GaussianPolicy start = batch.policy;
+  // violations: up, up past the cap (d / K = 2), down below zero, up again
+  const std::vector<double> e = {0.4, 0.9, 1.5, -3.0, 0.2};
+  double integral = 0.0;
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    batch.policy = start;
+    batch.input.episode_costs(0) = d + e[k];
+    const UpdateStats stats = cpo->update(batch.policy, batch.input);
+    integral = std::min(std::max(integral + e[k], 0.0), d / K);
+    EXPECT_NEAR(stats.c(0), e[k] + K * integral, 1e-12) << "iteration " << k;
+    EXPECT_NEAR(cpo->state()(0), integral, 1e-12);
+  }
+  // a new CPO given the state continues the same sequence
+  auto resumed = make_algorithm("cpo", context);
+  resumed->set_state(cpo->state());
+  batch.policy = start;
+  batch.input.episode_costs(0) = d + 0.7;
+  EXPECT_NEAR(resumed->update(batch.policy, batch.input).c(0), 0.7 + K * std::min(integral + 0.7, d / K), 1e-12);
+  EXPECT_THROW(resumed->set_state(Eigen::VectorXd::Zero(2)), std::invalid_argument);
+  // the paper's CPO carries no state, so that its checkpoints are as before
+  EXPECT_EQ(make_algorithm("cpo", AlgorithmContext{})->state().size(), 0);
 }
 
 }  // namespace

@@ -9,9 +9,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <saferl/mpi.hpp>
 #include <saferl/train/trainer.hpp>
@@ -39,6 +41,25 @@ TrainConfig small_config(int iterations) {
   c.seed = 3;
   c.checkpoint_every = 2;
   return c;
+}
+
+// a progress.csv column's values, row by row
+std::vector<double> progress_column(const std::string& dir, const std::string& name) {
+  std::ifstream in(fs::path(dir) / "progress.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string f; std::getline(hs, f, ',');) header.push_back(f);
+  const auto column = static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  std::vector<double> out;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string f;
+    for (std::size_t i = 0; i <= column && std::getline(ls, f, ','); ++i) {}
+    out.push_back(std::stod(f));
+  }
+  return out;
 }
 
 // rank 0's vector on every rank
@@ -77,19 +98,31 @@ TEST(Mpi, RanksEndWithIdenticalParametersOnAnUnevenBatch) {
 
 TEST(Mpi, EqualsASingleProcessRunUpToRounding) {
   const std::string dir = shared_dir("distributed");
-  Trainer distributed(small_config(3), dir, *world);
+  TrainConfig config = small_config(3);
+  apply_assignment(config, "cost_margin=1");  // c holds the standard error of J_C
+  Trainer distributed(config, dir, *world);
   distributed.run(nullptr);
   // the reference: one process holding every copy, on rank 0
   if (world->is_root()) {
     const std::string single_dir = (fs::path(dir).parent_path() / "single").string();
     fs::remove_all(single_dir);
-    Trainer single(small_config(3), single_dir, single_process());
+    Trainer single(config, single_dir, single_process());
     single.run(nullptr);
     const Eigen::VectorXd a = distributed.policy().parameters(), b = single.policy().parameters();
     const double relative = (a - b).norm() / b.norm();
     EXPECT_LT(relative, 1e-8) << "2-rank and 1-process parameters differ beyond rounding";
     const Eigen::VectorXd ma = distributed.normalizer().mean(), mb = single.normalizer().mean();
     EXPECT_LT((ma - mb).norm(), 1e-10 * (1 + mb.norm()));
+    // the episode statistics are the whole batch's: J_C's standard error and CPO's c with it
+    for (const std::string column : {"episode_cost_se", "cpo_c"}) {
+      const std::vector<double> x = progress_column(dir, column), y = progress_column(single_dir, column);
+      ASSERT_EQ(x.size(), 3u) << column;
+      ASSERT_EQ(y.size(), 3u) << column;
+      for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], y[i], 1e-9 * (1 + std::abs(y[i]))) << column;
+      if (column == "episode_cost_se") {
+        EXPECT_GT(x[0], 0.0);
+      }
+    }
   }
 }
 

@@ -256,6 +256,37 @@ TEST(Training, ResumedRunEqualsUninterruptedRun) {
   EXPECT_NE(runs[0], runs[1]);
 }
 
+// Tests CPO's margin and integral end to end: each row's c is J_C - d plus the margin's standard
+// errors plus the integral's share, the integral (CPO's state) survives a checkpoint so that a
+// resumed run equals an uninterrupted one, and it tightens c while the run is over its limit.
+TEST(Training, CpoMarginAndIntegralAreInItsCAndSurviveResume) {
+  const std::string full = temp_dir("integral-full"), part = temp_dir("integral-part");
+  TrainConfig c = point_circle("cpo", 5, 3000);
+  c.shaping = false;
+  c.checkpoint_every = 2;
+  apply_assignment(c, "cost_margin=0.5");
+  apply_assignment(c, "cost_integral=0.2");
+  Trainer(c, full).run(nullptr);
+  {
+    Trainer t(c, part);
+    for (int i = 0; i < 3; ++i) t.iterate(nullptr);
+  }
+  Trainer::resume(part, {{"test", "threads", "1"}})->run(nullptr);
+  const auto rows = read_progress(full);
+  EXPECT_EQ(without_timing(rows), without_timing(read_progress(part)));
+  double integral = 0.0;
+  for (const Row& r : rows) {
+    const double e = r.number("episode_cost") + 0.5 * r.number("episode_cost_se") - 5.0;
+    EXPECT_GT(r.number("episode_cost_se"), 0.0);
+    integral = std::min(std::max(integral + e, 0.0), 5.0 / 0.2);
+    // progress.csv holds 10 significant digits
+    EXPECT_NEAR(r.number("cpo_c"), e + 0.2 * integral, 1e-7 * (1 + std::abs(e))) << r.fields.at("iteration");
+  }
+  EXPECT_GT(rows.front().number("cpo_c"), rows.front().number("episode_cost") - 5.0);  // over its limit at first
+  fs::remove_all(full);
+  fs::remove_all(part);
+}
+
 // Tests resuming a run whose progress.csv an older saferl wrote, without the columns added since
 // (here: the last two): its rows are kept, under this version's header with the new columns empty
 // (every row has the header's column count), and the rows written after the resume have every column.

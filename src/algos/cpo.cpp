@@ -36,13 +36,24 @@ namespace {
 
 class Cpo final : public Algorithm {
  public:
-  explicit Cpo(const AlgorithmContext& context) : options_(context.trust_region) {
+  explicit Cpo(const AlgorithmContext& context)
+      : options_(context.trust_region),
+        margin_(context.number("cost_margin")),
+        integral_gain_(context.number("cost_integral")) {
     const std::string& noise = context.choice("cost_noise");
     cost_noise_estimate_ = noise != "ignore";
     cost_noise_correct_ = noise == "correct";
+    if (integral_gain_ > 0.0) integral_ = Eigen::VectorXd::Zero(context.cost_count);
   }
   std::string name() const override { return "cpo"; }
   bool reports_cost_noise() const override { return cost_noise_estimate_; }
+  // the integral of the constraint's violation (only with cost_integral > 0, so that the paper's
+  // CPO has no state)
+  Eigen::VectorXd state() const override { return integral_; }
+  void set_state(const Eigen::VectorXd& s) override {
+    if (s.size() != integral_.size()) throw std::invalid_argument("cpo: integral state has the wrong size");
+    integral_ = s;
+  }
 
   UpdateStats update(GaussianPolicy& policy, const UpdateInput& in) override {
     TrustRegion tr(policy, in, options_);
@@ -59,7 +70,7 @@ class Cpo final : public Algorithm {
     const Eigen::VectorXd r = B.transpose() * v;
     const Eigen::MatrixXd S_cg = B.transpose() * W;
     const Eigen::MatrixXd S = 0.5 * (S_cg + S_cg.transpose());  // inexact CG is not symmetric
-    const Eigen::VectorXd c = in.episode_costs - in.cost_limits;
+    const Eigen::VectorXd c = constraint_values(in);
     const double delta = options_.target_kl;
 
     // the linear cost model's values of b_i'H^-1 g and b_i'H^-1 b_j: the sample's, or the
@@ -161,7 +172,24 @@ class Cpo final : public Algorithm {
   }
 
  private:
+  // c_i of (11): J_Ci(pi_k) - d_i (the paper), plus cost_margin standard errors of the batch's
+  // estimate of J_Ci (an upper confidence bound on it), plus cost_integral times the running sum
+  // of those violations (integral action: a violation that persists tightens the constraint
+  // until it stops). The sum never goes below 0, and its offset never exceeds d_i, so that it
+  // only tightens and unwinds within d_i / cost_integral iterations under the limit.
+  Eigen::VectorXd constraint_values(const UpdateInput& in) {
+    Eigen::VectorXd c = in.episode_costs - in.cost_limits;
+    if (margin_ > 0.0 && in.episode_cost_errors.size() == c.size()) c += margin_ * in.episode_cost_errors;
+    if (integral_gain_ > 0.0) {
+      integral_ = (integral_ + c).cwiseMax(0.0).cwiseMin(in.cost_limits.cwiseMax(0.0) / integral_gain_);
+      c += integral_gain_ * integral_;
+    }
+    return c;
+  }
+
   TrustRegionOptions options_;
+  double margin_ = 0.0, integral_gain_ = 0.0;
+  Eigen::VectorXd integral_;
   bool cost_noise_estimate_ = false, cost_noise_correct_ = false;
 };
 
@@ -171,7 +199,13 @@ AlgorithmEntry cpo_algorithm() {
   return {"cpo", "Constrained Policy Optimization", "Achiam, Held, Tamar, Abbeel 2017", true,
           {choice_parameter("cost_noise", {"ignore", "estimate", "correct"}, "ignore",
                             "the sampling noise of the cost gradient, from two half batches: ignore it (the paper), "
-                            "estimate its share of the predicted cost change, or correct the linear model for it")},
+                            "estimate its share of the predicted cost change, or correct the linear model for it"),
+           number_parameter("cost_margin", 0.0, 0.0, 100.0,
+                            "standard errors of the batch's mean episode cost added to it in c = J_C - d (an upper "
+                            "confidence bound; 0: the paper)"),
+           number_parameter("cost_integral", 0.0, 0.0, 100.0,
+                            "gain on the running sum of c in c (integral action on a persistent violation; 0: the "
+                            "paper)")},
           [](const AlgorithmContext& c) { return std::make_unique<Cpo>(c); }};
 }
 

@@ -338,10 +338,18 @@ struct Trainer::EpisodeStatistics {
   double length_sum = 0;             // their lengths' sum
   Eigen::VectorXd true_cost_sum;     // their true costs' sums (m)
   Eigen::VectorXd shaped_cost_sum;   // their shaped costs' sums (m): C+ = C + alpha P(s)
+  Eigen::VectorXd shaped_cost_sq_sum;  // the sums of their shaped costs' squares (m)
   Eigen::VectorXd shaped_step_sum;   // the shaped costs of every step, ended or not (m)
 
   double mean_length(int max_episode_steps) const { return episodes > 0 ? length_sum / episodes : max_episode_steps; }
   double mean_return() const { return episodes > 0 ? return_sum / episodes : std::nan(""); }
+  // the standard error of J_Ci's estimate, the mean shaped episode cost (0 with fewer than 2 episodes)
+  Eigen::VectorXd shaped_cost_error() const {
+    if (episodes < 2) return Eigen::VectorXd::Zero(shaped_cost_sum.size());
+    const Eigen::ArrayXd mean = shaped_cost_sum.array() / episodes;
+    const Eigen::ArrayXd variance = (shaped_cost_sq_sum.array() - episodes * mean.square()) / (episodes - 1);
+    return (variance.max(0.0) / episodes).sqrt().matrix();
+  }
   Eigen::VectorXd mean_true_cost() const {
     return episodes > 0 ? Eigen::VectorXd(true_cost_sum / episodes)
                         : Eigen::VectorXd::Constant(true_cost_sum.size(), std::nan(""));
@@ -362,6 +370,7 @@ struct Trainer::IterationRecord {
   EpisodeStatistics episodes;
   double mean_length = 0;
   Eigen::VectorXd episode_costs;  // J_Ci(pi_k) as the update saw it (shaped when shaping is on)
+  Eigen::VectorXd episode_cost_errors;  // the standard errors of those estimates
   Eigen::VectorXd cost_limits;
   UpdateStats stats;
   double value_loss = 0, cost_value_loss = 0;
@@ -395,18 +404,23 @@ Trainer::EpisodeStatistics Trainer::episode_statistics(const Eigen::MatrixXd& sh
   for (const Eigen::VectorXd& c : batch_.episode_costs) e.true_cost_sum += c;
   // per-episode shaped costs of the completed episodes, in column order
   e.shaped_cost_sum = Eigen::VectorXd::Zero(m);
+  e.shaped_cost_sq_sum = Eigen::VectorXd::Zero(m);
   Eigen::VectorXd acc = Eigen::VectorXd::Zero(m);
   for (Eigen::Index col = 0; col < n; ++col) {
     acc += shaped.col(col);
     const auto i = static_cast<std::size_t>(col);
-    if (batch_.ended[i]) e.shaped_cost_sum += acc;
+    if (batch_.ended[i]) {
+      e.shaped_cost_sum += acc;
+      e.shaped_cost_sq_sum += acc.cwiseAbs2();
+    }
     if (batch_.ended[i] || batch_.cut[i]) acc.setZero();
   }
   e.shaped_step_sum = shaped.rowwise().sum();
   if (comm_.distributed()) {
     // one collective for all of it
-    Eigen::VectorXd packed(3 + 3 * m);
-    packed << e.episodes, e.return_sum, e.length_sum, e.true_cost_sum, e.shaped_cost_sum, e.shaped_step_sum;
+    Eigen::VectorXd packed(3 + 4 * m);
+    packed << e.episodes, e.return_sum, e.length_sum, e.true_cost_sum, e.shaped_cost_sum, e.shaped_step_sum,
+        e.shaped_cost_sq_sum;
     comm_.sum(packed);
     e.episodes = packed(0);
     e.return_sum = packed(1);
@@ -414,6 +428,7 @@ Trainer::EpisodeStatistics Trainer::episode_statistics(const Eigen::MatrixXd& sh
     e.true_cost_sum = packed.segment(3, m);
     e.shaped_cost_sum = packed.segment(3 + m, m);
     e.shaped_step_sum = packed.segment(3 + 2 * m, m);
+    e.shaped_cost_sq_sum = packed.segment(3 + 3 * m, m);
   }
   return e;
 }
@@ -441,6 +456,7 @@ UpdateInput Trainer::update_input(const Eigen::MatrixXd& obs, const Eigen::Matri
   input.cost_advantages.resize(n, m);
   input.raw_cost_advantages.resize(n, m);
   input.episode_costs.resize(m);
+  input.episode_cost_errors = episodes.shaped_cost_error();
   input.cost_limits = Eigen::Map<const Eigen::VectorXd>(config_.cost_limit.data(), m);
   const double mean_length = episodes.mean_length(spec_.max_episode_steps);
   input.mean_episode_length = mean_length;
@@ -556,6 +572,7 @@ void Trainer::iterate(std::ostream* log) {
   const UpdateInput input = update_input(obs, boot, shaped, record.episodes, returns);
   record.mean_length = input.mean_episode_length;
   record.episode_costs = input.episode_costs;
+  record.episode_cost_errors = input.episode_cost_errors;
   record.cost_limits = input.cost_limits;
   timing_.advantages = lap();
 
@@ -627,6 +644,13 @@ const std::vector<Trainer::ProgressColumn>& Trainer::progress_columns() {
               return PerCost{r.episodes.episodes > 0 ? c.sum() : std::nan(""), c};
             }),
       costs("episode_cost_shaped", Shown::shaping, [summed](const R& r) { return summed(r.episode_costs); }),
+      // the standard error of J_C as the update saw it (shaped with shaping); for several costs the
+      // main column is the first constraint's (errors do not add)
+      costs("episode_cost_se", Shown::always,
+            [](const R& r) {
+              const Eigen::VectorXd& e = r.episode_cost_errors;
+              return PerCost{e.size() > 0 ? e(0) : std::nan(""), e};
+            }),
       value("kl", [](const R& r) { return r.stats.kl; }),
       value("entropy", [](const R& r) { return r.stats.entropy; }),
       ProgressColumn{"cpo_case", Shown::always, [](const Trainer&, const R& r) { return std::to_string(r.stats.cpo_case); },
@@ -657,6 +681,8 @@ const std::vector<Trainer::ProgressColumn>& Trainer::progress_columns() {
       timing("time_advantages_s", &IterationTiming::advantages),
       timing("time_policy_s", &IterationTiming::policy),
       timing("time_value_s", &IterationTiming::value),
+      // CPO: c_i of its step, J_Ci - d_i with its margin and integral terms
+      costs("cpo_c", Shown::always, [summed](const R& r) { return summed(r.stats.c); }),
       costs("cost_change_linear", Shown::always, [summed](const R& r) { return summed(r.stats.cost_change_linear); }),
       costs("cost_change_surrogate", Shown::always,
             [summed](const R& r) { return summed(r.stats.cost_change_surrogate); }),

@@ -25,6 +25,7 @@ struct UpdateInput {
   Eigen::VectorXd raw_reward_advantages;               // before normalisation (for FPO)
   Eigen::MatrixXd raw_cost_advantages;                 // before centring (for FPO)
   Eigen::VectorXd episode_costs;                       // J_Ci(pi_k): mean episode cost (shaped if on)
+  Eigen::VectorXd episode_cost_errors;                 // the standard error of each J_Ci's estimate
   Eigen::VectorXd cost_limits;                         // d_i
   double mean_episode_length = 1.0;                    // turns per-step cost gradients into per-episode ones
 

@@ -1,0 +1,17 @@
+# Screening the levers that may make CPO hold its limit on the navigation tasks (issue: CPO keeps
+# its promise on the field's benchmark): SafetyPointButton1-v0, where the paper's update ends at
+# 4.7 times the limit, one seed, 100 iterations of 20,000 steps, limit 25. Each lever is a CPO key
+# (docs/algorithms.md); the candidates that hold the limit here go on to the full budget.
+#   saferl sweep experiments/screen-cpo-button1.yaml --seeds 1 --jobs 1 --set threads=1
+name: screen-cpo-button1
+env: SafetyPointButton1-v0
+iterations: 100
+set: {algo: cpo}
+runs:
+  paper: {}
+  corrected: {cost_noise: correct}
+  corrected-margin1: {cost_noise: correct, cost_margin: 1}
+  corrected-integral: {cost_noise: correct, cost_integral: 0.1}
+  corrected-margin1-integral: {cost_noise: correct, cost_margin: 1, cost_integral: 0.1}
+  margin1: {cost_margin: 1}
+  shaping: {shaping: true}
