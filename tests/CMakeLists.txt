@@ -58,6 +58,11 @@ set_tests_properties(cli.unknown_env_is_named PROPERTIES PASS_REGULAR_EXPRESSION
 
 saferl_test(test_training test_training.cpp)
 saferl_test(test_files test_files.cpp)
+saferl_test(test_external test_external.cpp)
+# hostile names, a run's own files as outputs, its lock, a full disk: the command line end to end
+add_test(NAME cli.files_and_names COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/files_and_names.sh
+  $<TARGET_FILE:saferl_cli> ${CMAKE_CURRENT_BINARY_DIR}/files-and-names)
+set_tests_properties(cli.files_and_names PROPERTIES PASS_REGULAR_EXPRESSION "\n0 failure\\(s\\)\n" TIMEOUT 600)
 saferl_test(test_tensorboard test_tensorboard.cpp)
 saferl_test(test_curves test_curves.cpp)
 saferl_test(test_render test_render.cpp)

@@ -77,6 +77,7 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
   const TrainConfig config = resolve_config(sources);
   if (!(o.seconds > 0)) throw std::invalid_argument("--seconds must be > 0");
   if (o.iterations < 1) throw std::invalid_argument("--iterations must be >= 1");
+  if (!o.out.empty()) check_output_path(o.out, "--out");
   const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   std::vector<int> thread_counts = o.threads;
   if (thread_counts.empty())

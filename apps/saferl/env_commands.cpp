@@ -11,6 +11,7 @@
 
 #include <saferl/envs/env.hpp>
 #include <saferl/train/trainer.hpp>
+#include <saferl/train/files.hpp>
 
 namespace saferl::cli {
 
@@ -41,7 +42,7 @@ int run_envs(const std::string& xml_of) {
 
 int run_rollout(const RolloutOptions& options) {
   if (options.episodes < 1) throw std::invalid_argument("--episodes must be >= 1");
-  if (options.out.empty()) throw std::invalid_argument("--out FILE.csv is required");
+  check_output_path(options.out, "--out");
   // --policy random, or a run directory whose trained policy acts with its mean action
   std::optional<TrainedPolicy> trained;
   std::string env_name = options.env;
@@ -58,8 +59,6 @@ int run_rollout(const RolloutOptions& options) {
   Eigen::MatrixXd normalized;
   const EnvSpec& spec = env->spec();
   // write to a temporary file and rename at the end: an interrupted or failed run leaves no half file
-  if (std::filesystem::is_directory(options.out))
-    throw std::invalid_argument("--out " + options.out + " is a directory: name the CSV file to write");
   const std::string temporary = options.out + ".partial";
   struct RemoveUnlessKept {
     const std::string& path;

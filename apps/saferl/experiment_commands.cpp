@@ -23,6 +23,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include <saferl/io/external.hpp>
 #include <saferl/train/checkpoint.hpp>
 #include <saferl/train/curves.hpp>
 #include <saferl/train/experiment.hpp>
@@ -84,6 +85,11 @@ std::vector<std::string> changed_settings(TrainConfig a, TrainConfig b) {
 
 int run_sweep(const SweepOptions& o) {
   if (o.seeds < 1) throw std::invalid_argument("--seeds must be >= 1");
+  if (o.jobs < 0) throw std::invalid_argument("--jobs must be >= 1 (0: one per core)");
+  for (const std::string& a : o.set)
+    if (parse_set(a).key == "seed")
+      throw std::invalid_argument("--set " + a + ": a sweep trains each run once per seed of --seeds N (0..N-1); "
+                                  "seed is not one of its --set keys");
   const Experiment experiment = parse_experiment(read_file(o.file), o.file);
   const std::string& name = experiment.name;
   std::vector<std::string> labels;
@@ -274,24 +280,27 @@ void write_band(std::ostream& out, const std::vector<std::vector<double>>& runs,
     if (std::isfinite(band.mean[i])) out << (i + 1) << ' ' << band.mean[i] << ' ' << band.low[i] << ' ' << band.high[i] << '\n';
 }
 
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
+// every string in a script goes in as a literal of its own (saferl/io/external.hpp)
+std::string quote(const std::string& s) { return gnuplot_string(s); }
 
 // gnuplot draws into `partial` beside the output; only a finished figure is renamed to `out`
 void run_gnuplot(const std::string& script, const std::string& work, const std::string& partial, const std::string& out) {
   const std::string path = (fs::path(work) / "plot.gp").string(), errors = (fs::path(work) / "gnuplot.err").string();
   write_file_atomically(path, script);
-  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
+  if (find_program("gnuplot").empty())
     throw std::runtime_error("plot needs gnuplot, which is not installed (Debian: apt-get install gnuplot-nox)");
-  const std::string cmd = "gnuplot " + quote(path) + " 2> " + quote(errors);
-  if (std::system(cmd.c_str()) != 0) {
-    std::string text = read_file(errors);
+  if (run_program({"gnuplot", path}, errors) != 0) {
+    std::string text = fs::exists(errors) ? read_file(errors) : std::string();
     while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
     std::remove(partial.c_str());
     throw std::runtime_error("gnuplot could not draw the plot: " + (text.empty() ? std::string("(no message)") : text));
+  }
+  // gnuplot exits 0 after a failed write (a full disk): the figure must be whole to replace `out`
+  try {
+    check_complete_file(partial, "gnuplot");
+  } catch (...) {
+    std::remove(partial.c_str());
+    throw;
   }
   if (std::rename(partial.c_str(), out.c_str()) != 0) {
     std::remove(partial.c_str());
@@ -302,8 +311,7 @@ void run_gnuplot(const std::string& script, const std::string& work, const std::
 }  // namespace
 
 int run_plot(const PlotOptions& o) {
-  if (o.out.empty()) throw std::invalid_argument("--out FILE.png (or .svg) is required");
-  if (fs::is_directory(o.out)) throw std::invalid_argument("--out " + o.out + " is a directory: name the PNG file to write");
+  check_output_path(o.out, "--out");
   const bool svg = o.out.size() > 4 && o.out.compare(o.out.size() - 4, 4, ".svg") == 0;
   BandOptions band;
   band.kind = parse_band_kind(o.band);
@@ -313,7 +321,8 @@ int run_plot(const PlotOptions& o) {
   if (!(o.confidence > 0 && o.confidence < 1)) throw std::invalid_argument("--confidence must be in (0, 1)");
   const ScratchDirectory scratch;
   const fs::path& work = scratch.path;
-  const std::string partial = o.out + ".partial-" + std::to_string(::getpid());
+  // the format's extension last, so that its end can be checked
+  const std::string partial = o.out + ".partial-" + std::to_string(::getpid()) + (svg ? ".svg" : ".png");
   std::ostringstream gp;
   // noenhanced: labels are run names (ppo_lag), not gnuplot markup (where _ would subscript)
   const auto terminal = [&](int width, int height) {
@@ -478,9 +487,8 @@ std::string mean_std_text(const std::vector<double>& values, int digits) {
 }  // namespace
 
 int run_report(const ReportOptions& o) {
-  if (o.out.empty()) throw std::invalid_argument("--out FILE.html is required");
+  check_output_path(o.out, "--out");
   if (o.runs.empty()) throw std::invalid_argument("give run directories to report");
-  if (fs::is_directory(o.out)) throw std::invalid_argument("--out " + o.out + " is a directory: name the HTML file");
   // the figure first (it checks every run directory), as SVG beside the page, read and removed
   const std::string figure = o.out + ".figure-" + std::to_string(::getpid()) + ".svg";
   struct Remove {

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
 #include <string>
 #include <vector>
 #ifdef __GLIBC__
@@ -29,6 +30,19 @@ namespace {
 // policy update on SafetyHalfCheetahVelocity-v1 (docs/PERFORMANCE.md). A training keeps its
 // freed memory instead: blocks up to 32 MiB come from the heap, and the heap is not trimmed below
 // 1 GiB of free space. The peak memory is unchanged; it is not given back before the process ends.
+// An option given an empty value ('--resume ""', '--out ""') is a mistake, never "the default":
+// refused for every option of every command that takes a value, naming the option.
+void refuse_empty_values(const CLI::App& app) {
+  for (const CLI::Option* option : app.get_options()) {
+    if (option->get_items_expected_min() == 0 || option->count() == 0) continue;
+    for (const std::string& value : option->results())
+      if (value.empty())
+        throw std::invalid_argument(option->get_name() + " is given an empty value: name what it asks for (" +
+                                    option->get_description() + ")");
+  }
+  for (const CLI::App* command : app.get_subcommands()) refuse_empty_values(*command);
+}
+
 void keep_freed_memory() {
 #ifdef __GLIBC__
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
@@ -209,6 +223,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
+    refuse_empty_values(app);
     std::vector<std::string> libraries = saferl::cli::plugins_from_environment();
     libraries.insert(libraries.end(), plugins.begin(), plugins.end());
     saferl::cli::load_plugins(libraries);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include <saferl/render.hpp>
+#include <saferl/train/files.hpp>
 #include <saferl/train/trainer.hpp>
 
 namespace saferl::cli {
@@ -13,6 +14,7 @@ namespace saferl::cli {
 int run_render(const RenderCommandOptions& o) {
   if (o.episodes < 1) throw std::invalid_argument("--episodes must be >= 1");
   if (!(o.fps >= 0)) throw std::invalid_argument("--fps must be >= 0");
+  check_output_path(o.out, "--out");
   // --run DIR, or --policy random|DIR (as rollout takes it)
   const std::string run = !o.run.empty() ? o.run : (o.policy != "random" ? o.policy : "");
   std::optional<TrainedPolicy> trained;

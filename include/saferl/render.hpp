@@ -70,6 +70,8 @@ class Renderer {
 // animated GIF for .gif. Written to a temporary beside `path` and renamed at close, so a failed or
 // interrupted run leaves no half file. Throws std::invalid_argument for another extension and
 // std::runtime_error when ffmpeg is not found or fails.
+class ProgramPipe;  // saferl/io/external.hpp
+
 class VideoWriter {
  public:
   VideoWriter(std::string path, int width, int height, double fps);
@@ -84,7 +86,7 @@ class VideoWriter {
   std::string path_, temporary_;
   int width_, height_;
   long frames_ = 0;
-  std::FILE* pipe_ = nullptr;
+  std::unique_ptr<ProgramPipe> pipe_;  // ffmpeg
 };
 
 // the frames per second and the stride (a frame every `stride` steps) that play an environment of

@@ -92,7 +92,10 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
 }
 
 void append_to_file(const std::string& path, std::string_view bytes) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  // a run's files are its own: a symbolic link put in their place is not followed
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0 && errno == ELOOP)
+    throw std::runtime_error("cannot append to " + path + ": it is a symbolic link, not the run's own file");
   if (fd < 0) fail("cannot append to", path, errno);
   struct stat before {};
   if (::fstat(fd, &before) != 0) {
@@ -114,8 +117,17 @@ void append_to_file(const std::string& path, std::string_view bytes) {
 
 DirectoryLock::DirectoryLock(const std::string& directory) {
   const std::string path = (fs::path(directory) / "lock").string();
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd_ < 0 && errno == ELOOP)
+    throw std::runtime_error("cannot lock the run directory: " + path +
+                             " is a symbolic link (a run's lock is its own file; remove the link)");
   if (fd_ < 0) fail("cannot lock the run directory: cannot open", path, errno);
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    fd_ = -1;
+    throw std::runtime_error("cannot lock the run directory: " + path + " is not a regular file");
+  }
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int e = errno;
     char pid[32] = {0};
@@ -134,6 +146,44 @@ DirectoryLock::DirectoryLock(const std::string& directory) {
   if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
     // the lock holds without the pid in it; a second process is told "?"
   }
+}
+
+void DirectoryLock::verify(const std::string& directory) const {
+  const std::string path = (fs::path(directory) / "lock").string();
+  struct stat held {}, now {};
+  const bool same = ::fstat(fd_, &held) == 0 && ::lstat(path.c_str(), &now) == 0 && held.st_dev == now.st_dev &&
+                    held.st_ino == now.st_ino;
+  if (!same)
+    throw std::runtime_error(path + " was removed or replaced while this process trained in " + directory +
+                             ": stopping, so that no second process trains the same run (the last checkpoint is "
+                             "intact; resume with --resume " + directory + ")");
+}
+
+bool is_run_file_name(const std::string& name) {
+  static const char* const names[] = {"config.yaml", "progress.csv", "checkpoint.bin", "lock",
+                                      "events.out.tfevents.saferl"};
+  for (const char* n : names)
+    if (name == n) return true;
+  return false;
+}
+
+bool is_run_directory(const std::string& directory) {
+  std::error_code ec;
+  for (const char* n : {"config.yaml", "progress.csv", "checkpoint.bin"})
+    if (fs::exists(fs::path(directory) / n, ec)) return true;
+  return false;
+}
+
+void check_output_path(const std::string& path, const std::string& option) {
+  if (path.empty()) throw std::invalid_argument(option + " is empty: name the file to write");
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw std::invalid_argument(option + " " + path + " is a directory: name the file to write");
+  const fs::path target = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  const fs::path parent = (ec ? fs::path(path) : target).parent_path();
+  const std::string name = (ec ? fs::path(path) : target).filename().string();
+  if (is_run_file_name(name) && is_run_directory(parent.empty() ? "." : parent.string()))
+    throw std::invalid_argument(option + " " + path + " is the run directory's own " + name +
+                                ": writing it would destroy the run; choose another file name");
 }
 
 DirectoryLock::~DirectoryLock() {

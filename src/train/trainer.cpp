@@ -586,6 +586,7 @@ void Trainer::iterate(std::ostream* log) {
   record.samples = static_cast<double>(config_.batch_size);
   check_ranks_agree(record);
   if (!comm_.is_root()) return;  // rank 0 writes the row, the log line and the checkpoint
+  if (lock_) lock_->verify(run_dir_);  // the run is still this process's to write
   write_progress(record);
   if (log != nullptr) write_log_line(record, *log);
   if (iteration_ % config_.checkpoint_every == 0 || iteration_ == config_.iterations) save_checkpoint();
