@@ -15,3 +15,7 @@ runs:
   corrected-margin1-integral: {cost_noise: correct, cost_margin: 1, cost_integral: 0.1}
   margin1: {cost_margin: 1}
   shaping: {shaping: true}
+  # the cost advantages' own GAE lambda (the paper's lambda_C = 0.5 on its Ant and Humanoid tasks):
+  # less variance in b, more bias
+  paper-lc05: {cost_gae_lambda: 0.5}
+  corrected-lc05: {cost_noise: correct, cost_gae_lambda: 0.5}
