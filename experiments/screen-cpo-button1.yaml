@@ -19,3 +19,9 @@ runs:
   # less variance in b, more bias
   paper-lc05: {cost_gae_lambda: 0.5}
   corrected-lc05: {cost_noise: correct, cost_gae_lambda: 0.5}
+  # a softer recovery: keep 70% of the recovery step's predicted decrease, the rest for the reward
+  corrected-integral-soft07: {cost_noise: correct, cost_integral: 0.1, recovery_fraction: 0.7}
+  corrected-margin1-soft07: {cost_noise: correct, cost_margin: 1, recovery_fraction: 0.7}
+  integral-soft07: {cost_integral: 0.1, recovery_fraction: 0.7}
+  # the Lagrangian reference that holds the limit at the full budget (docs/RESULTS.md)
+  trpo_lag: {algo: trpo_lag}

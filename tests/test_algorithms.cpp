@@ -94,5 +94,35 @@ TEST(CpoUpdate, IntegralFollowsItsRecurrenceAndItsState) {
   EXPECT_EQ(make_algorithm("cpo", AlgorithmContext{})->state().size(), 0);
 }
 
+// Tests recovery_fraction against its definition: on a batch where no step reaches feasibility,
+// kappa = 1 is the paper's recovery (14); kappa < 1 is still the infeasible case, predicts exactly
+// kappa of the recovery's cost decrease, uses the whole trust region, and predicts a larger gain
+// of the reward objective than the recovery step.
+TEST(CpoUpdate, SofterRecoveryKeepsItsShareOfTheDecrease) {
+  SyntheticBatch batch(3000, 11);
+  batch.set_cost(1.0, 0.0, 12);
+  AlgorithmContext paper;
+  const double reach = std::sqrt(2.0 * paper.trust_region.target_kl * batch.s(paper.trust_region));
+  batch.set_cost(1.0, 3.0 * reach, 12);  // three times what the trust region can undo
+  const GaussianPolicy start = batch.policy;
+  const UpdateStats full = make_algorithm("cpo", paper)->update(batch.policy, batch.input);
+  ASSERT_EQ(full.cpo_case, static_cast<int>(CpoCase::infeasible_recovery));
+  const double decrease = full.c(0) - full.model_constraints(0);
+  EXPECT_NEAR(decrease, reach, 1e-6 * reach);
+  EXPECT_NEAR(full.model_trust_region, paper.trust_region.target_kl, 1e-9);
+
+  batch.policy = start;
+  AlgorithmContext soft;
+  soft.parameters["recovery_fraction"] = 0.6;
+  const UpdateStats part = make_algorithm("cpo", soft)->update(batch.policy, batch.input);
+  EXPECT_EQ(part.cpo_case, static_cast<int>(CpoCase::infeasible_recovery));
+  EXPECT_NEAR(part.c(0) - part.model_constraints(0), 0.6 * decrease, 1e-6 * reach);
+  EXPECT_NEAR(part.model_trust_region, soft.trust_region.target_kl, 1e-6 * soft.trust_region.target_kl);
+  EXPECT_GT(part.model_objective, full.model_objective + 1e-6);
+  // the objective a step of 0.8 of the trust region's radius along g alone would gain bounds it:
+  // sqrt(1 - 0.6^2) = 0.8 of the radius is left for the reward once 0.6 of the cost direction is used
+  EXPECT_LE(part.model_objective, full.model_objective * 0.6 + 0.8 * std::sqrt(2.0 * 0.01 * part.q) + 1e-9);
+}
+
 }  // namespace
 }  // namespace saferl

@@ -39,7 +39,8 @@ class Cpo final : public Algorithm {
   explicit Cpo(const AlgorithmContext& context)
       : options_(context.trust_region),
         margin_(context.number("cost_margin")),
-        integral_gain_(context.number("cost_integral")) {
+        integral_gain_(context.number("cost_integral")),
+        recovery_fraction_(context.number("recovery_fraction")) {
     const std::string& noise = context.choice("cost_noise");
     cost_noise_estimate_ = noise != "ignore";
     cost_noise_correct_ = noise == "correct";
@@ -101,14 +102,36 @@ class Cpo final : public Algorithm {
         S_model.row(i) -= keep * S_noise.row(i);
       }
     }
-    CpoStep step = solve_cpo_step(std::max(q, 0.0), r, S, c, delta);
     bool corrected = false;
-    if (cost_noise_correct_ && q > 0.0) {
-      try {
-        step = solve_cpo_step_with_model(q, r, S, c, delta, r_model, S_model);
-        corrected = true;
-      } catch (const std::invalid_argument&) {
-        // H^-1 g (numerically) in the span of H^-1 B: the model cannot be expressed; plain step
+    const auto solve = [&](const Eigen::VectorXd& constraints) {
+      if (cost_noise_correct_ && q > 0.0) {
+        try {
+          CpoStep model_step = solve_cpo_step_with_model(q, r, S, constraints, delta, r_model, S_model);
+          corrected = true;
+          return model_step;
+        } catch (const std::invalid_argument&) {
+          // H^-1 g (numerically) in the span of H^-1 B: the model cannot be expressed; plain step
+        }
+      }
+      corrected = false;
+      return solve_cpo_step(std::max(q, 0.0), r, S, constraints, delta);
+    };
+    CpoStep step = solve(c);
+    if (step.kind == CpoCase::infeasible_recovery && recovery_fraction_ < 1.0) {
+      // A softer recovery: of the steps that lower each c_i by recovery_fraction of what the
+      // recovery step (14) lowers it by, the one that serves the reward best. For one constraint,
+      // c' = kappa sqrt(2 delta / s) s: a feasible problem (B = 2 delta (1 - kappa^2) > 0) whose
+      // step keeps kappa of the recovery's predicted decrease and spends the rest of the trust
+      // region on g. Where that problem is itself infeasible, the recovery step stands.
+      const Eigen::VectorXd softened = recovery_fraction_ * (c - step.constraint_values);
+      const bool was_corrected = corrected;
+      CpoStep soft = solve(softened);
+      if (soft.kind != CpoCase::infeasible_recovery) {
+        soft.kind = CpoCase::infeasible_recovery;  // still the infeasible case: its line search
+        soft.constraint_values += c - softened;     // the model's c + B'x, for c
+        step = soft;
+      } else {
+        corrected = was_corrected;
       }
     }
     const Eigen::VectorXd full_step = step.g_coefficient * v - W * step.b_coefficients;
@@ -188,7 +211,7 @@ class Cpo final : public Algorithm {
   }
 
   TrustRegionOptions options_;
-  double margin_ = 0.0, integral_gain_ = 0.0;
+  double margin_ = 0.0, integral_gain_ = 0.0, recovery_fraction_ = 1.0;
   Eigen::VectorXd integral_;
   bool cost_noise_estimate_ = false, cost_noise_correct_ = false;
 };
@@ -205,7 +228,10 @@ AlgorithmEntry cpo_algorithm() {
                             "confidence bound; 0: the paper)"),
            number_parameter("cost_integral", 0.0, 0.0, 100.0,
                             "gain on the running sum of c in c (integral action on a persistent violation; 0: the "
-                            "paper)")},
+                            "paper)"),
+           number_parameter("recovery_fraction", 1.0, 0.0, 1.0,
+                            "in recovery, the share of the recovery step's predicted cost decrease to keep, the rest "
+                            "of the trust region going to the reward (1: the paper's eq. 14)")},
           [](const AlgorithmContext& c) { return std::make_unique<Cpo>(c); }};
 }
 
