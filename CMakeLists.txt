@@ -96,6 +96,7 @@ add_library(saferl
   src/rl/advantages.cpp
   src/rl/value_function.cpp
   src/rl/failure_predictor.cpp
+  src/rl/episode_window.cpp
   ${SAFERL_ALGORITHMS}
   src/train/config.cpp
   src/train/checkpoint.cpp

@@ -124,5 +124,46 @@ TEST(CpoUpdate, SofterRecoveryKeepsItsShareOfTheDecrease) {
   EXPECT_LE(part.model_objective, full.model_objective * 0.6 + 0.8 * std::sqrt(2.0 * 0.01 * part.q) + 1e-9);
 }
 
+// Tests kl_mean_over_actions by its equivalence (docs/algorithms.md): a trust region measured
+// by the KL averaged over k action dimensions, with delta and damping d, is the summed-KL trust
+// region with k delta and damping k d: the same TRPO step, up to rounding.
+TEST(TrustRegionUpdate, KlAveragedOverActionsIsTheWiderSummedRegion) {
+  SyntheticBatch batch(3000, 13);
+  const GaussianPolicy start = batch.policy;
+  const double k = batch.policy.action_size();
+  AlgorithmContext mean;
+  mean.trust_region.kl_scale = 1.0 / k;
+  mean.trust_region.damping = 0.1;
+  const UpdateStats a = make_algorithm("trpo", mean)->update(batch.policy, batch.input);
+  const Eigen::VectorXd after_mean = batch.policy.parameters();
+  batch.policy = start;
+  AlgorithmContext summed;
+  summed.trust_region.target_kl = k * 0.01;
+  summed.trust_region.damping = k * 0.1;
+  const UpdateStats b = make_algorithm("trpo", summed)->update(batch.policy, batch.input);
+  ASSERT_TRUE(a.accepted && b.accepted);
+  EXPECT_EQ(a.line_search_steps, b.line_search_steps);
+  EXPECT_LT((after_mean - batch.policy.parameters()).norm(), 1e-8 * (after_mean - start.parameters()).norm());
+  EXPECT_NEAR(a.kl * k, b.kl, 1e-10);  // the reported KL is the trust region's own
+  EXPECT_GT(b.kl, 0.01);               // wider than the summed region of 0.01
+}
+
+// Tests cost_gradient = step: b_i is the per-step surrogate's gradient, so s = b'H^-1 b is L^2
+// times smaller than with b per episode, and r L times, on the same batch.
+TEST(CpoUpdate, PerStepCostGradientIsTheEpisodesOverL) {
+  SyntheticBatch batch(2000, 17);
+  batch.set_cost(0.5, -0.5, 18);
+  batch.input.mean_episode_length = 50.0;
+  const GaussianPolicy start = batch.policy;
+  const UpdateStats episode = make_algorithm("cpo", AlgorithmContext{})->update(batch.policy, batch.input);
+  batch.policy = start;
+  AlgorithmContext step;
+  step.parameters["cost_gradient"] = 1;  // the index of "step"
+  const UpdateStats per_step = make_algorithm("cpo", step)->update(batch.policy, batch.input);
+  EXPECT_NEAR(per_step.s(0) * 2500.0, episode.s(0), 1e-9 * episode.s(0));
+  EXPECT_NEAR(per_step.r(0) * 50.0, episode.r(0), 1e-9 * std::abs(episode.r(0)));
+  EXPECT_EQ(per_step.c(0), episode.c(0));
+}
+
 }  // namespace
 }  // namespace saferl

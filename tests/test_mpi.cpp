@@ -99,7 +99,8 @@ TEST(Mpi, RanksEndWithIdenticalParametersOnAnUnevenBatch) {
 TEST(Mpi, EqualsASingleProcessRunUpToRounding) {
   const std::string dir = shared_dir("distributed");
   TrainConfig config = small_config(3);
-  apply_assignment(config, "cost_margin=1");  // c holds the standard error of J_C
+  apply_assignment(config, "cost_margin=1");   // c holds the standard error of J_C
+  apply_assignment(config, "cost_window=40");  // of the last 40 episodes: every rank's, gathered
   Trainer distributed(config, dir, *world);
   distributed.run(nullptr);
   // the reference: one process holding every copy, on rank 0
@@ -114,7 +115,7 @@ TEST(Mpi, EqualsASingleProcessRunUpToRounding) {
     const Eigen::VectorXd ma = distributed.normalizer().mean(), mb = single.normalizer().mean();
     EXPECT_LT((ma - mb).norm(), 1e-10 * (1 + mb.norm()));
     // the episode statistics are the whole batch's: J_C's standard error and CPO's c with it
-    for (const std::string column : {"episode_cost_se", "cpo_c"}) {
+    for (const std::string column : {"episode_cost_se", "cpo_c", "episode_cost_window", "episode_return_window"}) {
       const std::vector<double> x = progress_column(dir, column), y = progress_column(single_dir, column);
       ASSERT_EQ(x.size(), 3u) << column;
       ASSERT_EQ(y.size(), 3u) << column;

@@ -10,6 +10,7 @@
 #include <saferl/algos/algorithm.hpp>
 #include <saferl/nn/gaussian_policy.hpp>
 #include <saferl/rl/advantages.hpp>
+#include <saferl/rl/episode_window.hpp>
 #include <saferl/rl/failure_predictor.hpp>
 #include <saferl/rl/normalizer.hpp>
 #include <saferl/rl/value_function.hpp>
@@ -276,6 +277,58 @@ TEST(ValueFunction, FitFromTheCallersPredictionsIsTheSameFit) {
     const Eigen::VectorXd wrong = Eigen::VectorXd::Zero(699);
     EXPECT_THROW(b.fit(obs, targets, 1, single_process(), 0, obs.cols(), &wrong), std::invalid_argument);
   }
+}
+
+// Tests the episode window against a direct computation over the last N columns: the mean, the
+// standard error by the two-pass formula, the oldest episodes leaving first, and its state.
+TEST(EpisodeWindow, HoldsTheLastEpisodesAndTheirStatistics) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd all(3, 23);
+  for (Eigen::Index k = 0; k < all.size(); ++k) all.data()[k] = 10.0 + normal(rng);
+  EpisodeWindow window(7, 3);
+  EXPECT_TRUE(window.mean().array().isNaN().all());
+  window.add(all.leftCols(4));
+  EXPECT_EQ(window.size(), 4);
+  window.add(all.middleCols(4, 10));
+  window.add(all.rightCols(9));
+  ASSERT_EQ(window.size(), 7);
+  const Eigen::MatrixXd last = all.rightCols(7);
+  const Eigen::VectorXd mean = last.rowwise().mean();
+  EXPECT_LT((window.mean() - mean).norm(), 1e-12);
+  for (Eigen::Index r = 0; r < 3; ++r) {
+    double squares = 0.0;
+    for (Eigen::Index k = 0; k < 7; ++k) squares += (last(r, k) - mean(r)) * (last(r, k) - mean(r));
+    EXPECT_NEAR(window.standard_error()(r), std::sqrt(squares / 6.0 / 7.0), 1e-12);
+  }
+  EpisodeWindow copy(7, 3);
+  copy.set_state(window.state());
+  EXPECT_EQ(copy.state(), window.state());
+  copy.add(all.leftCols(1));
+  window.add(all.leftCols(1));
+  EXPECT_EQ(copy.mean(), window.mean());
+  EXPECT_THROW(copy.set_state(Eigen::VectorXd::Zero(4)), std::invalid_argument);   // not whole episodes
+  EXPECT_THROW(copy.set_state(Eigen::VectorXd::Zero(24)), std::invalid_argument);  // more than the window
+  EpisodeWindow one(3, 1);
+  one.add(Eigen::MatrixXd::Constant(1, 1, 2.0));
+  EXPECT_EQ(one.standard_error()(0), 0.0);
+}
+
+// Tests the value fit's gradient clip: above every minibatch gradient's norm it changes nothing
+// (bit for bit), below it changes the fit.
+TEST(ValueFunction, GradientClipChangesOnlyWhatItClips) {
+  Eigen::MatrixXd obs = Eigen::MatrixXd::Random(4, 1000);
+  const Eigen::VectorXd targets = 50.0 * (obs.row(0).array() + obs.row(1).array().square()).matrix().transpose();
+  const auto fitted = [&](double clip) {
+    std::mt19937_64 init(8);
+    ValueFitOptions o{3, 64, 1e-2, 0.0};
+    o.max_grad_norm = clip;
+    ValueFunction v(4, {16, 16}, Activation::tanh, o, init);
+    v.fit(obs, targets, 11);
+    return Eigen::VectorXd(v.network().parameters());
+  };
+  EXPECT_EQ(fitted(0.0), fitted(1e12));
+  EXPECT_NE(fitted(0.0), fitted(1.0));
 }
 
 }  // namespace

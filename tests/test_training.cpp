@@ -287,6 +287,101 @@ TEST(Training, CpoMarginAndIntegralAreInItsCAndSurviveResume) {
   fs::remove_all(part);
 }
 
+// Tests cost_window: J_C is the mean over the window's episodes across iterations (a window
+// larger than the run: the running mean of every completed episode, each batch weighted by its
+// episode count), the window columns show it, and the window survives a checkpoint exactly.
+TEST(Training, CostWindowIsTheLastEpisodesMeanAndSurvivesResume) {
+  const std::string full = temp_dir("window-full"), part = temp_dir("window-part");
+  TrainConfig c = point_circle("cpo", 5, 2000);
+  c.shaping = false;
+  c.checkpoint_every = 2;
+  c.cost_window = 1000000;
+  Trainer(c, full).run(nullptr);
+  {
+    Trainer t(c, part);
+    for (int i = 0; i < 3; ++i) t.iterate(nullptr);
+  }
+  Trainer::resume(part, {{"test", "threads", "1"}})->run(nullptr);
+  const auto rows = read_progress(full);
+  EXPECT_EQ(without_timing(rows), without_timing(read_progress(part)));
+  double cost_sum = 0.0, return_sum = 0.0, episodes = 0.0;
+  for (const Row& r : rows) {
+    const double n = r.number("episodes");
+    ASSERT_GT(n, 0.0);
+    cost_sum += n * r.number("episode_cost");
+    return_sum += n * r.number("episode_return");
+    episodes += n;
+    EXPECT_NEAR(r.number("cpo_c") + 5.0, cost_sum / episodes, 1e-6) << r.fields.at("iteration");
+    EXPECT_NEAR(r.number("episode_cost_window"), cost_sum / episodes, 1e-6);
+    EXPECT_NEAR(r.number("episode_return_window"), return_sum / episodes, 1e-6 * (1 + std::abs(return_sum / episodes)));
+  }
+  // after the first iteration the window's J_C is not the batch's own
+  EXPECT_NE(rows[2].number("cpo_c") + 5.0, rows[2].number("episode_cost"));
+  fs::remove_all(full);
+  fs::remove_all(part);
+}
+
+// Tests preset omnisafe: it sets the most-used peer's values beneath the file, flags and --set,
+// for each algorithm only its own keys, and a run's config.yaml holds the result whole (it
+// resumes with the same values).
+TEST(Training, PresetSetsThePeersValuesBeneathTheConfigsOwn) {
+  ConfigSources cpo;
+  cpo.flags = {{"--env", "env", "SafetyPointGoal1-v0"}, {"--algo", "algo", "cpo"}};
+  cpo.sets = {{"--set", "preset", "omnisafe"}};
+  const TrainConfig a = resolve_config(cpo);
+  EXPECT_EQ(a.preset, "omnisafe");
+  EXPECT_TRUE(a.kl_mean_over_actions);
+  EXPECT_EQ(a.cost_window, 50);
+  EXPECT_EQ(a.damping, 0.1);
+  EXPECT_EQ(a.fvp_fraction, 1.0);
+  EXPECT_EQ(a.initial_std, 1.0);
+  EXPECT_EQ(a.line_search_steps, 20);
+  EXPECT_EQ(a.value_max_grad_norm, 40.0);
+  EXPECT_EQ(a.parameter("cost_gradient"), 1.0);  // step
+  // the file's own value stays above the preset's
+  ConfigSources file = cpo;
+  file.file_name = "test.yaml";
+  file.file_text = "damping: 0.5\ncost_window: 0\n";
+  const TrainConfig b = resolve_config(file);
+  EXPECT_EQ(b.damping, 0.5);
+  EXPECT_EQ(b.cost_window, 0);
+  EXPECT_EQ(b.cg_iterations, 15);
+  // PPO-Lag: its own keys, none of CPO's or the trust region's
+  ConfigSources lag = cpo;
+  lag.flags[1].value = "ppo_lag";
+  const TrainConfig l = resolve_config(lag);
+  EXPECT_FALSE(l.kl_mean_over_actions);
+  EXPECT_EQ(l.value_lr, 0.0003);
+  EXPECT_EQ(l.value_minibatch, 64);
+  EXPECT_EQ(l.parameter("policy_shuffle"), 1.0);  // epoch
+  EXPECT_EQ(l.parameter("lagrangian_lr"), 0.035);
+  EXPECT_EQ(to_yaml(l).find("cost_gradient"), std::string::npos);
+  // without the preset: saferl's own defaults
+  ConfigSources plain = cpo;
+  plain.sets.clear();
+  EXPECT_EQ(resolve_config(plain).damping, default_config("SafetyPointGoal1-v0").damping);
+  EXPECT_EQ(resolve_config(plain).preset, "saferl");
+  // config.yaml read back (as resume reads it) is the same config
+  const std::string dir = temp_dir("preset");
+  {
+    TrainConfig short_run = a;
+    short_run.iterations = 1;
+    short_run.batch_size = 1000;
+    short_run.envs = 1;
+    Trainer(short_run, dir);
+  }
+  TrainConfig back = read_run_config(dir);
+  EXPECT_EQ(to_yaml(back).substr(to_yaml(back).find("target_kl")), [&] {
+    TrainConfig expected = a;
+    expected.iterations = 1;
+    expected.batch_size = 1000;
+    expected.envs = 1;
+    const std::string y = to_yaml(expected);
+    return y.substr(y.find("target_kl"));
+  }());
+  fs::remove_all(dir);
+}
+
 // Tests resuming a run whose progress.csv an older saferl wrote, without the columns added since
 // (here: the last two): its rows are kept, under this version's header with the new columns empty
 // (every row has the header's column count), and the rows written after the resume have every column.

@@ -20,6 +20,8 @@
 // reward gradient's cross term. The step's direction H^-1 b_i carries the noise it is predicted
 // with, which makes b_i'x expect, on average, g_coef * tr(H^-1 Cov(b_i, g)) -
 // sum_j b_coef_j tr(H^-1 Cov(b_i, b_j)) more than the true gradient would (the optimism).
+// With cost_gradient = step, b_i is the per-step surrogate's gradient while c_i stays per episode
+// (the most-used peer's form); the predicted changes (cost_change_*) are then per step too.
 // With cost_noise = correct the step solves (11) with the noise's share removed from the linear
 // model (solve_cpo_step_with_model; the trust region is still measured with the sample's
 // directions), and the line search takes the same share off each cost surrogate's rise.
@@ -44,6 +46,7 @@ class Cpo final : public Algorithm {
     const std::string& noise = context.choice("cost_noise");
     cost_noise_estimate_ = noise != "ignore";
     cost_noise_correct_ = noise == "correct";
+    per_step_gradient_ = context.choice("cost_gradient") == "step";
     if (integral_gain_ > 0.0) integral_ = Eigen::VectorXd::Zero(context.cost_count);
   }
   std::string name() const override { return "cpo"; }
@@ -59,7 +62,9 @@ class Cpo final : public Algorithm {
   UpdateStats update(GaussianPolicy& policy, const UpdateInput& in) override {
     TrustRegion tr(policy, in, options_);
     const Eigen::Index m = in.cost_advantages.cols();
-    const double L = in.mean_episode_length;
+    // b_i per episode, consistent with c_i (the authors'), or per step against c_i per episode
+    // (the most-used peer's: its linear model sees a step change the cost L times less than it does)
+    const double L = per_step_gradient_ ? 1.0 : in.mean_episode_length;
     const Eigen::VectorXd g = tr.surrogate_gradient(in.reward_advantages);
     Eigen::MatrixXd B(g.size(), m), W(g.size(), m);
     for (Eigen::Index i = 0; i < m; ++i) {
@@ -213,7 +218,7 @@ class Cpo final : public Algorithm {
   TrustRegionOptions options_;
   double margin_ = 0.0, integral_gain_ = 0.0, recovery_fraction_ = 1.0;
   Eigen::VectorXd integral_;
-  bool cost_noise_estimate_ = false, cost_noise_correct_ = false;
+  bool cost_noise_estimate_ = false, cost_noise_correct_ = false, per_step_gradient_ = false;
 };
 
 }  // namespace
@@ -229,6 +234,9 @@ AlgorithmEntry cpo_algorithm() {
            number_parameter("cost_integral", 0.0, 0.0, 100.0,
                             "gain on the running sum of c in c (integral action on a persistent violation; 0: the "
                             "paper)"),
+           choice_parameter("cost_gradient", {"episode", "step"}, "episode",
+                            "b_i as the gradient of the episode cost, in c_i's units (the authors'), or of the mean "
+                            "per-step cost against c_i per episode (the most-used peer's)"),
            number_parameter("recovery_fraction", 1.0, 0.0, 1.0,
                             "in recovery, the share of the recovery step's predicted cost decrease to keep, the rest "
                             "of the trust region going to the reward (1: the paper's eq. 14)")},

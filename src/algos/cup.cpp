@@ -21,7 +21,9 @@ class Cup final : public Algorithm {
  public:
   explicit Cup(const AlgorithmContext& c)
       : update_(c.policy_parameters, minibatch_options(c)),
-        nu_(LagrangeMultiplier::from(c)),
+        // no cap unless cup_nu_max > 0 (the most-used peer caps CUP's multiplier at 2)
+        nu_(c.cost_count, c.number("lagrangian_init"), c.number("lagrangian_lr"),
+            c.number("cup_nu_max") > 0 ? c.number("cup_nu_max") : kAnyFinite),
         clip_(clip_of(c)),
         // (1 - gamma lambda) / (1 - gamma); at gamma = 1 (the undiscounted cost channel) its limit
         // for lambda = 1, which is 1 (with lambda < 1 there it has none: 1 is kept)
@@ -67,6 +69,7 @@ AlgorithmEntry cup_algorithm() {
     if (q.key == "policy_target_kl") q.value = 0.01;
   p.push_back(clip_parameter());
   for (AlgorithmParameter& q : LagrangeMultiplier::parameters()) p.push_back(std::move(q));
+  p.push_back(number_parameter("cup_nu_max", 0.0, 0.0, kAnyFinite, "CUP: the multipliers' upper bound (0: none)"));
   return {"cup", "Constrained update projection (PPO step, then a KL projection)", "Yang, Ji, Yang, Li, Li, Pan 2022",
           true, p, [](const AlgorithmContext& c) { return std::make_unique<Cup>(c); }};
 }

@@ -33,6 +33,9 @@ std::vector<AlgorithmParameter> minibatch_parameters() {
       number_parameter("policy_max_grad_norm", 40.0, 0.0, kAnyFinite, "first-order methods: gradient norm clip (0: none)"),
       choice_parameter("policy_lr_decay", {"linear", "constant"}, "linear",
                        "first-order methods: the learning rate falls linearly to 0 at the last iteration, or stays"),
+      choice_parameter("policy_shuffle", {"update", "epoch"}, "update",
+                       "first-order methods: one minibatch order per update, or a new one each epoch (the most-used "
+                       "peer's)"),
   };
 }
 
@@ -48,6 +51,7 @@ MinibatchOptions minibatch_options(const AlgorithmContext& c) {
   o.target_kl = c.number("policy_target_kl");
   o.max_grad_norm = c.number("policy_max_grad_norm");
   o.linear_decay = c.choice("policy_lr_decay") == "linear";
+  o.reshuffle_each_epoch = c.choice("policy_shuffle") == "epoch";
   o.iterations = std::max(1, c.iterations);
   o.seed = c.seed;
   o.threads = c.trust_region.threads;
@@ -163,7 +167,8 @@ UpdateStats MinibatchPolicyUpdate::update(GaussianPolicy& policy, const UpdateIn
   };
   if (rate > 0.0) {
     adam_.set_learning_rate(rate);
-    // the minibatches: a permutation of the whole batch's columns, the same on every rank
+    // the minibatches: a permutation of the whole batch's columns, the same on every rank (and for
+    // every epoch unless reshuffle_each_epoch)
     std::mt19937_64 rng(mix_seed(options_.seed, static_cast<std::uint64_t>(updates_), 0x990));
     std::vector<Eigen::Index> order(static_cast<std::size_t>(total));
     std::iota(order.begin(), order.end(), Eigen::Index{0});
@@ -174,6 +179,9 @@ UpdateStats MinibatchPolicyUpdate::update(GaussianPolicy& policy, const UpdateIn
     Eigen::VectorXd mb_old(options_.minibatch);
     Eigen::MatrixXd mb_adv(options_.minibatch, advantages.cols());
     for (int epoch = 0; epoch < options_.epochs; ++epoch) {
+      // a new order each epoch after the first (the most-used peer's), from the same generator
+      if (epoch > 0 && options_.reshuffle_each_epoch)
+        for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
       for (Eigen::Index start = 0; start < total; start += options_.minibatch) {
         const Eigen::Index size = std::min<Eigen::Index>(options_.minibatch, total - start);
         Eigen::Index local = 0;  // this share's columns of the minibatch

@@ -55,6 +55,7 @@ constexpr Eigen::Index kChunks = 8;  // column chunks of every pass over the bat
 TrustRegion::TrustRegion(const GaussianPolicy& policy, const UpdateInput& input, const TrustRegionOptions& options)
     : policy_(policy), input_(input), options_(options), theta_k_(policy.parameters()), trial_(policy) {
   if (!(options.target_kl > 0)) throw std::invalid_argument("target_kl must be > 0");
+  if (!(options.kl_scale > 0 && options.kl_scale <= 1)) throw std::invalid_argument("kl_scale must be in (0, 1]");
   if (!(options.fvp_fraction > 0 && options.fvp_fraction <= 1)) throw std::invalid_argument("fvp_fraction must be in (0, 1]");
   const Eigen::MatrixXd& obs = *input.observations;
   const Eigen::Index n = obs.cols();
@@ -81,7 +82,9 @@ TrustRegion::TrustRegion(const GaussianPolicy& policy, const UpdateInput& input,
   for (Eigen::Index c = 0; c < fisher_count; ++c) {
     const Eigen::Index begin = even_share_start(fisher_obs.cols(), fisher_count, c);
     const Eigen::Index size = even_share_start(fisher_obs.cols(), fisher_count, c + 1) - begin;
-    fvps_.push_back(std::make_unique<FisherVectorProduct>(policy, fisher_obs.middleCols(begin, size), options.damping,
+    // with a scaled KL the damping is added after the scale (below), not inside each product
+    fvps_.push_back(std::make_unique<FisherVectorProduct>(policy, fisher_obs.middleCols(begin, size),
+                                                         options.kl_scale == 1.0 ? options.damping : 0.0,
                                                          options.fvp_precision));
     fvp_weights_.push_back(static_cast<double>(size) / static_cast<double>(fisher_total));
   }
@@ -111,6 +114,7 @@ Eigen::VectorXd TrustRegion::solve(const Eigen::VectorXd& v) {
     out = Eigen::VectorXd::Zero(x.size());
     for (std::size_t c = 0; c < fvps_.size(); ++c) out += fvp_weights_[c] * fvp_outputs_[c];
     input_.comm().sum(out);
+    if (options_.kl_scale != 1.0) out = options_.kl_scale * out + options_.damping * x;
   };
   const Eigen::VectorXd unit = v / norm;
   return norm * conjugate_gradient(H, unit, {options_.cg_iterations, options_.cg_residual_tolerance}).x;
@@ -148,7 +152,7 @@ double TrustRegion::surrogate(const Eigen::VectorXd& theta, const Eigen::Ref<con
 double TrustRegion::kl(const Eigen::VectorXd& theta) {
   evaluate(theta);
   const double local = cached_kl_ * static_cast<double>(input_.observations->cols()) / static_cast<double>(input_.total());
-  return input_.comm().distributed() ? input_.comm().sum(local) : local;
+  return options_.kl_scale * (input_.comm().distributed() ? input_.comm().sum(local) : local);
 }
 
 LineSearchResult TrustRegion::line_search(GaussianPolicy& policy, const Eigen::VectorXd& full_step,

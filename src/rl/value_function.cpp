@@ -114,6 +114,10 @@ double ValueFunction::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
       comm.sum(gradient_);
       theta_ = net_.parameters();
       if (options_.l2 > 0) gradient_ += options_.l2 * theta_;
+      if (options_.max_grad_norm > 0) {
+        const double norm = gradient_.norm();
+        if (norm > options_.max_grad_norm) gradient_ *= options_.max_grad_norm / norm;
+      }
       adam_.step(theta_, gradient_);
       net_.set_parameters(theta_);
       if (single) float_net_.set_parameters(theta_.cast<float>());

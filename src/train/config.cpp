@@ -232,6 +232,101 @@ Key aliased(Key k, std::string alias) {
   return k;
 }
 
+// ---- presets: another library's settings, applied beneath a config's own keys ----
+
+struct PresetSetting {
+  std::vector<std::string> algorithms;  // empty: every algorithm (an algorithm's own key: those declaring it)
+  std::string key, value;
+};
+
+// The most-used peer (OmniSafe 0.5.0), read from its code and its on-policy configs
+// (docs/algorithms.md lists each difference from saferl's defaults and what the preset cannot
+// express). Its Safety-Gymnasium settings; on the paper's tasks it has none.
+const std::vector<PresetSetting>& omnisafe_preset() {
+  const std::vector<std::string> trust_region = {"trpo", "cpo", "trpo_lag", "trpo_pid", "pcpo", "crpo"};
+  const std::vector<std::string> first_order = {"ppo", "ppo_lag", "cppo_pid", "focops", "ipo", "p3o", "cup"};
+  static const std::vector<PresetSetting> table = {
+      {{}, "gamma", "0.99"},
+      {{}, "cost_gamma", "0.99"},
+      {{}, "gae_lambda", "0.95"},
+      {{}, "cost_gae_lambda", "0.95"},
+      {{}, "cost_time_limit", "bootstrap"},
+      {{}, "policy_hidden", "[64, 64]"},
+      {{}, "value_hidden", "[64, 64]"},
+      {{}, "activation", "tanh"},
+      // its Gaussian actor's log-std starts at 0, its layers at Kaiming-uniform draws (ours: Glorot)
+      {{}, "initial_std", "1"},
+      {{}, "policy_output_scale", "1"},
+      {{}, "normalize_observations", "true"},
+      {{}, "batch_size", "20000"},
+      {{}, "shaping", "false"},
+      // J_C is its logger's mean over the last 50 finished episodes
+      {{}, "cost_window", "50"},
+      // critics: Adam, a penalty 0.001 |theta|^2 (our l2 0.002), the gradient norm clipped at 40
+      {{}, "value_l2", "0.002"},
+      {{}, "value_max_grad_norm", "40"},
+      {trust_region, "value_epochs", "10"},
+      {trust_region, "value_minibatch", "128"},
+      {trust_region, "value_lr", "0.001"},
+      {first_order, "value_minibatch", "64"},
+      {first_order, "value_lr", "0.0003"},
+      // the trust region: its KL averaged over the action's dimensions, the Fisher product on the
+      // whole batch with damping 0.1, 15 CG iterations; CPO's line search tries 20 fractions
+      {trust_region, "target_kl", "0.01"},
+      {trust_region, "kl_mean_over_actions", "true"},
+      {trust_region, "damping", "0.1"},
+      {trust_region, "cg_iterations", "15"},
+      {trust_region, "fvp_fraction", "1"},
+      {trust_region, "line_search_ratio", "0.8"},
+      {trust_region, "line_search_steps", "15"},
+      {{"cpo"}, "line_search_steps", "20"},
+      // CPO: b per step against c per episode
+      {{"cpo"}, "cost_gradient", "step"},
+      {{"crpo"}, "crpo_tolerance", "2"},
+      // first-order methods: 40 epochs (IPO and P3O 10) of minibatches of 64, reshuffled each
+      // epoch, stopped once the mean KL passes 0.02 (CUP 0.01), Adam 3e-4 decaying linearly
+      {first_order, "policy_epochs", "40"},
+      {{"ipo", "p3o"}, "policy_epochs", "10"},
+      {first_order, "policy_minibatch", "64"},
+      {first_order, "policy_lr", "0.0003"},
+      {first_order, "policy_target_kl", "0.02"},
+      {{"cup"}, "policy_target_kl", "0.01"},
+      {first_order, "policy_max_grad_norm", "40"},
+      {first_order, "policy_lr_decay", "linear"},
+      {first_order, "policy_shuffle", "epoch"},
+      {{}, "ppo_clip", "0.2"},
+      // the multipliers: from 0.001 by Adam at 0.035; CUP's capped at 2
+      {{}, "lagrangian_init", "0.001"},
+      {{}, "lagrangian_lr", "0.035"},
+      {{"cup"}, "cup_nu_max", "2"},
+      {{}, "focops_lam", "1.5"},
+      {{}, "focops_eta", "0.02"},
+      {{}, "ipo_kappa", "0.01"},
+      {{}, "ipo_penalty_max", "1"},
+      {{}, "p3o_kappa", "20"},
+      // Saute's defaults (its per-task overrides for some navigation tasks are not taken)
+      {{}, "saute_gamma", "0.999"},
+      {{}, "saute_unsafe_reward", "-1"},
+  };
+  return table;
+}
+
+const Key& find_key(const std::string& name, const std::string& where);
+
+void apply_preset(TrainConfig& config, const std::string& name) {
+  config.preset = name;
+  if (name == "saferl") return;
+  const AlgorithmEntry& algo = find_algorithm(config.algo);
+  for (const PresetSetting& s : omnisafe_preset()) {
+    if (!s.algorithms.empty() && std::find(s.algorithms.begin(), s.algorithms.end(), config.algo) == s.algorithms.end())
+      continue;
+    const AlgorithmParameter* p = find_algorithm_parameter(s.key);
+    if (p != nullptr && !algo.declares(s.key)) continue;  // another algorithm's key
+    YAML::Node node = YAML::Load(s.value);
+    find_key(s.key, "preset " + name).set(config, node, "preset " + name);
+  }
+}
+
 const std::vector<Key>& keys() {
   // any finite double: infinity and NaN are refused by every number key
   constexpr double finite = std::numeric_limits<double>::max();
@@ -273,6 +368,8 @@ const std::vector<Key>& keys() {
                      "initial scale of the policy mean's last layer (times its Glorot draw; 1: plain Glorot)"),
       flag("normalize_observations", &TrainConfig::normalize_observations, "running observation normalisation"),
       number<double>("target_kl", &TrainConfig::target_kl, 1e-8, 10.0, "trust region size delta_KL"),
+      flag("kl_mean_over_actions", &TrainConfig::kl_mean_over_actions,
+           "the trust region's KL averaged over the action's dimensions, not summed (the most-used peer's)"),
       number<double>("damping", &TrainConfig::damping, 0.0, 1e6, "Fisher-vector product damping"),
       number<int>("cg_iterations", &TrainConfig::cg_iterations, 1, 1000, "conjugate gradient iterations"),
       number<double>("cg_residual_tol", &TrainConfig::cg_residual_tol, 0.0, 1.0, "conjugate gradient tolerance on r'r"),
@@ -283,6 +380,8 @@ const std::vector<Key>& keys() {
       number<int>("value_minibatch", &TrainConfig::value_minibatch, 1, 1 << 30, "value fit minibatch size"),
       number<double>("value_lr", &TrainConfig::value_lr, 1e-12, 10.0, "value fit Adam learning rate"),
       number<double>("value_l2", &TrainConfig::value_l2, 0.0, finite, "value fit L2 weight"),
+      number<double>("value_max_grad_norm", &TrainConfig::value_max_grad_norm, 0.0, finite,
+                     "value fit gradient norm clip (0: none)"),
       enum_choice<Precision>("fit_precision", &TrainConfig::fit_precision,
              {{"double", Precision::float64}, {"float", Precision::float32}},
              "the value and failure-predictor fits' passes in double or float (Adam, the parameters and predictions stay double)"),
@@ -295,6 +394,11 @@ const std::vector<Key>& keys() {
       number<int>("shaping_steps", &TrainConfig::shaping_steps, 0, 100000, "failure predictor Adam steps per iteration"),
       number<double>("shaping_lr", &TrainConfig::shaping_lr, 1e-12, 10.0, "failure predictor learning rate"),
       number<int>("checkpoint_every", &TrainConfig::checkpoint_every, 1, 1000000000, "iterations between checkpoints"),
+      number<int>("cost_window", &TrainConfig::cost_window, 0, 1000000,
+                  "J_C over the last N completed episodes across iterations (0: the batch's episodes)"),
+      choice("preset", &TrainConfig::preset, preset_names(),
+             "settings of another library, beneath the config file's (saferl: none; omnisafe: the most-used peer's, "
+             "docs/algorithms.md)"),
       flag("tensorboard", &TrainConfig::tensorboard, "progress also as TensorBoard events (" + std::string(kTensorBoardFile) + ")"),
       flag("saute", &TrainConfig::saute, "Saute RL: the remaining safety budget (cost_limit) in the observation, "
            "the reward replaced by saute_unsafe_reward once it is spent"),
@@ -319,6 +423,8 @@ const Key& find_key(const std::string& name, const std::string& where) {
 }
 
 }  // namespace
+
+std::vector<std::string> preset_names() { return {"saferl", "omnisafe"}; }
 
 std::vector<std::string> config_keys() {
   std::vector<std::string> out;
@@ -493,7 +599,18 @@ TrainConfig resolve_config(const ConfigSources& sources) {
   };
   for (const ConfigAssignment& a : sources.flags) env_of(a);
   for (const ConfigAssignment& a : sources.sets) env_of(a);
+  // a preset sits between the environment's defaults and the file: it needs the algorithm
+  TrainConfig probe = default_config(env);
+  if (file.IsMap()) {
+    for (const char* key : {"algo", "preset"})
+      if (file[key]) find_key(key, sources.file_name).set(probe, file[key], sources.file_name);
+  }
+  for (const auto* list : {&sources.flags, &sources.sets})
+    for (const ConfigAssignment& a : *list)
+      if (a.key == "algo" || a.key == "preset") apply_value(probe, a.key, a.value, a.source);
   TrainConfig config = default_config(env);
+  config.algo = probe.algo;
+  apply_preset(config, probe.preset);
   if (file.IsMap()) apply_yaml(config, sources.file_text, sources.file_name);
   for (const ConfigAssignment& a : sources.flags) apply_value(config, a.key, a.value, a.source);
   for (const ConfigAssignment& a : sources.sets) apply_value(config, a.key, a.value, a.source);

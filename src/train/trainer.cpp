@@ -278,6 +278,8 @@ void Trainer::build() {
   threads_ = threads;
   sampler_ = std::make_unique<Sampler>([this] { return make_run_env(config_); },
                                        CopyRange::share(config_.envs, comm_.rank(), comm_.size()), threads);
+  if (config_.cost_window > 0)
+    window_ = std::make_unique<EpisodeWindow>(config_.cost_window, 1 + 2 * spec_.cost_count());
   std::mt19937_64 init(mix_seed(config_.seed, 0x1417));
   const Activation act = config_.activation;
   policy_ = std::make_unique<GaussianPolicy>(
@@ -285,7 +287,7 @@ void Trainer::build() {
                          config_.policy_output_scale});
   policy_->initialize(init);
   const ValueFitOptions vf{config_.value_epochs, config_.value_minibatch, config_.value_lr, config_.value_l2,
-                           config_.fit_precision};
+                           config_.fit_precision, config_.value_max_grad_norm};
   reward_value_ = std::make_unique<ValueFunction>(spec_.observation_size, config_.value_hidden, act, vf, init);
   cost_values_.clear();
   predictors_.clear();
@@ -302,7 +304,8 @@ void Trainer::build() {
   options.trust_region = TrustRegionOptions{config_.target_kl, config_.damping, config_.cg_iterations,
                                             config_.cg_residual_tol, config_.fvp_fraction,
                                             LineSearchOptions{config_.line_search_ratio, config_.line_search_steps},
-                                            threads, config_.fvp_precision};
+                                            threads, config_.fvp_precision,
+                                            config_.kl_mean_over_actions ? 1.0 / spec_.action_size : 1.0};
   options.cost_count = spec_.cost_count();
   options.parameters = config_.parameters;
   options.iterations = config_.iterations;
@@ -340,6 +343,9 @@ struct Trainer::EpisodeStatistics {
   Eigen::VectorXd shaped_cost_sum;   // their shaped costs' sums (m): C+ = C + alpha P(s)
   Eigen::VectorXd shaped_cost_sq_sum;  // the sums of their shaped costs' squares (m)
   Eigen::VectorXd shaped_step_sum;   // the shaped costs of every step, ended or not (m)
+  // with cost_window: the whole batch's completed episodes, one per column (its return, true
+  // costs, shaped costs), rank after rank and within a rank in column order
+  Eigen::MatrixXd completed;
 
   double mean_length(int max_episode_steps) const { return episodes > 0 ? length_sum / episodes : max_episode_steps; }
   double mean_return() const { return episodes > 0 ? return_sum / episodes : std::nan(""); }
@@ -371,6 +377,7 @@ struct Trainer::IterationRecord {
   double mean_length = 0;
   Eigen::VectorXd episode_costs;  // J_Ci(pi_k) as the update saw it (shaped when shaping is on)
   Eigen::VectorXd episode_cost_errors;  // the standard errors of those estimates
+  Eigen::VectorXd window_mean;          // with cost_window: the window's mean return, true and shaped costs
   Eigen::VectorXd cost_limits;
   UpdateStats stats;
   double value_loss = 0, cost_value_loss = 0;
@@ -394,6 +401,23 @@ Eigen::MatrixXd Trainer::shaped_costs(const Eigen::MatrixXd& obs) {
   return shaped;
 }
 
+namespace {
+
+// every rank's columns, rank after rank, on every rank (two sums: the counts, then the values)
+Eigen::MatrixXd gather_columns(const Communicator& comm, const Eigen::MatrixXd& local) {
+  Eigen::VectorXd counts = Eigen::VectorXd::Zero(comm.size());
+  counts(comm.rank()) = static_cast<double>(local.cols());
+  comm.sum(counts);
+  const auto before = static_cast<Eigen::Index>(counts.head(comm.rank()).sum());
+  const auto total = static_cast<Eigen::Index>(counts.sum());
+  Eigen::MatrixXd all = Eigen::MatrixXd::Zero(local.rows(), total);
+  all.middleCols(before, local.cols()) = local;
+  comm.sum(Eigen::Map<Eigen::VectorXd>(all.data(), all.size()));
+  return all;
+}
+
+}  // namespace
+
 Trainer::EpisodeStatistics Trainer::episode_statistics(const Eigen::MatrixXd& shaped) const {
   const Eigen::Index m = spec_.cost_count(), n = batch_.size();
   EpisodeStatistics e;
@@ -406,12 +430,21 @@ Trainer::EpisodeStatistics Trainer::episode_statistics(const Eigen::MatrixXd& sh
   e.shaped_cost_sum = Eigen::VectorXd::Zero(m);
   e.shaped_cost_sq_sum = Eigen::VectorXd::Zero(m);
   Eigen::VectorXd acc = Eigen::VectorXd::Zero(m);
+  if (window_) e.completed.resize(1 + 2 * m, static_cast<Eigen::Index>(batch_.episode_returns.size()));
+  Eigen::Index episode = 0;
   for (Eigen::Index col = 0; col < n; ++col) {
     acc += shaped.col(col);
     const auto i = static_cast<std::size_t>(col);
     if (batch_.ended[i]) {
       e.shaped_cost_sum += acc;
       e.shaped_cost_sq_sum += acc.cwiseAbs2();
+      if (window_) {
+        const auto k = static_cast<std::size_t>(episode);
+        e.completed(0, episode) = batch_.episode_returns[k];
+        e.completed.col(episode).segment(1, m) = batch_.episode_costs[k];
+        e.completed.col(episode).tail(m) = acc;
+      }
+      ++episode;
     }
     if (batch_.ended[i] || batch_.cut[i]) acc.setZero();
   }
@@ -429,6 +462,7 @@ Trainer::EpisodeStatistics Trainer::episode_statistics(const Eigen::MatrixXd& sh
     e.shaped_cost_sum = packed.segment(3 + m, m);
     e.shaped_step_sum = packed.segment(3 + 2 * m, m);
     e.shaped_cost_sq_sum = packed.segment(3 + 3 * m, m);
+    if (window_) e.completed = gather_columns(comm_, e.completed);
   }
   return e;
 }
@@ -478,6 +512,11 @@ UpdateInput Trainer::update_input(const Eigen::MatrixXd& obs, const Eigen::Matri
     input.episode_costs(i) = episodes.episodes > 0
                                  ? episodes.shaped_cost_sum(i) / episodes.episodes
                                  : episodes.shaped_step_sum(i) / static_cast<double>(total) * mean_length;
+  }
+  // with cost_window: J_C (and its standard error) over the window's episodes, this batch's included
+  if (window_ && window_->size() > 0) {
+    input.episode_costs = window_->mean().tail(m);
+    input.episode_cost_errors = window_->standard_error().tail(m);
   }
   return input;
 }
@@ -568,6 +607,10 @@ void Trainer::iterate(std::ostream* log) {
 
   IterationRecord record;
   record.episodes = episode_statistics(shaped);
+  if (window_) {
+    window_->add(record.episodes.completed);
+    record.window_mean = window_->mean();
+  }
   Advantage returns;
   const UpdateInput input = update_input(obs, boot, shaped, record.episodes, returns);
   record.mean_length = input.mean_episode_length;
@@ -607,7 +650,7 @@ struct PerCost {
 
 struct Trainer::ProgressColumn {
   std::string name;
-  enum class Shown { always, shaping, cost_noise } shown = Shown::always;
+  enum class Shown { always, shaping, cost_noise, window } shown = Shown::always;
   std::function<std::string(const Trainer&, const IterationRecord&)> scalar;  // a column of one value
   std::function<PerCost(const IterationRecord&)> per_cost;                     // or one per cost
 };
@@ -645,6 +688,15 @@ const std::vector<Trainer::ProgressColumn>& Trainer::progress_columns() {
               return PerCost{r.episodes.episodes > 0 ? c.sum() : std::nan(""), c};
             }),
       costs("episode_cost_shaped", Shown::shaping, [summed](const R& r) { return summed(r.episode_costs); }),
+      // with cost_window: the return and true costs averaged over the window's episodes
+      ProgressColumn{"episode_return_window", Shown::window,
+                     [](const Trainer&, const R& r) { return format(r.window_mean.size() > 0 ? r.window_mean(0) : std::nan("")); },
+                     nullptr},
+      costs("episode_cost_window", Shown::window,
+            [summed](const R& r) {
+              const auto m = r.cost_limits.size();
+              return r.window_mean.size() == 1 + 2 * m ? summed(r.window_mean.segment(1, m)) : PerCost{};
+            }),
       // the standard error of J_C as the update saw it (shaped with shaping); for several costs the
       // main column is the first constraint's (errors do not add)
       costs("episode_cost_se", Shown::always,
@@ -703,6 +755,7 @@ bool Trainer::shows(const ProgressColumn& column) const {
   switch (column.shown) {
     case ProgressColumn::Shown::shaping: return config_.shaping;
     case ProgressColumn::Shown::cost_noise: return algorithm_->reports_cost_noise();
+    case ProgressColumn::Shown::window: return config_.cost_window > 0;
     case ProgressColumn::Shown::always: break;
   }
   return true;
@@ -767,6 +820,7 @@ std::uint64_t Trainer::state_hash() const {
   mix(normalizer_.mean());
   mix(normalizer_.variance());
   mix(algorithm_->state());
+  if (window_) mix(window_->state());
   return h;
 }
 
@@ -791,6 +845,7 @@ void Trainer::save_checkpoint() const {
   data["normalizer.variance"] = normalizer_.variance();
   data["normalizer.count"] = Eigen::VectorXd::Constant(1, normalizer_.count());
   data["algorithm"] = algorithm_->state();
+  if (window_) data["episode_window"] = window_->state();
   write_checkpoint((fs::path(run_dir_) / "checkpoint.bin").string(), data);
 }
 
@@ -812,6 +867,15 @@ void Trainer::load_checkpoint(const std::string& bytes) {
   checkpoint_finite(data, "normalizer.variance", obs, true);
   checkpoint_finite(data, "normalizer.count", 1, true);
   checkpoint_finite(data, "algorithm", algorithm_->state().size());
+  if (window_) {
+    // checked whole before anything changes: a whole number of episodes, at most the window
+    EpisodeWindow check(config_.cost_window, 1 + 2 * spec_.cost_count());
+    try {
+      check.set_state(checkpoint_entry(data, "episode_window"));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error((fs::path(run_dir_) / "checkpoint.bin").string() + ": " + e.what());
+    }
+  }
   const int iteration = static_cast<int>(checkpoint_integer(data, "iteration", 0, 1000000000));
   const std::int64_t env_steps = checkpoint_integer(data, "env_steps", 0, kMaxCounter);
 
@@ -828,6 +892,7 @@ void Trainer::load_checkpoint(const std::string& bytes) {
     load_fit("predictor" + std::to_string(i), predictors_[i]->network(), predictors_[i]->optimizer());
   normalizer_.set_state(data.at("normalizer.mean"), data.at("normalizer.variance"), data.at("normalizer.count")(0));
   algorithm_->set_state(data.at("algorithm"));
+  if (window_) window_->set_state(data.at("episode_window"));
   iteration_ = iteration;
   env_steps_ = env_steps;
 }

@@ -98,5 +98,22 @@ TEST(ClippedSurrogate, UpdateRisesStopsEarlyAndResumesExactly) {
   EXPECT_THROW(copy.set_state(Eigen::VectorXd::Zero(3)), std::invalid_argument);
 }
 
+// Tests policy_shuffle = epoch: the first epoch's order is the per-update one (one epoch gives the
+// same parameters bit for bit), and later epochs take new orders (three epochs differ).
+TEST(ClippedSurrogate, ReshufflingEachEpochChangesOnlyTheLaterEpochs) {
+  const auto trained = [](int epochs, bool reshuffle) {
+    SyntheticBatch b(1000, 6);
+    MinibatchOptions o;
+    o.epochs = epochs;
+    o.target_kl = 0.0;  // every epoch runs
+    o.reshuffle_each_epoch = reshuffle;
+    MinibatchPolicyUpdate update(b.policy.parameter_count(), o);
+    update.update(b.policy, b.input, b.input.reward_advantages, clipped_surrogate(0.2));
+    return Eigen::VectorXd(b.policy.parameters());
+  };
+  EXPECT_EQ(trained(1, false), trained(1, true));
+  EXPECT_NE(trained(3, false), trained(3, true));
+}
+
 }  // namespace
 }  // namespace saferl

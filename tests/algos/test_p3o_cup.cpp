@@ -115,5 +115,28 @@ TEST(Cup, ProjectionLowersTheCostSurrogate) {
   EXPECT_LT(cost_surrogate(cup), cost_surrogate(ppo) - 0.01);
 }
 
+// Tests cup_nu_max: a violation that drives the multiplier up stops at the cap; without a cap
+// (0) the same violations take it past it.
+TEST(Cup, MultiplierStopsAtItsCap) {
+  const auto multiplier_after = [](double cap) {
+    SyntheticBatch b(500, 33);
+    b.set_cost(1.0, 0.0, 5);
+    b.input.episode_costs = Eigen::VectorXd::Constant(1, 500.0);
+    b.input.cost_limits = Eigen::VectorXd::Constant(1, 25.0);
+    AlgorithmContext c;
+    c.policy_parameters = b.policy.parameter_count();
+    c.parameters["policy_epochs"] = 1;
+    c.parameters["lagrangian_init"] = 1.5;
+    c.parameters["lagrangian_lr"] = 0.5;
+    c.parameters["cup_nu_max"] = cap;
+    auto cup = make_algorithm("cup", c);
+    double nu = 0.0;
+    for (int k = 0; k < 5; ++k) nu = cup->update(b.policy, b.input).nu(0);
+    return nu;
+  };
+  EXPECT_DOUBLE_EQ(multiplier_after(2.0), 2.0);
+  EXPECT_GT(multiplier_after(0.0), 2.0);
+}
+
 }  // namespace
 }  // namespace saferl

@@ -32,6 +32,7 @@ struct MinibatchOptions {
   int iterations = 1;           // the run's length, for the decay
   std::uint64_t seed = 0;       // with the update's count, seeds its minibatch order
   int threads = 1;
+  bool reshuffle_each_epoch = false;  // a new minibatch order each epoch, else one per update
 };
 
 // the policy_* keys (epochs, minibatch, lr, target_kl, max_grad_norm, lr_decay) of the

@@ -23,6 +23,10 @@ struct TrustRegionOptions {
   LineSearchOptions line_search{0.8, 15};
   int threads = 1;               // threads for the passes over the batch (results do not depend on it)
   Precision fvp_precision = Precision::float64;  // the Fisher-vector product's network passes
+  // the KL the trust region measures, as a multiple of the mean KL summed over action dimensions:
+  // 1, or 1/k to average over the k dimensions (the most-used peer's); the Fisher product is then
+  // kl_scale H + damping
+  double kl_scale = 1.0;
 };
 
 // TRPO's step (natural gradient, then the line search: KL <= delta, surrogate improves) on the

@@ -22,6 +22,7 @@ struct ValueFitOptions {
   // the minibatch passes (forward, gradient) in float32 or float64; Adam, its state and the
   // parameters stay in double, and predictions (the advantages' baselines) are in double
   Precision precision = Precision::float64;
+  double max_grad_norm = 0.0;  // the minibatch gradient's norm clip, L2 term included (0: none)
 };
 
 class ValueFunction {

@@ -42,6 +42,9 @@ struct TrainConfig {
   double policy_output_scale = 0.01;  // the mean's last layer at 0.01 of Glorot: a centred first policy
   bool normalize_observations = true;
   double target_kl = 0.01;
+  // the trust region's KL (Fisher product, line search, reported kl) averaged over the action's
+  // dimensions instead of summed: the most-used peer's form, a trust region k times as wide
+  bool kl_mean_over_actions = false;
   double damping = 1e-5;
   int cg_iterations = 10;
   double cg_residual_tol = 1e-10;
@@ -52,6 +55,7 @@ struct TrainConfig {
   int value_minibatch = 256;
   double value_lr = 1e-3;
   double value_l2 = 0.0;
+  double value_max_grad_norm = 0.0;   // the value fits' gradient norm clip (0: none)
   // the value and failure-predictor fits' network passes (Adam, parameters and predictions stay double)
   Precision fit_precision = Precision::float64;
   Precision fvp_precision = Precision::float64;
@@ -61,6 +65,11 @@ struct TrainConfig {
   int shaping_steps = 25;
   double shaping_lr = 1e-3;
   int checkpoint_every = 10;
+  // J_C as the algorithms see it: 0, the mean over the batch's completed episodes; N, over the
+  // last N completed episodes, across iterations (the most-used peer's logger window is 50)
+  int cost_window = 0;
+  // the settings a named preset gave (config.cpp's presets); "saferl": none
+  std::string preset = "saferl";
   // the progress as TensorBoard events in the run directory (train/tensorboard.hpp)
   bool tensorboard = true;
   // the environment's costs trained against, by name (a navigation task's hazards, gremlins, ...);
@@ -108,8 +117,8 @@ struct ConfigSources {
   std::vector<ConfigAssignment> sets;     // --set key=value, last
 };
 // The one resolution of a config, used by train, sweep and bench: the environment's defaults <
-// the file < the flags < --set; the environment itself is chosen first by the same precedence,
-// because it decides the defaults. Validated; throws std::invalid_argument naming the source and
+// a preset's settings (key preset) < the file < the flags < --set; the environment, the algorithm
+// and the preset are chosen first by the same precedence, because they decide the defaults. Validated; throws std::invalid_argument naming the source and
 // the key at fault.
 TrainConfig resolve_config(const ConfigSources& sources);
 // a --config file's text; std::invalid_argument when it is missing, a directory or unreadable
@@ -133,5 +142,8 @@ EnvSpec run_env_spec(const TrainConfig& config);
 std::string to_yaml(const TrainConfig& config);
 // every key, for help texts and error messages
 std::vector<std::string> config_keys();
+// the presets the key `preset` names: saferl (its own defaults) and omnisafe (the most-used peer's
+// settings, beneath the file's, flags' and --set's values)
+std::vector<std::string> preset_names();
 
 }  // namespace saferl

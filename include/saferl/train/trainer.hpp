@@ -21,6 +21,7 @@
 #include "saferl/algos/algorithm.hpp"
 #include "saferl/core/communicator.hpp"
 #include "saferl/nn/gaussian_policy.hpp"
+#include "saferl/rl/episode_window.hpp"
 #include "saferl/rl/failure_predictor.hpp"
 #include "saferl/rl/normalizer.hpp"
 #include "saferl/rl/sampler.hpp"
@@ -130,6 +131,8 @@ class Trainer {
   std::vector<std::unique_ptr<ValueFunction>> cost_values_;
   std::vector<std::unique_ptr<FailurePredictor>> predictors_;
   std::unique_ptr<Algorithm> algorithm_;
+  // with cost_window: the last episodes' return, true costs and constrained (shaped) costs
+  std::unique_ptr<EpisodeWindow> window_;
   ObservationNormalizer normalizer_;
   Batch batch_;
   int iteration_ = 0;
