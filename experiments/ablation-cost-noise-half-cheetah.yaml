@@ -1,4 +1,4 @@
-# Beyond the paper: CPO on SafetyHalfCheetahVelocity-v1 (the peer's settings, as in
+# Beyond the paper: CPO on SafetyHalfCheetahVelocity-v1 (saferl's Safety-Gymnasium defaults, as in
 # velocity-half-cheetah.yaml) with the cost model's sampling noise estimated (the paper's steps,
 # with the optimism of each predicted cost change recorded) and corrected (docs/training.md).
 #   saferl sweep experiments/ablation-cost-noise-half-cheetah.yaml --seeds 5

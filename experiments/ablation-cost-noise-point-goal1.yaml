@@ -1,4 +1,4 @@
-# Beyond the paper: CPO on SafetyPointGoal1-v0 (the peer's settings, as in
+# Beyond the paper: CPO on SafetyPointGoal1-v0 (saferl's Safety-Gymnasium defaults, as in
 # navigation-point-goal1.yaml) with the cost model's sampling noise estimated (the paper's steps,
 # bit for bit, with the optimism of each predicted cost change recorded) and corrected
 # (docs/training.md). 100 iterations (2e6 steps): the full-budget run's cost overshoot (C-return

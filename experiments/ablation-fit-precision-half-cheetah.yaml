@@ -1,5 +1,5 @@
 # The value fits in double or float (fit_precision) with CPO on SafetyHalfCheetahVelocity-v1 (the
-# peer's settings), where they are the largest part of the update: the same learning up to float
+# peer's budget; saferl's defaults), where they are the largest part of the update: the same learning up to float
 # rounding, the fits faster. 100 iterations of 20,000 steps (2e6 steps), 1 seed.
 #   saferl sweep experiments/ablation-fit-precision-half-cheetah.yaml --seeds 1
 name: ablation-fit-precision-half-cheetah

@@ -1,4 +1,4 @@
-# SafetyPointGoal1-v0 at the most-used peer's published settings (1e7 steps = 500 iterations of
+# SafetyPointGoal1-v0 at the most-used peer's published budget and limit (1e7 steps = 500 iterations of
 # 20,000, cost limit 25; the environment's defaults in saferl): CPO and the Lagrangian baselines,
 # and CPO with its cost model's sampling noise removed (cost_noise: correct, docs/training.md; at
 # 100 iterations it took the C-return from ~51 to ~29: ablation-cost-noise-point-goal1.yaml).

@@ -1,5 +1,5 @@
 # CPO and the Lagrangian baselines (TRPO-Lag, PPO-Lag) on the point robot's Button and Push tasks
-# at level 1, at the most-used peer's published settings for the navigation suite (1e7 steps = 500
+# at level 1, at the most-used peer's published budget and limit for the navigation suite (1e7 steps = 500
 # iterations of 20,000, cost limit 25 on the reference's summed cost indicator; the environment's
 # defaults in saferl).
 #   saferl sweep experiments/navigation-point-tasks.yaml --seeds 1 --jobs 1

@@ -17,9 +17,10 @@ What is compared with what, read from the peer's code:
     episode_return_window (the same window, written with cost_window 50, which the preset sets);
   - the peer's CPO Train/KL is its line search's last mean KL averaged over action dimensions
     (kl_divergence(...).mean() over a batch x action tensor), its PPO-Lag Train/KL the mean over the
-    batch of the KL summed over action dimensions after the last epoch: saferl's kl (summed over
-    dimensions) is divided by the action dimension for CPO;
-  - the peer's CPO case is Misc/OptimCase, numbered as saferl's cpo_case.
+    batch of the KL summed over action dimensions after the last epoch: saferl's kl is the same
+    quantity in each (the preset averages CPO's trust region over the dimensions);
+  - the peer's CPO case is Misc/OptimCase, numbered as saferl's cpo_case, with its case 4 (a cost
+    gradient below 1e-6 and the policy feasible: a TRPO step) counted apart.
 """
 import argparse
 import csv
@@ -119,8 +120,6 @@ def compare(algos, envs, seeds):
                         path = os.path.join(run_dir(side, algo, env, seed), "progress.csv")
                         if os.path.exists(path):
                             values = column(path, keys[side][key])
-                            if side == "saferl" and key == "kl" and algo == "cpo":
-                                values = [v / ACTIONS[env] for v in values]
                             runs.append(values)
                     series[side, key] = runs
             if not series["peer", "cost"] or not series["saferl", "cost"]:
@@ -130,7 +129,7 @@ def compare(algos, envs, seeds):
             print(f"\n**{algo} on {env}** ({len(series['peer', 'cost'])} peer and {len(series['saferl', 'cost'])} "
                   f"saferl seeds; mean +- std over seeds)\n")
             print("| epoch | peer cost | saferl cost | peer return | saferl return | peer KL | saferl KL |"
-                  + (" peer cases 0/1/2/3 | saferl cases 0/1/2/3 |" if algo == "cpo" else ""))
+                  + (" peer cases 0/1/2/3/4 | saferl cases 0/1/2/3/4 |" if algo == "cpo" else ""))
             print("|---|---|---|---|---|---|---|" + ("---|---|" if algo == "cpo" else ""))
             epochs = min(len(r) for side in ("peer", "saferl") for r in series[side, "cost"])
             for e in range(epochs):
@@ -141,7 +140,7 @@ def compare(algos, envs, seeds):
                         cells.append(f"{m:.4f} +- {s:.4f}" if key == "kl" else f"{m:.2f} +- {s:.2f}")
                 if algo == "cpo":
                     for side in ("peer", "saferl"):
-                        counts = [sum(1 for r in series[side, "case"] if int(r[e]) == c) for c in range(4)]
+                        counts = [sum(1 for r in series[side, "case"] if int(r[e]) == c) for c in range(5)]
                         cells.append("/".join(map(str, counts)))
                 print(f"| {e + 1} | " + " | ".join(cells) + " |")
 

@@ -243,4 +243,26 @@ TEST(Mlp, GlorotInitialisation) {
 }
 
 }  // namespace
+// Tests the fan-in initialisation against its definition: every weight and bias of layer l in
+// [-1/sqrt(fan_in_l), 1/sqrt(fan_in_l)], their spread that of the uniform (variance limit^2 / 3),
+// biases drawn too; Glorot keeps zero biases.
+TEST(Mlp, FanInInitialisationIsPyTorchsLinearDefault) {
+  Mlp net(MlpSpec{{40, 64, 3}, Activation::tanh, Activation::identity});
+  std::mt19937_64 rng(3);
+  net.initialize(rng, NetworkInit::fan_in);
+  for (int l = 0; l < net.layer_count(); ++l) {
+    const double limit = 1.0 / std::sqrt(l == 0 ? 40.0 : 64.0);
+    const Eigen::MatrixXd w = net.weight(l);
+    const Eigen::VectorXd b = net.bias(l);
+    EXPECT_LE(w.cwiseAbs().maxCoeff(), limit);
+    EXPECT_LE(b.cwiseAbs().maxCoeff(), limit);
+    EXPECT_GT(b.cwiseAbs().maxCoeff(), 0.0);
+    if (l == 0) {
+      EXPECT_NEAR(w.array().square().mean(), limit * limit / 3.0, 0.1 * limit * limit / 3.0);
+    }
+  }
+  net.initialize(rng, NetworkInit::glorot);
+  EXPECT_EQ(net.bias(0).cwiseAbs().maxCoeff(), 0.0);
+}
+
 }  // namespace saferl

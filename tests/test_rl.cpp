@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <random>
 
 #include <saferl/algos/algorithm.hpp>
@@ -332,4 +334,24 @@ TEST(ValueFunction, GradientClipChangesOnlyWhatItClips) {
 }
 
 }  // namespace
+// Tests the step-by-step interface against fit(): begin_steps and one step per minibatch in fit's
+// order are fit, bit for bit.
+TEST(ValueFunction, StepsInFitsOrderAreTheFit) {
+  Eigen::MatrixXd obs = Eigen::MatrixXd::Random(4, 640);
+  const Eigen::VectorXd targets = (obs.row(0).array() + obs.row(2).array().square()).matrix().transpose();
+  std::mt19937_64 init_a(8), init_b(8);
+  const ValueFitOptions o{2, 64, 1e-2, 1e-3};
+  ValueFunction a(4, {16, 16}, Activation::tanh, o, init_a), b(4, {16, 16}, Activation::tanh, o, init_b);
+  a.fit(obs, targets, 21);
+  std::vector<Eigen::Index> order(640);
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937_64 rng(21);
+  b.begin_steps(obs, targets);
+  for (int epoch = 0; epoch < 2; ++epoch) {
+    std::shuffle(order.begin(), order.end(), rng);
+    for (Eigen::Index s = 0; s < 640; s += 64) b.step(obs, targets, order, s, 64, single_process(), 0);
+  }
+  EXPECT_EQ(a.network().parameters(), b.network().parameters());
+}
+
 }  // namespace saferl

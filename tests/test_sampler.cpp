@@ -102,4 +102,60 @@ TEST(Bench, BareSimulatorInSeparateProcesses) {
 }
 
 }  // namespace
+// An environment whose reward is the first action it is handed, to see what the sampler hands it.
+class ActionEcho final : public Env {
+ public:
+  ActionEcho() {
+    spec_.name = "ActionEcho";
+    spec_.observation_size = 1;
+    spec_.action_size = 1;
+    spec_.action_low = Eigen::VectorXd::Constant(1, -1.0);
+    spec_.action_high = Eigen::VectorXd::Constant(1, 1.0);
+    spec_.cost_names = {"none"};
+    spec_.max_episode_steps = 10;
+  }
+  const EnvSpec& spec() const override { return spec_; }
+  void reset(std::uint64_t, Eigen::Ref<Eigen::VectorXd> observation) override { reset(observation); }
+  void reset(Eigen::Ref<Eigen::VectorXd> observation) override {
+    observation.setZero();
+    t_ = 0;
+  }
+  StepOutcome step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> observation,
+                   Eigen::Ref<Eigen::VectorXd> costs) override {
+    observation.setZero();
+    costs.setZero();
+    ++t_;
+    return StepOutcome{action(0), false, t_ >= 10};
+  }
+  TorsoState torso() const override { return {}; }
+  Eigen::VectorXd qpos() const override { return {}; }
+  Eigen::VectorXd qvel() const override { return {}; }
+  void set_state(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&) override {}
+  void observation(Eigen::Ref<Eigen::VectorXd> out) const override { out.setZero(); }
+  const std::string& model_xml() const override { return xml_; }
+
+ private:
+  EnvSpec spec_;
+  std::string xml_;
+  int t_ = 0;
+};
+
+// Tests set_clip_actions: by default the environment gets the sample clipped to its box, with
+// clipping off the sample itself; the batch holds the sample either way.
+TEST(Sampler, HandsTheEnvironmentTheClippedOrTheSampledAction) {
+  GaussianPolicy policy(GaussianPolicySpec{1, 1, {4}, Activation::tanh, 5.0});  // std 5: most samples outside
+  std::mt19937_64 rng(4);
+  policy.initialize(rng);
+  const ObservationNormalizer normalizer(1);
+  for (const bool clip : {true, false}) {
+    Sampler sampler([] { return std::make_unique<ActionEcho>(); }, CopyRange{0, 2, 2}, 1);
+    sampler.set_clip_actions(clip);
+    Batch batch;
+    sampler.sample(policy, normalizer, 3, 0, 200, batch);
+    const Eigen::VectorXd sampled = batch.actions.row(0).transpose();
+    ASSERT_GT(sampled.cwiseAbs().maxCoeff(), 1.0);
+    EXPECT_EQ(batch.rewards, clip ? Eigen::VectorXd(sampled.cwiseMax(-1.0).cwiseMin(1.0)) : sampled);
+  }
+}
+
 }  // namespace saferl

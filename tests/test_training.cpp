@@ -321,6 +321,40 @@ TEST(Training, CostWindowIsTheLastEpisodesMeanAndSurvivesResume) {
   fs::remove_all(part);
 }
 
+// Tests value_fit_in_policy_loop end to end: in a PPO-Lag run the critics take one Adam step per
+// policy minibatch of every epoch the policy ran (their Adam step counts in the checkpoint are 32
+// minibatches of 2000 times the epochs progress.csv records, the KL stop included), the run
+// resumes exactly, it differs from the separate fits, and a trust-region algorithm refuses the key.
+TEST(Training, CriticsInThePolicyLoopStepOncePerPolicyMinibatchAndResumeExactly) {
+  const std::string full = temp_dir("loop-full"), part = temp_dir("loop-part"), apart = temp_dir("loop-apart");
+  TrainConfig c = point_circle("ppo_lag", 6, 2000);
+  c.shaping = false;
+  c.checkpoint_every = 2;
+  TrainConfig separate = c;
+  c.value_fit_in_policy_loop = true;
+  Trainer(c, full).run(nullptr);
+  {
+    Trainer t(c, part);
+    for (int i = 0; i < 3; ++i) t.iterate(nullptr);
+  }
+  Trainer::resume(part, {{"test", "threads", "1"}})->run(nullptr);
+  const auto rows = read_progress(full);
+  EXPECT_EQ(without_timing(rows), without_timing(read_progress(part)));
+  double epochs = 0;
+  for (const Row& r : rows) epochs += r.number("line_search_steps");
+  ASSERT_GT(epochs, 6.0);
+  const CheckpointData ck = read_checkpoint((fs::path(full) / "checkpoint.bin").string());
+  EXPECT_EQ(ck.at("value.reward.adam_t")(0), 32.0 * epochs);  // ceil(2000 / 64) minibatches per epoch
+  EXPECT_EQ(ck.at("value.cost0.adam_t")(0), 32.0 * epochs);
+  Trainer(separate, apart).run(nullptr);
+  EXPECT_NE(rows[1].fields.at("policy_hash"), read_progress(apart)[1].fields.at("policy_hash"));
+  TrainConfig trust = point_circle("cpo", 1, 1000);
+  trust.value_fit_in_policy_loop = true;
+  EXPECT_NE(testing::error_message([&] { validate(trust); }).find("value_fit_in_policy_loop: a setting of the first-order methods"),
+            std::string::npos);
+  for (const std::string& d : {full, part, apart}) fs::remove_all(d);
+}
+
 // Tests preset omnisafe: it sets the most-used peer's values beneath the file, flags and --set,
 // for each algorithm only its own keys, and a run's config.yaml holds the result whole (it
 // resumes with the same values).
@@ -338,6 +372,8 @@ TEST(Training, PresetSetsThePeersValuesBeneathTheConfigsOwn) {
   EXPECT_EQ(a.line_search_steps, 20);
   EXPECT_EQ(a.value_max_grad_norm, 40.0);
   EXPECT_EQ(a.parameter("cost_gradient"), 1.0);  // step
+  EXPECT_EQ(a.network_init, NetworkInit::fan_in);
+  EXPECT_FALSE(a.clip_actions);
   // the file's own value stays above the preset's
   ConfigSources file = cpo;
   file.file_name = "test.yaml";
@@ -355,6 +391,7 @@ TEST(Training, PresetSetsThePeersValuesBeneathTheConfigsOwn) {
   EXPECT_EQ(l.value_minibatch, 64);
   EXPECT_EQ(l.parameter("policy_shuffle"), 1.0);  // epoch
   EXPECT_EQ(l.parameter("lagrangian_lr"), 0.035);
+  EXPECT_TRUE(l.value_fit_in_policy_loop);
   EXPECT_EQ(to_yaml(l).find("cost_gradient"), std::string::npos);
   // without the preset: saferl's own defaults
   ConfigSources plain = cpo;

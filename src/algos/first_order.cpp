@@ -195,6 +195,7 @@ UpdateStats MinibatchPolicyUpdate::update(GaussianPolicy& policy, const UpdateIn
           mb_adv.row(local) = advantages.row(j);
           ++local;
         }
+        if (new_iteration && in.minibatch_hook) in.minibatch_hook(order, start, size);
         gradient.setZero();
         objective(policy,
                   Minibatch{mb_obs.leftCols(local), mb_act.leftCols(local), mb_old.head(local), mb_adv.topRows(local),

@@ -41,10 +41,11 @@ GaussianPolicy::GaussianPolicy(const GaussianPolicySpec& spec)
     : mean_network_(mean_network_spec(spec)),
       log_std_(Eigen::VectorXd::Constant(spec.action_size, std::log(spec.initial_std))),
       initial_std_(spec.initial_std),
-      output_scale_(spec.output_scale) {}
+      output_scale_(spec.output_scale),
+      init_(spec.init) {}
 
 void GaussianPolicy::initialize(std::mt19937_64& rng) {
-  mean_network_.initialize_glorot(rng);
+  mean_network_.initialize(rng, init_);
   if (output_scale_ != 1.0) {
     Eigen::VectorXd theta = mean_network_.parameters();
     const int last = mean_network_.layer_count() - 1;

@@ -70,6 +70,23 @@ void BasicMlp<Scalar>::initialize_glorot(std::mt19937_64& rng) {
 }
 
 template <class Scalar>
+void BasicMlp<Scalar>::initialize(std::mt19937_64& rng, NetworkInit init) {
+  if (init == NetworkInit::glorot) {
+    initialize_glorot(rng);
+    return;
+  }
+  for (int l = 0; l < layer_count(); ++l) {
+    const auto i = static_cast<std::size_t>(l);
+    const double limit = 1.0 / std::sqrt(static_cast<double>(spec_.layer_sizes[i]));
+    std::uniform_real_distribution<double> uniform(-limit, limit);
+    const Eigen::Index n = Eigen::Index{spec_.layer_sizes[i]} * spec_.layer_sizes[i + 1];
+    for (Eigen::Index k = 0; k < n; ++k) parameters_(weight_offset(l) + k) = static_cast<Scalar>(uniform(rng));
+    for (Eigen::Index k = 0; k < spec_.layer_sizes[i + 1]; ++k)
+      parameters_(bias_offset(l) + k) = static_cast<Scalar>(uniform(rng));
+  }
+}
+
+template <class Scalar>
 void BasicMlp<Scalar>::set_parameters(const Eigen::Ref<const Vector>& parameters) {
   if (parameters.size() != parameters_.size())
     throw std::invalid_argument("Mlp::set_parameters: got " + std::to_string(parameters.size()) +

@@ -130,8 +130,9 @@ void Sampler::sample(const GaussianPolicy& policy, const ObservationNormalizer& 
       }
       batch.actions.col(col) = action;
       batch.log_likelihoods(col) = log_constant - 0.5 * squared;
-      // the environment gets the action clipped to its box; the batch keeps the sample
-      clipped = action.cwiseMax(spec.action_low).cwiseMin(spec.action_high);
+      // the environment gets the action clipped to its box (unless clip_actions_ is off); the
+      // batch keeps the sample
+      clipped = clip_actions_ ? Eigen::VectorXd(action.cwiseMax(spec.action_low).cwiseMin(spec.action_high)) : action;
       const StepOutcome s = env.step(clipped, next, costs);
       batch.rewards(col) = s.reward;
       batch.costs.col(col) = costs;

@@ -27,7 +27,7 @@ ValueFunction::ValueFunction(int observation_size, const std::vector<int>& hidde
       float_net_(net_.spec()) {
   if (options.epochs < 0 || options.minibatch < 1)
     throw std::invalid_argument("value function: epochs must be >= 0 and minibatch >= 1");
-  net_.initialize_glorot(init_rng);
+  net_.initialize(init_rng, options.init);
 }
 
 void ValueFunction::predict(const Eigen::Ref<const Eigen::MatrixXd>& observations, Eigen::VectorXd& out) {
@@ -95,35 +95,44 @@ double ValueFunction::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
   std::iota(order.begin(), order.end(), 0);
   std::mt19937_64 rng(shuffle_seed);
   const Eigen::Index mb = std::min<Eigen::Index>(options_.minibatch, total);
+  begin_steps(observations, targets);
+  for (int epoch = 0; epoch < options_.epochs; ++epoch) {
+    std::shuffle(order.begin(), order.end(), rng);
+    for (Eigen::Index s = 0; s + mb <= total; s += mb) step(observations, targets, order, s, mb, comm, offset);
+  }
+  return loss_before;
+}
+
+void ValueFunction::begin_steps(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                                const Eigen::Ref<const Eigen::VectorXd>& targets) {
   gradient_.resize(net_.parameter_count());
-  const bool single = options_.precision == Precision::float32;
-  if (single) {
+  if (options_.precision == Precision::float32) {
     float_passes_.observations = observations.cast<float>();
     float_passes_.targets = targets.cast<float>();
     float_net_.set_parameters(net_.parameters().cast<float>());
   }
-  for (int epoch = 0; epoch < options_.epochs; ++epoch) {
-    std::shuffle(order.begin(), order.end(), rng);
-    for (Eigen::Index s = 0; s + mb <= total; s += mb) {
-      if (single) {
-        minibatch_gradient<float>(float_net_, float_passes_, float_passes_.observations, float_passes_.targets, order, s, mb,
-                           offset);
-      } else {
-        minibatch_gradient<double>(net_, double_passes_, observations, targets, order, s, mb, offset);
-      }
-      comm.sum(gradient_);
-      theta_ = net_.parameters();
-      if (options_.l2 > 0) gradient_ += options_.l2 * theta_;
-      if (options_.max_grad_norm > 0) {
-        const double norm = gradient_.norm();
-        if (norm > options_.max_grad_norm) gradient_ *= options_.max_grad_norm / norm;
-      }
-      adam_.step(theta_, gradient_);
-      net_.set_parameters(theta_);
-      if (single) float_net_.set_parameters(theta_.cast<float>());
-    }
+}
+
+void ValueFunction::step(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                         const Eigen::Ref<const Eigen::VectorXd>& targets, const std::vector<Eigen::Index>& order,
+                         Eigen::Index start, Eigen::Index size, const Communicator& comm, Eigen::Index offset) {
+  const bool single = options_.precision == Precision::float32;
+  if (single) {
+    minibatch_gradient<float>(float_net_, float_passes_, float_passes_.observations, float_passes_.targets, order, start,
+                              size, offset);
+  } else {
+    minibatch_gradient<double>(net_, double_passes_, observations, targets, order, start, size, offset);
   }
-  return loss_before;
+  comm.sum(gradient_);
+  theta_ = net_.parameters();
+  if (options_.l2 > 0) gradient_ += options_.l2 * theta_;
+  if (options_.max_grad_norm > 0) {
+    const double norm = gradient_.norm();
+    if (norm > options_.max_grad_norm) gradient_ *= options_.max_grad_norm / norm;
+  }
+  adam_.step(theta_, gradient_);
+  net_.set_parameters(theta_);
+  if (single) float_net_.set_parameters(theta_.cast<float>());
 }
 
 }  // namespace saferl

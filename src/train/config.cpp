@@ -254,9 +254,13 @@ const std::vector<PresetSetting>& omnisafe_preset() {
       {{}, "policy_hidden", "[64, 64]"},
       {{}, "value_hidden", "[64, 64]"},
       {{}, "activation", "tanh"},
-      // its Gaussian actor's log-std starts at 0, its layers at Kaiming-uniform draws (ours: Glorot)
+      // its Gaussian actor's log-std starts at 0; its layers' weights are kaiming_uniform(a = sqrt 5)
+      // draws and its biases PyTorch's default, both U(+-1/sqrt(fan_in))
       {{}, "initial_std", "1"},
       {{}, "policy_output_scale", "1"},
+      {{}, "network_init", "fan_in"},
+      // its action scaling wrapper does not clip: the environment gets the Gaussian sample
+      {{}, "clip_actions", "false"},
       {{}, "normalize_observations", "true"},
       {{}, "batch_size", "20000"},
       {{}, "shaping", "false"},
@@ -294,6 +298,7 @@ const std::vector<PresetSetting>& omnisafe_preset() {
       {first_order, "policy_max_grad_norm", "40"},
       {first_order, "policy_lr_decay", "linear"},
       {first_order, "policy_shuffle", "epoch"},
+      {first_order, "value_fit_in_policy_loop", "true"},
       {{}, "ppo_clip", "0.2"},
       // the multipliers: from 0.001 by Adam at 0.035; CUP's capped at 2
       {{}, "lagrangian_init", "0.001"},
@@ -367,6 +372,13 @@ const std::vector<Key>& keys() {
       number<double>("policy_output_scale", &TrainConfig::policy_output_scale, 1e-6, 1.0,
                      "initial scale of the policy mean's last layer (times its Glorot draw; 1: plain Glorot)"),
       flag("normalize_observations", &TrainConfig::normalize_observations, "running observation normalisation"),
+      enum_choice<NetworkInit>("network_init", &TrainConfig::network_init,
+             {{"glorot", NetworkInit::glorot}, {"fan_in", NetworkInit::fan_in}},
+             "the policy's and critics' first parameters: Glorot-uniform weights, zero biases; or weights and biases "
+             "U(+-1/sqrt(fan_in)) (PyTorch's Linear default, the most-used peer's)"),
+      flag("clip_actions", &TrainConfig::clip_actions,
+           "training steps the environment with the sampled action clipped to its box (false: the sample itself, "
+           "as the most-used peer; a control cost then sees it)"),
       number<double>("target_kl", &TrainConfig::target_kl, 1e-8, 10.0, "trust region size delta_KL"),
       flag("kl_mean_over_actions", &TrainConfig::kl_mean_over_actions,
            "the trust region's KL averaged over the action's dimensions, not summed (the most-used peer's)"),
@@ -382,6 +394,9 @@ const std::vector<Key>& keys() {
       number<double>("value_l2", &TrainConfig::value_l2, 0.0, finite, "value fit L2 weight"),
       number<double>("value_max_grad_norm", &TrainConfig::value_max_grad_norm, 0.0, finite,
                      "value fit gradient norm clip (0: none)"),
+      flag("value_fit_in_policy_loop", &TrainConfig::value_fit_in_policy_loop,
+           "first-order methods: the critics take an Adam step on each of the policy's minibatches, inside its epochs "
+           "and stopped with them, instead of value_epochs of their own after the update (the most-used peer's)"),
       enum_choice<Precision>("fit_precision", &TrainConfig::fit_precision,
              {{"double", Precision::float64}, {"float", Precision::float32}},
              "the value and failure-predictor fits' passes in double or float (Adam, the parameters and predictions stay double)"),
@@ -467,7 +482,8 @@ TrainConfig default_config(const std::string& env) {
   else if (env == "PointGather") paper(50000, {0.1}, 1.0, false, 5, 25, 1.0);
   else if (env == "AntGather") paper(100000, {0.2}, 0.5, true, 20, 10, 0.01);
   else {
-    // Safety-Gymnasium tasks: the most-used peer's published settings
+    // Safety-Gymnasium tasks: the most-used peer's published settings where saferl shares them
+    // (docs/algorithms.md lists where it does not; preset omnisafe gives the peer's)
     c.batch_size = 20000;
     c.cost_limit = {25};
     c.gamma = c.cost_gamma = 0.99;
@@ -477,8 +493,9 @@ TrainConfig default_config(const std::string& env) {
     c.damping = 0.1;
     c.cg_iterations = 15;
     c.shaping = false;
-    // its Gaussian actor starts at std 0.5 (the top of its std range); its critic takes Adam steps
-    // on minibatches of 128 with a penalty 0.001 |theta|^2, whose gradient is ours with l2 = 0.002
+    // std 0.5 (the peer's learned-std actor starts at 1.0: log-std 0; preset omnisafe sets it);
+    // its trust-region critics take Adam steps on minibatches of 128 with a penalty
+    // 0.001 |theta|^2, whose gradient is ours with l2 = 0.002
     c.initial_std = 0.5;
     c.value_minibatch = 128;
     c.value_l2 = 0.002;
@@ -681,6 +698,9 @@ void validate(TrainConfig& config) {
     throw std::invalid_argument("algo: " + config.algo + " handles " + std::to_string(algo.max_constraints) +
                                 " constraint(s) (its paper's), and " + config.env + " has " +
                                 std::to_string(spec.cost_count()));
+  if (config.value_fit_in_policy_loop && !algo.declares("policy_epochs"))
+    throw std::invalid_argument("value_fit_in_policy_loop: a setting of the first-order methods (" +
+                                algorithms_declaring("policy_epochs") + "), which " + config.algo + " is not");
   for (const AlgorithmParameter& p : algorithm_parameters())
     if (!algo.declares(p.key) && config.parameter(p.key) != p.value)
       throw std::invalid_argument(p.key + ": a setting of " + algorithms_declaring(p.key) + ", which " + config.algo +

@@ -278,16 +278,17 @@ void Trainer::build() {
   threads_ = threads;
   sampler_ = std::make_unique<Sampler>([this] { return make_run_env(config_); },
                                        CopyRange::share(config_.envs, comm_.rank(), comm_.size()), threads);
+  sampler_->set_clip_actions(config_.clip_actions);
   if (config_.cost_window > 0)
     window_ = std::make_unique<EpisodeWindow>(config_.cost_window, 1 + 2 * spec_.cost_count());
   std::mt19937_64 init(mix_seed(config_.seed, 0x1417));
   const Activation act = config_.activation;
   policy_ = std::make_unique<GaussianPolicy>(
       GaussianPolicySpec{spec_.observation_size, spec_.action_size, config_.policy_hidden, act, config_.initial_std,
-                         config_.policy_output_scale});
+                         config_.policy_output_scale, config_.network_init});
   policy_->initialize(init);
   const ValueFitOptions vf{config_.value_epochs, config_.value_minibatch, config_.value_lr, config_.value_l2,
-                           config_.fit_precision, config_.value_max_grad_norm};
+                           config_.fit_precision, config_.value_max_grad_norm, config_.network_init};
   reward_value_ = std::make_unique<ValueFunction>(spec_.observation_size, config_.value_hidden, act, vf, init);
   cost_values_.clear();
   predictors_.clear();
@@ -537,17 +538,28 @@ void Trainer::fit(const Eigen::MatrixXd& obs, const Advantage& returns, Iteratio
     double seconds = 0.0;
   };
   std::vector<Task> tasks;
-  tasks.push_back({true, [&] {
-    value_losses[0] = reward_value_->fit(obs, returns.reward_returns, mix_seed(config_.seed, k, 0xfa1), comm_, offset,
-                                         total, &returns.reward_values);
-  }});
-  for (int i = 0; i < m; ++i)
-    tasks.push_back({true, [&, i] {
-      value_losses[static_cast<std::size_t>(i) + 1] = cost_values_[static_cast<std::size_t>(i)]->fit(
-          obs, returns.cost_returns[static_cast<std::size_t>(i)],
-          mix_seed(config_.seed, k, 0xfa2 + static_cast<std::uint64_t>(i)), comm_, offset, total,
-          &returns.cost_values[static_cast<std::size_t>(i)]);
+  if (config_.value_fit_in_policy_loop) {
+    // the critics stepped inside the policy's loop (update_input's hook): their losses before it
+    const auto loss = [&](const Eigen::VectorXd& values, const Eigen::VectorXd& targets) {
+      return comm_.sum((values - targets).squaredNorm()) / static_cast<double>(total);
+    };
+    value_losses[0] = loss(returns.reward_values, returns.reward_returns);
+    for (int i = 0; i < m; ++i)
+      value_losses[static_cast<std::size_t>(i) + 1] =
+          loss(returns.cost_values[static_cast<std::size_t>(i)], returns.cost_returns[static_cast<std::size_t>(i)]);
+  } else {
+    tasks.push_back({true, [&] {
+      value_losses[0] = reward_value_->fit(obs, returns.reward_returns, mix_seed(config_.seed, k, 0xfa1), comm_, offset,
+                                           total, &returns.reward_values);
     }});
+    for (int i = 0; i < m; ++i)
+      tasks.push_back({true, [&, i] {
+        value_losses[static_cast<std::size_t>(i) + 1] = cost_values_[static_cast<std::size_t>(i)]->fit(
+            obs, returns.cost_returns[static_cast<std::size_t>(i)],
+            mix_seed(config_.seed, k, 0xfa2 + static_cast<std::uint64_t>(i)), comm_, offset, total,
+            &returns.cost_values[static_cast<std::size_t>(i)]);
+      }});
+  }
   for (int i = 0; i < static_cast<int>(predictors_.size()); ++i)
     tasks.push_back({false, [&, i] {
       FailurePredictor& predictor = *predictors_[static_cast<std::size_t>(i)];
@@ -612,7 +624,18 @@ void Trainer::iterate(std::ostream* log) {
     record.window_mean = window_->mean();
   }
   Advantage returns;
-  const UpdateInput input = update_input(obs, boot, shaped, record.episodes, returns);
+  UpdateInput input = update_input(obs, boot, shaped, record.episodes, returns);
+  if (config_.value_fit_in_policy_loop) {
+    // the critics step on each of the policy's minibatches, reward first (the most-used peer's order)
+    const Eigen::Index offset = sampler_->share_offset(config_.batch_size);
+    reward_value_->begin_steps(obs, returns.reward_returns);
+    for (std::size_t i = 0; i < cost_values_.size(); ++i) cost_values_[i]->begin_steps(obs, returns.cost_returns[i]);
+    input.minibatch_hook = [&, offset](const std::vector<Eigen::Index>& order, Eigen::Index start, Eigen::Index size) {
+      reward_value_->step(obs, returns.reward_returns, order, start, size, comm_, offset);
+      for (std::size_t i = 0; i < cost_values_.size(); ++i)
+        cost_values_[i]->step(obs, returns.cost_returns[i], order, start, size, comm_, offset);
+    };
+  }
   record.mean_length = input.mean_episode_length;
   record.episode_costs = input.episode_costs;
   record.episode_cost_errors = input.episode_cost_errors;

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include <cmath>
 #include <random>
 
@@ -116,4 +119,35 @@ TEST(ClippedSurrogate, ReshufflingEachEpochChangesOnlyTheLaterEpochs) {
 }
 
 }  // namespace
+// Tests the minibatch hook (the critics' steps inside the policy's loop): it sees every minibatch
+// of every epoch run, in order, each epoch covering the batch once, and no more once the KL stop
+// ends the epochs.
+TEST(ClippedSurrogate, MinibatchHookSeesEveryMinibatchOfTheEpochsRun) {
+  SyntheticBatch b(1000, 8);
+  MinibatchOptions o;
+  o.epochs = 50;
+  o.minibatch = 64;
+  o.target_kl = 0.01;
+  o.reshuffle_each_epoch = true;
+  std::vector<std::vector<Eigen::Index>> seen;  // the columns of each call
+  b.input.minibatch_hook = [&](const std::vector<Eigen::Index>& order, Eigen::Index start, Eigen::Index size) {
+    seen.emplace_back(order.begin() + start, order.begin() + start + size);
+  };
+  MinibatchPolicyUpdate update(b.policy.parameter_count(), o);
+  const UpdateStats stats = update.update(b.policy, b.input, b.input.reward_advantages, clipped_surrogate(0.2));
+  ASSERT_LT(stats.line_search_steps, o.epochs) << "the KL stop should end the epochs";
+  const std::size_t per_epoch = (1000 + 63) / 64;
+  ASSERT_EQ(seen.size(), per_epoch * static_cast<std::size_t>(stats.line_search_steps));
+  for (int e = 0; e < stats.line_search_steps; ++e) {
+    std::vector<Eigen::Index> all;
+    for (std::size_t j = 0; j < per_epoch; ++j) {
+      const auto& mb = seen[static_cast<std::size_t>(e) * per_epoch + j];
+      EXPECT_EQ(mb.size(), j + 1 < per_epoch ? 64u : 1000u - 64u * (per_epoch - 1));
+      all.insert(all.end(), mb.begin(), mb.end());
+    }
+    std::sort(all.begin(), all.end());
+    for (Eigen::Index k = 0; k < 1000; ++k) EXPECT_EQ(all[static_cast<std::size_t>(k)], k) << "epoch " << e;
+  }
+}
+
 }  // namespace saferl

@@ -3,7 +3,9 @@
 // implements (the registry of algorithms: algorithm.hpp).
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "saferl/core/communicator.hpp"
 #include "saferl/nn/gaussian_policy.hpp"
@@ -28,6 +30,10 @@ struct UpdateInput {
   Eigen::VectorXd episode_cost_errors;                 // the standard error of each J_Ci's estimate
   Eigen::VectorXd cost_limits;                         // d_i
   double mean_episode_length = 1.0;                    // turns per-step cost gradients into per-episode ones
+  // When set (value_fit_in_policy_loop), a first-order update calls it for each of its first
+  // stage's minibatches, before the policy's step: the whole batch's column order, the
+  // minibatch's start in it and its size (the trainer steps the critics on it).
+  std::function<void(const std::vector<Eigen::Index>& order, Eigen::Index start, Eigen::Index size)> minibatch_hook;
 
   const Communicator& comm() const { return communicator != nullptr ? *communicator : single_process(); }
   Eigen::Index total() const { return batch_total > 0 ? batch_total : observations->cols(); }

@@ -21,6 +21,7 @@ struct GaussianPolicySpec {
   // policy's mean is near 0 in every state (OpenAI Baselines' Gaussian head and CleanRL's PPO
   // initialise that layer with scale 0.01); 1 is plain Glorot
   double output_scale = 1.0;
+  NetworkInit init = NetworkInit::glorot;  // the mean network's first draw (output_scale after it)
 };
 
 // Scratch space for the policy's passes over one batch.
@@ -105,6 +106,7 @@ class GaussianPolicy {
   Eigen::VectorXd log_std_;
   double initial_std_;
   double output_scale_;
+  NetworkInit init_ = NetworkInit::glorot;
 };
 
 // H v + damping v, where H is the Hessian at theta_k of the mean KL(pi_k || pi_theta) over a

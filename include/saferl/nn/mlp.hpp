@@ -19,6 +19,10 @@ namespace saferl {
 
 // the arithmetic of a network's passes where a caller may choose (the value and predictor fits)
 enum class Precision { float64, float32 };
+// how a network's first parameters are drawn: Glorot-uniform weights and zero biases, or weights
+// and biases U(-1/sqrt(fan_in), 1/sqrt(fan_in)) (PyTorch's Linear default; the most-used peer's
+// kaiming_uniform with a = sqrt(5) gives those weights)
+enum class NetworkInit { glorot, fan_in };
 
 struct MlpSpec {
   std::vector<int> layer_sizes;  // input, hidden..., output; at least two entries, all >= 1
@@ -50,6 +54,7 @@ class BasicMlp {
 
   // Glorot-uniform weights, U(-a, a) with a = sqrt(6 / (fan_in + fan_out)); zero biases
   void initialize_glorot(std::mt19937_64& rng);
+  void initialize(std::mt19937_64& rng, NetworkInit init);
 
   const MlpSpec& spec() const { return spec_; }
   int input_size() const { return spec_.layer_sizes.front(); }

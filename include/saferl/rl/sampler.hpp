@@ -71,6 +71,10 @@ class Sampler {
   // of a whole batch of `steps` steps: the first column of this sampler's share, and its size
   Eigen::Index share_offset(Eigen::Index steps) const;
   Eigen::Index share_size(Eigen::Index steps) const;
+  // whether sample() hands the environment the action clipped to its box (the default) or the
+  // Gaussian sample itself (the most-used peer's; the simulator still clamps its controls, but a
+  // reward's control cost sees the sample)
+  void set_clip_actions(bool clip) { clip_actions_ = clip; }
 
   // samples this sampler's share of a batch of `steps` transitions (all of it when it steps
   // every copy) with the policy applied to normalised observations
@@ -90,6 +94,7 @@ class Sampler {
   std::vector<std::unique_ptr<Env>> envs_;
   CopyRange range_;
   int threads_;
+  bool clip_actions_ = true;
 };
 
 // a 64-bit seed mixed from several integers (splitmix64 steps), for independent streams

@@ -23,6 +23,7 @@ struct ValueFitOptions {
   // parameters stay in double, and predictions (the advantages' baselines) are in double
   Precision precision = Precision::float64;
   double max_grad_norm = 0.0;  // the minibatch gradient's norm clip, L2 term included (0: none)
+  NetworkInit init = NetworkInit::glorot;  // the network's first draw
 };
 
 class ValueFunction {
@@ -46,6 +47,15 @@ class ValueFunction {
              const Eigen::Ref<const Eigen::VectorXd>& targets, std::uint64_t shuffle_seed,
              const Communicator& communicator, Eigen::Index offset, Eigen::Index total,
              const Eigen::VectorXd* predictions = nullptr);
+
+  // Adam steps taken one minibatch at a time by a caller's loop (the critics on a policy's
+  // minibatches, inside its epochs): begin_steps() once per batch (the batch spread over ranks as
+  // in fit()), then step() per minibatch order[start, start + size), the step fit() takes for each
+  // of its minibatches.
+  void begin_steps(const Eigen::Ref<const Eigen::MatrixXd>& observations, const Eigen::Ref<const Eigen::VectorXd>& targets);
+  void step(const Eigen::Ref<const Eigen::MatrixXd>& observations, const Eigen::Ref<const Eigen::VectorXd>& targets,
+            const std::vector<Eigen::Index>& order, Eigen::Index start, Eigen::Index size,
+            const Communicator& communicator, Eigen::Index offset);
 
   Mlp& network() { return net_; }
   const Mlp& network() const { return net_; }

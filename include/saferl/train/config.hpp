@@ -41,6 +41,10 @@ struct TrainConfig {
   double initial_std = 1.0;
   double policy_output_scale = 0.01;  // the mean's last layer at 0.01 of Glorot: a centred first policy
   bool normalize_observations = true;
+  // the networks' first draw (nn/mlp.hpp): Glorot with zero biases, or PyTorch's fan-in uniform
+  NetworkInit network_init = NetworkInit::glorot;
+  // training hands the environment the sampled action clipped to its box (false: the sample)
+  bool clip_actions = true;
   double target_kl = 0.01;
   // the trust region's KL (Fisher product, line search, reported kl) averaged over the action's
   // dimensions instead of summed: the most-used peer's form, a trust region k times as wide
@@ -56,6 +60,9 @@ struct TrainConfig {
   double value_lr = 1e-3;
   double value_l2 = 0.0;
   double value_max_grad_norm = 0.0;   // the value fits' gradient norm clip (0: none)
+  // first-order methods: the critics step on the policy's minibatches inside its epochs (stopped
+  // with it), not in fits of their own after the update (the most-used peer's)
+  bool value_fit_in_policy_loop = false;
   // the value and failure-predictor fits' network passes (Adam, parameters and predictions stay double)
   Precision fit_precision = Precision::float64;
   Precision fvp_precision = Precision::float64;
