@@ -165,5 +165,32 @@ TEST(CpoUpdate, PerStepCostGradientIsTheEpisodesOverL) {
   EXPECT_EQ(per_step.c(0), episode.c(0));
 }
 
+// Tests Proposition 2's two terms against their formulas computed here from the policy after the
+// step: the discounted surrogate mean over episodes of sum_t gamma^t (ratio_t - 1) A_t and the
+// worst case sqrt(2 KL) gamma max|ratio A| / (1 - gamma)^2.
+TEST(CpoUpdate, PropositionTwoTermsAreTheirFormulas) {
+  SyntheticBatch batch(2000, 19);
+  batch.set_cost(0.5, -0.3, 20);
+  const double gamma = 0.99;
+  batch.input.cost_gamma = gamma;
+  batch.input.episodes_begun = 4;  // four episodes of 500 steps
+  batch.input.cost_discounts.resize(2000);
+  for (Eigen::Index j = 0; j < 2000; ++j) batch.input.cost_discounts(j) = std::pow(gamma, static_cast<double>(j % 500));
+  const GaussianPolicy start = batch.policy;
+  const UpdateStats stats = make_algorithm("cpo", AlgorithmContext{})->update(batch.policy, batch.input);
+  ASSERT_TRUE(stats.accepted);
+  PolicyWorkspace ws;
+  Eigen::VectorXd ll;
+  batch.policy.log_likelihood(batch.observations, batch.actions, ws, ll);
+  const Eigen::ArrayXd ratio = (ll - batch.log_likelihoods).array().exp();
+  const Eigen::ArrayXd a = batch.input.raw_cost_advantages.col(0).array();
+  const double change = ((ratio - 1.0) * batch.input.cost_discounts.array() * a).sum() / 4.0;
+  const double penalty = std::sqrt(2.0 * stats.kl) * gamma * (ratio * a).abs().maxCoeff() / ((1 - gamma) * (1 - gamma));
+  ASSERT_EQ(stats.cost_change_discounted.size(), 1);
+  EXPECT_NEAR(stats.cost_change_discounted(0), change, 1e-9 * (1 + std::abs(change)));
+  EXPECT_NEAR(stats.cost_bound_penalty(0), penalty, 1e-9 * penalty);
+  EXPECT_GT(penalty, 0.0);
+}
+
 }  // namespace
 }  // namespace saferl

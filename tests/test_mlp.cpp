@@ -242,7 +242,6 @@ TEST(Mlp, GlorotInitialisation) {
   EXPECT_EQ(parse_activation(to_string(Activation::relu)), Activation::relu);
 }
 
-}  // namespace
 // Tests the fan-in initialisation against its definition: every weight and bias of layer l in
 // [-1/sqrt(fan_in_l), 1/sqrt(fan_in_l)], their spread that of the uniform (variance limit^2 / 3),
 // biases drawn too; Glorot keeps zero biases.
@@ -265,4 +264,5 @@ TEST(Mlp, FanInInitialisationIsPyTorchsLinearDefault) {
   EXPECT_EQ(net.bias(0).cwiseAbs().maxCoeff(), 0.0);
 }
 
+}  // namespace
 }  // namespace saferl

@@ -333,7 +333,6 @@ TEST(ValueFunction, GradientClipChangesOnlyWhatItClips) {
   EXPECT_NE(fitted(0.0), fitted(1.0));
 }
 
-}  // namespace
 // Tests the step-by-step interface against fit(): begin_steps and one step per minibatch in fit's
 // order are fit, bit for bit.
 TEST(ValueFunction, StepsInFitsOrderAreTheFit) {
@@ -354,4 +353,5 @@ TEST(ValueFunction, StepsInFitsOrderAreTheFit) {
   EXPECT_EQ(a.network().parameters(), b.network().parameters());
 }
 
+}  // namespace
 }  // namespace saferl

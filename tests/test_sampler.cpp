@@ -101,7 +101,6 @@ TEST(Bench, BareSimulatorInSeparateProcesses) {
   EXPECT_ANY_THROW(bare_simulator_rate_in_processes("NoSuchEnv-v0", 0.05, 1));
 }
 
-}  // namespace
 // An environment whose reward is the first action it is handed, to see what the sampler hands it.
 class ActionEcho final : public Env {
  public:
@@ -158,4 +157,5 @@ TEST(Sampler, HandsTheEnvironmentTheClippedOrTheSampledAction) {
   }
 }
 
+}  // namespace
 }  // namespace saferl

@@ -287,6 +287,27 @@ TEST(Training, CpoMarginAndIntegralAreInItsCAndSurviveResume) {
   fs::remove_all(part);
 }
 
+// Tests Proposition 2's columns on a short CPO run: the discounted cost return of each batch, and
+// for each step the bound (surrogate plus worst-case term) on its change, which the next batch's
+// realised change stays under (the worst case is loose: it is a guarantee, not a prediction).
+TEST(Training, CpoLogsPropositionTwosBoundAndTheRealisedChangeStaysUnderIt) {
+  const std::string dir = temp_dir("bound");
+  TrainConfig c = point_circle("cpo", 6, 2000);
+  c.shaping = false;
+  c.cost_gamma = 0.99;
+  Trainer(c, dir).run(nullptr);
+  const auto rows = read_progress(dir);
+  for (std::size_t k = 0; k + 1 < rows.size(); ++k) {
+    const double realised = rows[k + 1].number("episode_cost_discounted") - rows[k].number("episode_cost_discounted");
+    const double bound = rows[k].number("cost_change_discounted") + rows[k].number("cost_bound_penalty");
+    EXPECT_LE(realised, bound) << "iteration " << k + 1;
+    if (rows[k].number("step_fraction") > 0.0) {
+      EXPECT_GT(rows[k].number("cost_bound_penalty"), 0.0);
+    }
+  }
+  fs::remove_all(dir);
+}
+
 // Tests cost_window: J_C is the mean over the window's episodes across iterations (a window
 // larger than the run: the running mean of every completed episode, each batch weighted by its
 // episode count), the window columns show it, and the window survives a checkpoint exactly.
@@ -420,7 +441,7 @@ TEST(Training, PresetSetsThePeersValuesBeneathTheConfigsOwn) {
 }
 
 // Tests resuming a run whose progress.csv an older saferl wrote, without the columns added since
-// (here: the last two): its rows are kept, under this version's header with the new columns empty
+// (here: those from cost_change_linear on): its rows are kept, under this version's header with the new columns empty
 // (every row has the header's column count), and the rows written after the resume have every column.
 TEST(Training, ResumeKeepsTheRowsOfAnOlderProgressFile) {
   const std::string dir = temp_dir("older");
@@ -435,12 +456,23 @@ TEST(Training, ResumeKeepsTheRowsOfAnOlderProgressFile) {
   {
     std::ifstream in(progress);
     std::getline(in, current_header);
-    // each row without its last two fields, as the older version wrote it
-    for (std::string line; std::getline(in, line);)
-      old_text += line.substr(0, line.rfind(',', line.rfind(',') - 1)) + "\n";
+    // each row without its fields from cost_change_linear on, as an older version wrote it
+    const auto fields_before = [](const std::string& header) {
+      const std::string head = header.substr(0, header.find(",cost_change_linear"));
+      return static_cast<std::size_t>(std::count(head.begin(), head.end(), ',')) + 1;
+    };
+    const std::size_t kept_fields = fields_before(current_header);
+    const auto cut = [&](const std::string& line) {
+      std::size_t at = 0;
+      for (std::size_t f = 0; f < kept_fields; ++f) at = line.find(',', at) + 1;
+      return line.substr(0, at - 1);
+    };
+    for (std::string line; std::getline(in, line);) old_text += cut(line) + "\n";
   }
-  const std::string old_header = current_header.substr(0, current_header.rfind(',', current_header.rfind(',') - 1));
-  ASSERT_EQ(old_header + ",cost_change_linear,cost_change_surrogate", current_header);
+  const std::string old_header = current_header.substr(0, current_header.find(",cost_change_linear"));
+  const std::size_t added = static_cast<std::size_t>(
+      std::count(current_header.begin(), current_header.end(), ',') - std::count(old_header.begin(), old_header.end(), ','));
+  ASSERT_GE(added, 2u);
   { std::ofstream(progress) << old_header << "\n" << old_text; }
   Trainer::resume(dir, {{"test", "threads", "1"}})->run(nullptr);
   std::ifstream in(progress);
@@ -452,7 +484,7 @@ TEST(Training, ResumeKeepsTheRowsOfAnOlderProgressFile) {
   for (int i = 1; i <= 2; ++i) {
     std::string line;
     std::getline(kept, line);
-    EXPECT_EQ(lines[static_cast<std::size_t>(i)], line + ",,");
+    EXPECT_EQ(lines[static_cast<std::size_t>(i)], line + std::string(added, ','));
   }
   const auto rows = read_progress(dir);
   EXPECT_FALSE(rows[3].fields.at("cost_change_linear").empty());

@@ -51,6 +51,7 @@ class Cpo final : public Algorithm {
   }
   std::string name() const override { return "cpo"; }
   bool reports_cost_noise() const override { return cost_noise_estimate_; }
+  bool reports_cost_bound() const override { return true; }
   // the integral of the constraint's violation (only with cost_integral > 0, so that the paper's
   // CPO has no state)
   Eigen::VectorXd state() const override { return integral_; }
@@ -192,6 +193,7 @@ class Cpo final : public Algorithm {
                   : Eigen::VectorXd(B.transpose() * full_step);
     stats.cost_change_linear = ls.accepted ? Eigen::VectorXd(ls.fraction * linear) : Eigen::VectorXd::Zero(m);
     stats.cost_change_surrogate = ls.accepted ? rises : Eigen::VectorXd::Zero(m);
+    proposition_2(tr, in, policy.parameters(), ls.accepted ? kl / options_.kl_scale : 0.0, stats);
     if (cost_noise_estimate_) {
       stats.cost_noise_share = (S - S_model).diagonal().cwiseQuotient(S.diagonal());
       stats.cost_change_optimism = ls.accepted ? Eigen::VectorXd(ls.fraction * optimism) : Eigen::VectorXd::Zero(m);
@@ -200,6 +202,27 @@ class Cpo final : public Algorithm {
   }
 
  private:
+  // Proposition 2's two terms for the step to theta (docs/training.md): the discounted surrogate
+  // of the change and the worst case sqrt(2 KL) gamma eps / (1 - gamma)^2 (KL summed over the
+  // action's dimensions: the paper's)
+  static void proposition_2(TrustRegion& tr, const UpdateInput& in, const Eigen::VectorXd& theta, double kl,
+                            UpdateStats& stats) {
+    const Eigen::Index m = in.raw_cost_advantages.cols(), n = in.raw_cost_advantages.rows();
+    if (in.cost_discounts.size() != n || !(in.episodes_begun > 0) || !(in.cost_gamma < 1.0)) return;
+    const Eigen::ArrayXd& ratio = tr.ratios(theta);
+    Eigen::VectorXd change(m), eps(m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const Eigen::ArrayXd a = in.raw_cost_advantages.col(i).array();
+      change(i) = ((ratio - 1.0) * in.cost_discounts.array() * a).sum();
+      eps(i) = n > 0 ? (ratio * a).abs().maxCoeff() : 0.0;
+    }
+    in.comm().sum(change);
+    in.comm().max(eps);
+    const double g = in.cost_gamma;
+    stats.cost_change_discounted = change / in.episodes_begun;
+    stats.cost_bound_penalty = std::sqrt(2.0 * std::max(kl, 0.0)) * g / ((1.0 - g) * (1.0 - g)) * eps;
+  }
+
   // c_i of (11): J_Ci(pi_k) - d_i (the paper), plus cost_margin standard errors of the batch's
   // estimate of J_Ci (an upper confidence bound on it), plus cost_integral times the running sum
   // of those violations (integral action: a violation that persists tightens the constraint

@@ -149,6 +149,11 @@ double TrustRegion::surrogate(const Eigen::VectorXd& theta, const Eigen::Ref<con
   return input_.comm().distributed() ? input_.comm().sum(local) : local;
 }
 
+const Eigen::ArrayXd& TrustRegion::ratios(const Eigen::VectorXd& theta) {
+  evaluate(theta);
+  return cached_ratio_;
+}
+
 double TrustRegion::kl(const Eigen::VectorXd& theta) {
   evaluate(theta);
   const double local = cached_kl_ * static_cast<double>(input_.observations->cols()) / static_cast<double>(input_.total());

@@ -7,6 +7,8 @@ namespace saferl {
 
 void Communicator::sum(double*, std::size_t) const {}
 
+void Communicator::max(double*, std::size_t) const {}
+
 void Communicator::broadcast(std::string&, int) const {}
 
 void Communicator::abort(int code) const { std::exit(code); }

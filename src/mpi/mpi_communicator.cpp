@@ -39,6 +39,15 @@ class MpiCommunicator final : public Communicator {
     }
   }
 
+  void max(double* values, std::size_t count) const override {
+    while (count > 0) {
+      const int n = static_cast<int>(std::min<std::size_t>(count, INT_MAX / 2));
+      check(MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD), "MPI_Allreduce");
+      values += n;
+      count -= static_cast<std::size_t>(n);
+    }
+  }
+
   void broadcast(std::string& bytes, int root) const override {
     unsigned long long length = bytes.size();
     check(MPI_Bcast(&length, 1, MPI_UNSIGNED_LONG_LONG, root, MPI_COMM_WORLD), "MPI_Bcast");

@@ -379,6 +379,7 @@ struct Trainer::IterationRecord {
   Eigen::VectorXd episode_costs;  // J_Ci(pi_k) as the update saw it (shaped when shaping is on)
   Eigen::VectorXd episode_cost_errors;  // the standard errors of those estimates
   Eigen::VectorXd window_mean;          // with cost_window: the window's mean return, true and shaped costs
+  Eigen::VectorXd episode_cost_discounted;  // CPO: the constrained costs' discounted return per episode
   Eigen::VectorXd cost_limits;
   UpdateStats stats;
   double value_loss = 0, cost_value_loss = 0;
@@ -495,6 +496,24 @@ UpdateInput Trainer::update_input(const Eigen::MatrixXd& obs, const Eigen::Matri
   input.cost_limits = Eigen::Map<const Eigen::VectorXd>(config_.cost_limit.data(), m);
   const double mean_length = episodes.mean_length(spec_.max_episode_steps);
   input.mean_episode_length = mean_length;
+  if (algorithm_->reports_cost_bound()) {
+    // gamma_C^t of each sample, t its step in its episode (a batch's episodes all start in it),
+    // and the episodes begun in the whole batch (Proposition 2's bound)
+    input.cost_gamma = config_.cost_gamma;
+    input.cost_discounts.resize(n);
+    std::size_t e = 0;
+    double weight = 1.0;
+    for (Eigen::Index col = 0; col < n; ++col) {
+      if (e < batch_.episode_start.size() && batch_.episode_start[e] == col) {
+        weight = 1.0;
+        ++e;
+      }
+      input.cost_discounts(col) = weight;
+      weight *= config_.cost_gamma;
+    }
+    input.episodes_begun = static_cast<double>(batch_.episode_start.size());
+    if (comm_.distributed()) input.episodes_begun = comm_.sum(input.episodes_begun);
+  }
   returns.cost_returns.clear();
   returns.cost_values.clear();
   for (int i = 0; i < m; ++i) {
@@ -639,6 +658,12 @@ void Trainer::iterate(std::ostream* log) {
   record.mean_length = input.mean_episode_length;
   record.episode_costs = input.episode_costs;
   record.episode_cost_errors = input.episode_cost_errors;
+  if (input.episodes_begun > 0) {
+    // the constrained costs' discounted return per episode begun (Proposition 2's J_C)
+    Eigen::VectorXd discounted = shaped * input.cost_discounts;
+    comm_.sum(discounted);
+    record.episode_cost_discounted = discounted / input.episodes_begun;
+  }
   record.cost_limits = input.cost_limits;
   timing_.advantages = lap();
 
@@ -673,7 +698,7 @@ struct PerCost {
 
 struct Trainer::ProgressColumn {
   std::string name;
-  enum class Shown { always, shaping, cost_noise, window } shown = Shown::always;
+  enum class Shown { always, shaping, cost_noise, window, bound } shown = Shown::always;
   std::function<std::string(const Trainer&, const IterationRecord&)> scalar;  // a column of one value
   std::function<PerCost(const IterationRecord&)> per_cost;                     // or one per cost
 };
@@ -770,6 +795,13 @@ const std::vector<Trainer::ProgressColumn>& Trainer::progress_columns() {
             }),
       costs("cost_change_optimism", Shown::cost_noise,
             [summed](const R& r) { return summed(r.stats.cost_change_optimism); }),
+      // Proposition 2 (CPO), in the paper's units: the constrained costs' discounted return per
+      // episode, the step's surrogate of its change and the worst-case term; the next row's
+      // episode_cost_discounted minus this row's is what happened
+      costs("episode_cost_discounted", Shown::bound, [summed](const R& r) { return summed(r.episode_cost_discounted); }),
+      costs("cost_change_discounted", Shown::bound,
+            [summed](const R& r) { return summed(r.stats.cost_change_discounted); }),
+      costs("cost_bound_penalty", Shown::bound, [summed](const R& r) { return summed(r.stats.cost_bound_penalty); }),
   };
   return columns;
 }
@@ -779,6 +811,7 @@ bool Trainer::shows(const ProgressColumn& column) const {
     case ProgressColumn::Shown::shaping: return config_.shaping;
     case ProgressColumn::Shown::cost_noise: return algorithm_->reports_cost_noise();
     case ProgressColumn::Shown::window: return config_.cost_window > 0;
+    case ProgressColumn::Shown::bound: return algorithm_->reports_cost_bound();
     case ProgressColumn::Shown::always: break;
   }
   return true;

@@ -118,7 +118,6 @@ TEST(ClippedSurrogate, ReshufflingEachEpochChangesOnlyTheLaterEpochs) {
   EXPECT_NE(trained(3, false), trained(3, true));
 }
 
-}  // namespace
 // Tests the minibatch hook (the critics' steps inside the policy's loop): it sees every minibatch
 // of every epoch run, in order, each epoch covering the batch once, and no more once the KL stop
 // ends the epochs.
@@ -150,4 +149,5 @@ TEST(ClippedSurrogate, MinibatchHookSeesEveryMinibatchOfTheEpochsRun) {
   }
 }
 
+}  // namespace
 }  // namespace saferl

@@ -63,6 +63,8 @@ class TrustRegion {
   // the surrogate and the mean KL at a candidate parameter vector
   double surrogate(const Eigen::VectorXd& theta, const Eigen::Ref<const Eigen::VectorXd>& advantages);
   double kl(const Eigen::VectorXd& theta);
+  // pi_theta(a|s) / pi_k(a|s) of each of this share's samples
+  const Eigen::ArrayXd& ratios(const Eigen::VectorXd& theta);
   const Eigen::VectorXd& theta_k() const { return theta_k_; }
   // backtracking from theta_k; the predicate sees the candidate (the policy evaluation helpers
   // above may be called on it); the policy ends at the accepted candidate or at theta_k

@@ -30,6 +30,11 @@ struct UpdateInput {
   Eigen::VectorXd episode_cost_errors;                 // the standard error of each J_Ci's estimate
   Eigen::VectorXd cost_limits;                         // d_i
   double mean_episode_length = 1.0;                    // turns per-step cost gradients into per-episode ones
+  // for Proposition 2's bound (CPO): gamma_C^t of each sample, t its step in its episode (every
+  // episode of a batch starts in it), the episodes begun in the whole batch, and gamma_C
+  Eigen::VectorXd cost_discounts;
+  double episodes_begun = 0.0;
+  double cost_gamma = 0.99;
   // When set (value_fit_in_policy_loop), a first-order update calls it for each of its first
   // stage's minibatches, before the policy's step: the whole batch's column order, the
   // minibatch's start in it and its size (the trainer steps the critics on it).
@@ -61,6 +66,13 @@ struct UpdateStats {
   // linear model expect (its optimism: the expected difference between the prediction from the
   // sample's b_i and from the true b_i, for this step). Estimated from two half batches.
   Eigen::VectorXd cost_noise_share, cost_change_optimism;
+  // CPO: Proposition 2 for the step taken, in the paper's units (the discounted cost return from
+  // an episode's start): the surrogate term (1/(1 - gamma)) E_{d, pi_k+1}[A_C], estimated as the
+  // mean over the batch's episodes of sum_t gamma^t (ratio_t - 1) A_C,t; the worst-case term
+  // sqrt(2 KL) gamma eps / (1 - gamma)^2, with eps estimated by the batch's largest |ratio A_C|
+  // and KL the step's (summed over action dimensions); their sum bounds the change of the
+  // discounted cost return. Empty where not computed.
+  Eigen::VectorXd cost_change_discounted, cost_bound_penalty;
   // CPO: eq. (12)'s coefficients q = g'H^-1 g, r_i = b_i'H^-1 g, s_i = b_i'H^-1 b_i and c, and the
   // model's predictions at the full step (g'x, (1/2) x'Hx, c + B'x), for reports such as the demo
   double q = 0.0;
@@ -80,6 +92,8 @@ class Algorithm {
   virtual void set_state(const Eigen::VectorXd&) {}
   // whether UpdateStats::cost_noise_share and cost_change_optimism are filled (progress columns)
   virtual bool reports_cost_noise() const { return false; }
+  // whether UpdateStats::cost_change_discounted and cost_bound_penalty are filled (Proposition 2)
+  virtual bool reports_cost_bound() const { return false; }
 };
 
 }  // namespace saferl

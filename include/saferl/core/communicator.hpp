@@ -24,6 +24,8 @@ class Communicator {
   virtual int local_size() const { return 1; }
   // values <- the element-wise sum of every rank's values (the same result on every rank)
   virtual void sum(double* values, std::size_t count) const;
+  // values <- the element-wise maximum of every rank's values
+  virtual void max(double* values, std::size_t count) const;
   // bytes <- root's bytes on every rank
   virtual void broadcast(std::string& bytes, int root) const;
   // ends every process of the group (after a rank failed: the others would wait forever)
@@ -36,6 +38,7 @@ class Communicator {
     sum(&value, 1);
     return value;
   }
+  void max(Eigen::Ref<Eigen::VectorXd> values) const { max(values.data(), static_cast<std::size_t>(values.size())); }
   // true on every rank when `value` is the same on all of them
   bool agree(std::uint64_t value) const;
 };
