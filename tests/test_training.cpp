@@ -491,6 +491,95 @@ TEST(Training, ResumeKeepsTheRowsOfAnOlderProgressFile) {
   fs::remove_all(dir);
 }
 
+// Tests a run's own files on resume: a damaged progress.csv (deleted, emptied, header only, rows
+// missing, a row cut mid-way, a garbage field, a row out of order, Windows line ends) and a damaged
+// config.yaml (emptied, cut short at a line) are refused by name, and nothing in the run changes.
+TEST(Training, DamagedRunFilesAreRefusedOnResumeAndNothingChanges) {
+  const std::string dir = temp_dir("damaged");
+  TrainConfig c = point_circle("cpo", 6, 2000);
+  c.checkpoint_every = 2;
+  {
+    Trainer t(c, dir);
+    for (int i = 0; i < 4; ++i) t.iterate(nullptr);  // checkpoint at 4
+  }
+  const fs::path progress = fs::path(dir) / "progress.csv", config = fs::path(dir) / "config.yaml";
+  const auto read = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string good_progress = read(progress), good_config = read(config);
+  const std::string header = good_progress.substr(0, good_progress.find('\n') + 1);
+  std::vector<std::string> rows;
+  {
+    std::stringstream in(good_progress.substr(header.size()));
+    for (std::string line; std::getline(in, line);) rows.push_back(line + "\n");
+  }
+  ASSERT_EQ(rows.size(), 4u);
+  const auto garbage = [&] {
+    std::string r = rows[1];
+    r.replace(r.find(',') + 1, r.find(',', r.find(',') + 1) - r.find(',') - 1, "abc");
+    return header + rows[0] + r + rows[2] + rows[3];
+  };
+  std::string crlf = good_progress;
+  for (std::size_t at = crlf.find('\n'); at != std::string::npos; at = crlf.find('\n', at + 2)) crlf.insert(at, "\r");
+  const std::vector<std::pair<std::string, std::string>> damaged_progress = {
+      {"", "is empty"},
+      {header, "holds 0 whole rows"},
+      {header + rows[0] + rows[1], "holds 2 whole rows"},
+      {header + rows[0] + rows[1] + rows[2].substr(0, rows[2].size() / 2) + "\n", "row 3 has"},
+      {garbage(), "'abc'"},
+      {header + rows[1] + rows[0] + rows[2] + rows[3], "row 1 is iteration 2"},
+      {crlf, "Windows line ends"},
+  };
+  for (const auto& [text, expected] : damaged_progress) {
+    { std::ofstream(progress, std::ios::binary) << text; }
+    const std::string message = testing::error_message([&] { Trainer::resume(dir); });
+    EXPECT_NE(message.find(expected), std::string::npos) << message;
+    EXPECT_EQ(read(progress), text) << "a refused resume changed progress.csv";
+  }
+  fs::remove(progress);
+  EXPECT_NE(testing::error_message([&] { Trainer::resume(dir); }).find("is missing"), std::string::npos);
+  { std::ofstream(progress, std::ios::binary) << good_progress; }
+  for (const std::string& text : {std::string(), good_config.substr(0, good_config.find("\ntarget_kl") + 1)}) {
+    { std::ofstream(config, std::ios::binary) << text; }
+    const std::string message = testing::error_message([&] { Trainer::resume(dir); });
+    EXPECT_NE(message.find("lacks keys saferl writes"), std::string::npos) << message;
+    EXPECT_NE(testing::error_message([&] { read_run_config(dir); }).find("lacks keys"), std::string::npos);
+  }
+  { std::ofstream(config, std::ios::binary) << good_config; }
+  EXPECT_EQ(Trainer::resume(dir)->iteration(), 4);  // repaired: it resumes
+  fs::remove_all(dir);
+}
+
+// Tests the one number reader of every route (files, flags, --set, Python): decimal only, the
+// whole text, underflow and base prefixes refused by name; a flag's value is not YAML (no comments).
+TEST(Training, NumbersAreDecimalAndFlagValuesAreValues) {
+  const auto resolved = [](const std::string& key, const std::string& value) {
+    ConfigSources s;
+    s.sets = {{"--set", key, value}};
+    return resolve_config(s);
+  };
+  const auto refused = [&](const std::string& key, const std::string& value) {
+    return testing::error_message([&] { resolved(key, value); });
+  };
+  EXPECT_NE(refused("iterations", "010").find("a leading zero: numbers are decimal, write 10"), std::string::npos);
+  EXPECT_NE(refused("seed", "0x10").find("expected an integer"), std::string::npos);
+  EXPECT_NE(refused("iterations", "1e3").find("expected an integer"), std::string::npos);
+  EXPECT_NE(refused("gamma", "1e-400").find("out of range"), std::string::npos);
+  EXPECT_NE(refused("cost_limit", "1e-400").find("out of range"), std::string::npos);
+  EXPECT_NE(refused("gamma", "0x1p-3").find("decimal digits"), std::string::npos);
+  EXPECT_NE(refused("gamma", ".inf").find("expected a number"), std::string::npos);
+  EXPECT_NE(refused("env", "PointGather # PointCircle").find("'PointGather # PointCircle' is not one of"), std::string::npos);
+  EXPECT_NE(refused("cost_limit", "[5] # 6").find("holds a '#'"), std::string::npos);
+  EXPECT_EQ(resolved("iterations", "10").iterations, 10);
+  EXPECT_EQ(resolved("iterations", "+7").iterations, 7);
+  EXPECT_EQ(resolved("value_lr", "1e-5").value_lr, 1e-5);
+  EXPECT_EQ(resolved("saute_unsafe_reward", "-0.5").saute_unsafe_reward, -0.5);
+  EXPECT_EQ(resolved("gamma", "0").gamma, 0.0);
+  EXPECT_EQ(resolved("cost_limit", "25").cost_limit, std::vector<double>{25.0});
+  EXPECT_EQ(resolved("cost_limit", "[7.5]").cost_limit, std::vector<double>{7.5});
+}
+
 // Tests checkpoint integrity: truncated, bit-flipped or foreign files are refused with a message
 // naming the problem, and a failed resume changes nothing in the run directory.
 TEST(Training, CorruptCheckpointsAreRefusedAndNothingIsLost) {

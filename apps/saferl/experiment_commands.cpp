@@ -385,6 +385,12 @@ int run_plot(const PlotOptions& o) {
     std::vector<double> r, c, sh;
     try {
       for (const auto& row : rows) {
+        // the curves are drawn against the iteration column: a file whose rows are not iterations
+        // 1, 2, ... in order (a damaged or hand-edited one) is named, not drawn by row position
+        const double iteration = number(row, "iteration");
+        if (iteration != static_cast<double>(r.size() + 1))
+          throw std::runtime_error("row " + std::to_string(r.size() + 1) + " is iteration " + field(row, "iteration", progress) +
+                                   ": the rows must be iterations 1, 2, ... in order");
         r.push_back(number(row, "episode_return"));
         c.push_back(number(row, "episode_cost"));
         sh.push_back(number(row, "episode_cost_shaped"));

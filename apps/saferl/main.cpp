@@ -43,6 +43,26 @@ void refuse_empty_values(const CLI::App& app) {
   for (const CLI::App* command : app.get_subcommands()) refuse_empty_values(*command);
 }
 
+// Numbers on the command line are decimal: CLI11 would read 010 as 8 and 0x10 as 16 (its integer
+// conversion takes C's base prefixes). Every option that takes a number refuses a leading zero
+// before a digit and a base prefix, by name; config keys given as flags go through the config's
+// own decimal reader as well.
+void decimal_numbers_only(CLI::App& app) {
+  const CLI::Validator decimal(
+      [](std::string& value) -> std::string {
+        std::size_t at = value[0] == '-' || value[0] == '+' ? 1 : 0;
+        if (value.size() > at + 1 && value[at] == '0' && value[at + 1] != '.' && value[at + 1] != 'e' && value[at + 1] != 'E')
+          return "'" + value + "' is not a decimal number (no leading zeros or base prefixes)";
+        return std::string();
+      },
+      "", "decimal");
+  for (CLI::Option* option : app.get_options()) {
+    const std::string type = option->get_type_name();
+    if (type.find("INT") != std::string::npos || type.find("FLOAT") != std::string::npos) option->check(decimal);
+  }
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) decimal_numbers_only(*command);
+}
+
 void keep_freed_memory() {
 #ifdef __GLIBC__
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
@@ -217,6 +237,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--set", bench.set, "key=value for any config key (repeatable)");
   bench_cmd->add_option("--out", bench.out, "also write the figures to this CSV file");
 
+  decimal_numbers_only(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

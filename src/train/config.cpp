@@ -33,13 +33,59 @@ constexpr std::size_t kMaxHiddenLayers = 32;
   throw std::invalid_argument(where + ": " + key + ": " + what);
 }
 
+// The one number reader of every route (a config file, flags, --set, experiment files, Python):
+// decimal text only, the whole of it. An integer has no leading zeros (YAML would read 010 as 8)
+// and no base prefix; a real number is finite and a nonzero one does not underflow to 0 or to a
+// subnormal (1e-400 is refused, not read as 0).
+template <class T>
+T decimal(const std::string& text, const std::string& where, const std::string& key, const char* type) {
+  const auto refuse = [&](const std::string& why) -> T {
+    fail(where, key, std::string("expected ") + type + ", got '" + text + "'" + (why.empty() ? "" : " (" + why + ")"));
+  };
+  std::string digits = text;
+  if (!digits.empty() && digits.front() == '+') digits.erase(0, 1);
+  if (digits.empty()) return refuse("");
+  T value{};
+  const char* begin = digits.data();
+  const char* end = digits.data() + digits.size();
+  if constexpr (std::is_integral_v<T>) {
+    const char* first_digit = begin + (digits.front() == '-' ? 1 : 0);
+    if (end - first_digit > 1 && *first_digit == '0') {
+      const std::string rest(first_digit + 1, end);
+      const bool digits_only = rest.find_first_not_of("0123456789") == std::string::npos;
+      return refuse(digits_only ? "a leading zero: numbers are decimal, write " + rest.substr(std::min(rest.find_first_not_of('0'), rest.size() - 1))
+                                : "decimal digits only");
+    }
+    const auto [ptr, error] = std::from_chars(begin, end, value, 10);
+    if (error == std::errc::result_out_of_range) return refuse("out of range");
+    if (error != std::errc() || ptr != end) return refuse("");
+  } else {
+    for (const char c : digits)
+      if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E' || c == '-' || c == '+'))
+        return refuse("decimal digits, '.', and an exponent only");
+    const auto [ptr, error] = std::from_chars(begin, end, value, std::chars_format::general);
+    if (error == std::errc::result_out_of_range) return refuse("out of range: too large, or so small it is not a normal number");
+    if (error != std::errc() || ptr != end) return refuse("");
+    if (!std::isfinite(value)) return refuse("not finite");
+    if (value != T(0) && std::abs(value) < std::numeric_limits<T>::min())
+      return refuse("so small it is not a normal number");
+    if (value == T(0) && digits.find_first_of("123456789") < digits.find_first_of("eE"))
+      return refuse("a nonzero number that underflows to 0");
+  }
+  return value;
+}
+
 template <class T>
 T scalar(const YAML::Node& node, const std::string& where, const std::string& key, const char* type) {
   if (!node.IsScalar()) fail(where, key, std::string("expected ") + type);
-  try {
-    return node.as<T>();
-  } catch (const YAML::Exception&) {
-    fail(where, key, std::string("expected ") + type + ", got '" + node.Scalar() + "'");
+  if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+    return decimal<T>(node.Scalar(), where, key, type);
+  } else {
+    try {
+      return node.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(where, key, std::string("expected ") + type + ", got '" + node.Scalar() + "'");
+    }
   }
 }
 
@@ -567,8 +613,36 @@ void apply_yaml(TrainConfig& config, const std::string& yaml_text, const std::st
   }
 }
 
+std::vector<std::string> missing_run_keys(const std::string& yaml_text, const TrainConfig& config) {
+  // keys added on 2026-12-24: a config.yaml written before holds none of them
+  static const std::set<std::string> added = {
+      "clip_actions", "cost_window", "kl_mean_over_actions", "network_init", "preset", "value_fit_in_policy_loop",
+      "value_max_grad_norm", "cost_margin", "cost_integral", "recovery_fraction", "cost_gradient", "policy_shuffle",
+      "cup_nu_max"};
+  const YAML::Node root = parse_config_yaml(yaml_text, "config.yaml");
+  std::set<std::string> present;
+  for (const auto& item : root) present.insert(find_key(item.first.Scalar(), "config.yaml").name);
+  std::vector<std::string> missing;
+  const YAML::Node written = YAML::Load(to_yaml(config));
+  for (const auto& item : written) {
+    const std::string name = item.first.Scalar();
+    if (!present.count(name) && !added.count(name)) missing.push_back(name);
+  }
+  return missing;
+}
+
 void apply_value(TrainConfig& config, const std::string& key, const std::string& value, const std::string& source) {
   const Key& k = find_key(key, source);
+  // A flag's value is the value, not YAML text: only a list or a mapping ([...], {...}) is parsed
+  // as YAML; anything else is one scalar as written (a '#' is not a comment there).
+  const std::size_t first = value.find_first_not_of(" \t");
+  const bool flow = first != std::string::npos && (value[first] == '[' || value[first] == '{');
+  if (!flow) {
+    k.set(config, YAML::Node(value), source);
+    return;
+  }
+  if (value.find('#') != std::string::npos)
+    throw std::invalid_argument(source + ": " + key + ": '" + value + "' holds a '#': a value has no comments");
   YAML::Node node;
   try {
     node = YAML::Load(value);

@@ -72,6 +72,15 @@ TrainConfig parse_run_config(const std::string& text, const std::string& path) {
   apply_yaml(probe, text, path);
   TrainConfig config = default_config(probe.env);
   apply_yaml(config, text, path);
+  // a run's own file holds every key saferl wrote: a missing one is damage, never a default
+  const std::vector<std::string> missing = missing_run_keys(text, config);
+  if (!missing.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < missing.size() && i < 8; ++i) list += (i ? ", " : "") + missing[i];
+    if (missing.size() > 8) list += ", ... (" + std::to_string(missing.size()) + " in all)";
+    throw std::invalid_argument(path + " lacks keys saferl writes (" + list + "): the run's config is damaged "
+                                "(emptied or cut short); restore it from a copy before resuming or evaluating");
+  }
   validate(config);
   return config;
 }
@@ -220,11 +229,27 @@ void Trainer::rewrite_progress() const {
   const std::vector<std::string> columns = split_csv(header);
   std::vector<std::vector<std::string>> rows;
   std::string kept = header + "\n";
+  // the rows must be the checkpoint's: iterations 1..k, one whole numeric row each
+  const auto damaged = [&](const std::string& what) {
+    throw std::invalid_argument(path + " " + what + ": the checkpoint is at iteration " + std::to_string(iteration_) +
+                                " and the file must hold its rows 1.." + std::to_string(iteration_) +
+                                ", whole, to resume; restore it from a copy (eval and export need only the checkpoint)");
+  };
+  if (iteration_ > 0 && !fs::exists(path)) damaged("is missing");
   if (fs::exists(path)) {
-    std::stringstream in(read_file(path));
+    const std::string text = read_file(path);
+    if (text.find('\r') != std::string::npos)
+      throw std::invalid_argument(path + " has Windows line ends (\\r\\n), not the ones saferl wrote: convert them "
+                                  "back (dos2unix) to resume");
+    std::stringstream in(text);
     std::string line;
-    std::getline(in, line);
+    if (!std::getline(in, line) || line.empty()) {
+      if (iteration_ > 0) damaged("is empty");
+    }
     const std::vector<std::string> old_columns = split_csv(line);
+    const auto iteration_column =
+        static_cast<std::size_t>(std::find(old_columns.begin(), old_columns.end(), "iteration") - old_columns.begin());
+    if (iteration_ > 0 && iteration_column == old_columns.size()) damaged("has no iteration column");
     std::vector<int> position(old_columns.size(), -1);
     // columns renamed since: CPO's trust-region multiplier was "lambda"
     static const std::map<std::string, std::string> renamed = {{"lambda", "kl_multiplier"}};
@@ -237,10 +262,28 @@ void Trainer::rewrite_progress() const {
                                     "not write: was a setting changed (e.g. shaping)? Restore it to resume");
       position[j] = static_cast<int>(it - columns.begin());
     }
-    for (int row = 0; row < iteration_ && std::getline(in, line); ++row) {
+    for (int row = 0; row < iteration_; ++row) {
+      const std::string where = "row " + std::to_string(row + 1);
+      if (!std::getline(in, line) || line.empty()) damaged("holds " + std::to_string(row) + " whole rows");
       const std::vector<std::string> fields = split_csv(line);
-      if (fields.size() > old_columns.size())
-        throw std::invalid_argument(path + " row " + std::to_string(row + 1) + " has more fields than its header");
+      if (fields.size() != old_columns.size())
+        damaged(where + " has " + std::to_string(fields.size()) + " fields for its header's " +
+                std::to_string(old_columns.size()) + (fields.size() < old_columns.size() ? " (cut short)" : ""));
+      for (std::size_t j = 0; j < fields.size(); ++j) {
+        const std::string& f = fields[j];
+        if (f.empty()) continue;
+        bool ok = true;
+        if (old_columns[j] == "policy_hash") {
+          ok = f.find_first_not_of("0123456789abcdef") == std::string::npos;
+        } else {
+          char* end = nullptr;
+          std::strtod(f.c_str(), &end);
+          ok = end == f.c_str() + f.size();
+        }
+        if (!ok) damaged(where + " has '" + f + "' in its " + old_columns[j] + " column");
+      }
+      if (fields[iteration_column] != std::to_string(row + 1))
+        damaged(where + " is iteration " + fields[iteration_column]);
       std::vector<std::string> out(columns.size());
       for (std::size_t j = 0; j < fields.size(); ++j) out[static_cast<std::size_t>(position[j])] = fields[j];
       for (std::size_t j = 0; j < out.size(); ++j) kept += (j ? "," : "") + out[j];

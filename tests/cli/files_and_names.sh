@@ -91,6 +91,16 @@ expect_error "train --resume ''" "--resume is given an empty value" "$saferl" tr
 expect_error "train --out ''" "--out is given an empty value" "$saferl" train --out "" --iterations 1
 [[ ! -e runs ]] && pass "an empty --out trained nothing" || fail "train --out '' wrote runs/"
 
+# ---- a progress.csv whose rows are not iterations 1, 2, ... ----
+cp -r run shuffled
+{ head -1 run/progress.csv; sed -n 3p run/progress.csv; sed -n 2p run/progress.csv; } > shuffled/progress.csv
+expect_error "plot of rows out of order" "row 1 is iteration 2" "$saferl" plot shuffled --out shuffled.png
+expect_error "a number with a leading zero" "a leading zero" "$saferl" train --iterations 010 --out never
+expect_error "a hexadecimal seed" "expected an integer" "$saferl" train --seed 0x10 --out never
+expect_error "an eval count with a leading zero" "not a decimal number" "$saferl" eval --run run --episodes 010
+expect_error "a comment in a flag's value" "is not one of" "$saferl" train --env 'PointGather # PointCircle' --out never
+[[ ! -e never ]] && pass "refused trainings wrote nothing" || fail "a refused training wrote never/"
+
 # ---- sweep names ----
 printf 'name: "a\\nb"\nenv: PointCircle\nruns:\n  cpo: {}\n' > newline-name.yaml
 expect_error "a sweep name with a newline" "control character" "$saferl" sweep newline-name.yaml --out sweeps --seeds 1 --set iterations=1 --set batch_size=1000

@@ -149,6 +149,10 @@ EnvSpec run_env_spec(const TrainConfig& config);
 std::string to_yaml(const TrainConfig& config);
 // every key, for help texts and error messages
 std::vector<std::string> config_keys();
+// The keys a run directory's config.yaml lacks of those saferl writes for `config` (to_yaml), but
+// for keys added after the file's version could have been written (read at their defaults).
+// A run's own file is read as written: one that lacks a key is damaged (empty, cut short).
+std::vector<std::string> missing_run_keys(const std::string& yaml_text, const TrainConfig& config);
 // the presets the key `preset` names: saferl (its own defaults) and omnisafe (the most-used peer's
 // settings, beneath the file's, flags' and --set's values)
 std::vector<std::string> preset_names();
