@@ -8,7 +8,10 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <signal.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -50,19 +53,53 @@ int done_iterations(const std::string& dir) {
   return static_cast<int>(checkpoint_entry(read_checkpoint(ck.string()), "iteration", 1)(0));
 }
 
-pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+// A sweep's trainings belong to it: each runs in a process group of its own (a terminal's Ctrl-C
+// reaches the sweep alone, which forwards one SIGTERM to each, so that each finishes its
+// iteration and writes a checkpoint), and is told, by SAFERL_SWEEP_PARENT, to stop the same way
+// should the sweep itself end without forwarding (killed).
+pid_t spawn(const std::vector<std::string>& args, const std::string& log, const std::string& label) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  std::vector<std::string> environment;
+  for (char** e = environ; *e != nullptr; ++e)
+    if (std::strncmp(*e, "SAFERL_SWEEP_PARENT=", 20) != 0) environment.emplace_back(*e);
+  environment.push_back("SAFERL_SWEEP_PARENT=" + std::to_string(::getpid()));
+  std::vector<char*> envp;
+  for (std::string& e : environment) envp.push_back(e.data());
+  envp.push_back(nullptr);
   pid_t pid;
-  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, &attributes, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("cannot start a training process");
+  posix_spawnattr_destroy(&attributes);
+  if (rc != 0)
+    throw std::runtime_error("cannot start the training of " + label + ": " + std::strerror(rc) +
+                             " (the runs already started are stopped with a checkpoint)");
   return pid;
+}
+
+// the sweep's stop request (SIGINT, SIGTERM, SIGHUP), forwarded to its trainings
+std::atomic<int> sweep_signal{0};
+extern "C" void on_sweep_signal(int signal) { sweep_signal.store(signal); }
+
+// the last non-empty line of a run's log, or why there is none
+std::string log_tail(const std::string& log) {
+  std::error_code ec;
+  if (!fs::exists(log, ec)) return "its log " + log + " was not written";
+  if (fs::file_size(log, ec) == 0) return "its log " + log + " is empty (is the disk full?)";
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last + " (" + log + ")";
 }
 
 }  // namespace
@@ -177,11 +214,40 @@ int run_sweep(const SweepOptions& o) {
   std::size_t next = 0;
   int failures = 0;
   auto last_status = std::chrono::steady_clock::now();
+  struct sigaction action {};
+  action.sa_handler = on_sweep_signal;
+  sigemptyset(&action.sa_mask);
+  for (const int s : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(s, &action, nullptr);
+  // stops every training started (one SIGTERM each: a checkpoint at the end of its iteration)
+  // and waits for them
+  const auto stop_all = [&](const std::string& why) {
+    clear();
+    std::printf("  %s: stopping %zu running training(s), each with a checkpoint\n", why.c_str(), running.size());
+    std::fflush(stdout);
+    for (const auto& [pid, i] : running) ::kill(pid, SIGTERM);
+    for (const auto& [pid, i] : running) {
+      int status = 0;
+      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+      std::printf("  stopped %s at iteration %d\n", jobs[i].dir.c_str(), done_iterations(jobs[i].dir));
+    }
+    running.clear();
+    std::printf("%s: run the same sweep again to resume them\n", name.c_str());
+    std::fflush(stdout);
+  };
   while (next < jobs.size() || !running.empty()) {
+    if (const int s = sweep_signal.load(); s != 0) {
+      stop_all(std::string("signal ") + strsignal(s));
+      return 128 + s;
+    }
     while (next < jobs.size() && static_cast<int>(running.size()) < parallel) {
       const std::size_t i = next++;
       fs::create_directories(fs::path(jobs[i].dir).parent_path());
-      running[spawn(jobs[i].args, jobs[i].dir + ".log")] = i;
+      try {
+        running[spawn(jobs[i].args, jobs[i].dir + ".log", jobs[i].dir)] = i;
+      } catch (const std::runtime_error&) {
+        stop_all("a training could not start");
+        throw;
+      }
       started[i] = std::chrono::steady_clock::now();
       runs[i].state = SweepRun::State::running;
       clear();
@@ -197,7 +263,13 @@ int run_sweep(const SweepOptions& o) {
       runs[i].state = ok ? SweepRun::State::finished : SweepRun::State::failed;
       runs[i].done = progress_rows(jobs[i].dir);
       clear();
-      std::printf("  %s %s\n", ok ? "finished" : "FAILED (see its .log)", jobs[i].dir.c_str());
+      if (ok) {
+        std::printf("  finished %s\n", jobs[i].dir.c_str());
+      } else {
+        const std::string how = WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                                  : std::string("signal ") + strsignal(WTERMSIG(status));
+        std::printf("  FAILED %s (%s): %s\n", jobs[i].dir.c_str(), how.c_str(), log_tail(jobs[i].dir + ".log").c_str());
+      }
       std::fflush(stdout);
       failures += ok ? 0 : 1;
       running.erase(pid);

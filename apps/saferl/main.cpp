@@ -1,7 +1,12 @@
 // saferl: the command-line front end.
 
 #include <CLI/CLI.hpp>
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -73,6 +78,11 @@ void keep_freed_memory() {
 
 int main(int argc, char** argv) {
   keep_freed_memory();
+  // a sweep's training (experiment_commands.cpp): it stops like Ctrl-C when its sweep ends
+  if (const char* parent = std::getenv("SAFERL_SWEEP_PARENT"); parent != nullptr) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (std::to_string(::getppid()) != parent) return 143;  // the sweep ended before this started
+  }
 #ifdef SAFERL_HAVE_MPI
   // MPI only when started by mpirun: a plain run never touches it
   saferl::MpiSession mpi(argc, argv);

@@ -45,7 +45,6 @@ void install_stop_handlers() {
 }
 
 int finish(Trainer& trainer, std::ostream* log, const Communicator& comm) {
-  install_stop_handlers();
   // on a terminal one redrawn line in place of a line per iteration; not under MPI, whose
   // launcher gives each rank a pseudo-terminal even when its own output goes to a file
   std::optional<ProgressBar> bar;
@@ -91,6 +90,9 @@ std::vector<ConfigAssignment> flag_assignments(const TrainOptions& o) {
 }  // namespace
 
 int run_train(const TrainOptions& o, const Communicator& comm) {
+  // before anything is created: a signal while the run is being made stops it once it is whole
+  // (with its checkpoint of iteration 0), never half made
+  install_stop_handlers();
   std::ostream* log = o.quiet || !comm.is_root() ? nullptr : &std::cout;
   auto ranks = [&] { return comm.distributed() ? " on " + std::to_string(comm.size()) + " ranks" : std::string(); };
   if (!o.resume.empty()) {

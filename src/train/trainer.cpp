@@ -1,5 +1,7 @@
 #include "saferl/train/trainer.hpp"
 
+#include <signal.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -115,6 +117,16 @@ void Trainer::create_run() {
   // run stopped at any moment can be resumed.
   const fs::path parent = dir.parent_path();
   if (!parent.empty()) fs::create_directories(parent);
+  // a creation cut off before (its process killed): its half-made directory is removed
+  const std::string prefix = dir.filename().string() + ".creating-";
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(parent.empty() ? fs::path(".") : parent, ec)) {
+    const std::string n = entry.path().filename().string();
+    if (n.rfind(prefix, 0) != 0 || n.size() == prefix.size()) continue;
+    const std::string pid = n.substr(prefix.size());
+    if (pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
+    if (::kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH) fs::remove_all(entry.path(), ec);
+  }
   const fs::path staging = parent / (dir.filename().string() + ".creating-" + std::to_string(::getpid()));
   fs::remove_all(staging);
   fs::create_directory(staging);
@@ -135,7 +147,6 @@ void Trainer::create_run() {
     }
   } catch (...) {
     lock_.reset();
-    std::error_code ec;
     fs::remove_all(staging, ec);
     run_dir_ = dir.string();
     throw;
@@ -362,13 +373,18 @@ void Trainer::build() {
 }
 
 bool Trainer::run(std::ostream* log, const std::atomic<bool>* stop, const std::function<void()>& after_iteration) {
+  // every rank stops after the same iteration: the ranks' requests are summed
+  const auto stop_requested = [&] {
+    double requested = stop != nullptr && stop->load() ? 1.0 : 0.0;
+    if (comm_.distributed()) requested = comm_.sum(requested);
+    return requested > 0.0;
+  };
+  // a stop asked for before the first iteration (while the run was being set up) stops here
+  if (iteration_ < config_.iterations && stop_requested()) return false;
   while (iteration_ < config_.iterations) {
     iterate(log);
     if (after_iteration) after_iteration();
-    // every rank stops after the same iteration: the ranks' requests are summed
-    double requested = stop != nullptr && stop->load() ? 1.0 : 0.0;
-    if (comm_.distributed()) requested = comm_.sum(requested);
-    if (requested > 0.0 && iteration_ < config_.iterations) {
+    if (stop_requested() && iteration_ < config_.iterations) {
       if (iteration_ % config_.checkpoint_every != 0) save_checkpoint();
       return false;
     }

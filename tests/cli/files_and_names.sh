@@ -101,6 +101,57 @@ expect_error "an eval count with a leading zero" "not a decimal number" "$saferl
 expect_error "a comment in a flag's value" "is not one of" "$saferl" train --env 'PointGather # PointCircle' --out never
 [[ ! -e never ]] && pass "refused trainings wrote nothing" || fail "a refused training wrote never/"
 
+# ---- signals: a sweep's trainings are its own; a training stopped while it is being made ----
+printf 'name: long\nenv: PointCircle\niterations: 100000\nset: {batch_size: 4000}\nruns:\n  a: {}\n  b: {}\n' > long.yaml
+"$saferl" sweep long.yaml --seeds 1 --jobs 2 --out signals --status-every 1000 > sweep.log 2>&1 &
+sweep=$!
+for _ in $(seq 1 600); do
+  [[ $(cat signals/long/a-seed0/progress.csv 2>/dev/null | wc -l) -ge 3 && $(cat signals/long/b-seed0/progress.csv 2>/dev/null | wc -l) -ge 3 ]] && break
+  sleep 0.1
+done
+children=$(pgrep -f -- "--out signals/long/" | tr '\n' ' ')
+kill -TERM $sweep
+wait $sweep
+status=$?
+sleep 0.5
+left=$(pgrep -f -- "--out signals/long/" | tr '\n' ' ')
+if [[ $status -eq 143 && -n $children && -z $left ]] && grep -q "stopping 2 running training(s)" sweep.log; then
+  pass "SIGTERM to a sweep stops its trainings and waits for them"
+else
+  fail "sweep SIGTERM: status $status, children [$children], left [$left]: $(tail -3 sweep.log)"
+fi
+for r in a b; do
+  [[ -f signals/long/$r-seed0/checkpoint.bin ]] && "$saferl" eval --run signals/long/$r-seed0 --episodes 1 > /dev/null 2>&1 \
+    && pass "stopped run $r has its checkpoint" || fail "stopped run $r"
+done
+"$saferl" sweep long.yaml --seeds 1 --jobs 2 --out signals --status-every 1000 > sweep2.log 2>&1 &
+sweep=$!
+for _ in $(seq 1 600); do [[ $(pgrep -f -- "--resume signals/long/" | wc -l) -ge 2 ]] && break; sleep 0.1; done
+victim=$(pgrep -f -- "--resume signals/long/a-seed0" | head -1)
+kill -KILL "$victim"
+for _ in $(seq 1 100); do grep -q "FAILED" sweep2.log && break; sleep 0.1; done
+grep -q "FAILED signals/long/a-seed0 (signal Killed)" sweep2.log && pass "a training killed is named with how it ended" \
+  || fail "a killed training: $(grep FAILED sweep2.log)"
+kill -KILL $sweep
+wait $sweep 2>/dev/null
+for _ in $(seq 1 100); do [[ -z $(pgrep -f -- "signals/long/") ]] && break; sleep 0.1; done
+[[ -z $(pgrep -f -- "signals/long/") ]] && pass "a killed sweep's trainings stop too" || fail "orphans: $(pgrep -fa -- signals/long/)"
+
+mkdir -p "early.creating-999999999"
+"$saferl" train --iterations 100000 --batch-size 4000 --threads 1 --out early > early.log 2>&1 &
+pid=$!
+sleep 0.05
+kill -TERM $pid
+wait $pid
+status=$?
+if [[ -d early ]]; then
+  [[ $status -eq 130 && -f early/checkpoint.bin ]] && pass "SIGTERM while a run is made stops it whole (exit 130)" \
+    || fail "early SIGTERM: exit $status, $(ls early)"
+else
+  [[ $status -ne 0 ]] && pass "SIGTERM before the run was made left nothing (exit $status)" || fail "early SIGTERM: exit 0"
+fi
+[[ -z $(compgen -G 'early.creating-*') ]] && pass "no half-made run directory is left" || fail "left: $(compgen -G 'early.creating-*')"
+
 # ---- sweep names ----
 printf 'name: "a\\nb"\nenv: PointCircle\nruns:\n  cpo: {}\n' > newline-name.yaml
 expect_error "a sweep name with a newline" "control character" "$saferl" sweep newline-name.yaml --out sweeps --seeds 1 --set iterations=1 --set batch_size=1000
