@@ -8,6 +8,7 @@
 #include <random>
 
 #include <saferl/rl/sampler.hpp>
+#include <saferl/train/config.hpp>
 #include <saferl/train/bench.hpp>
 
 namespace saferl {
@@ -104,12 +105,12 @@ TEST(Bench, BareSimulatorInSeparateProcesses) {
 // An environment whose reward is the first action it is handed, to see what the sampler hands it.
 class ActionEcho final : public Env {
  public:
-  ActionEcho() {
+  explicit ActionEcho(double low = -1.0, double high = 1.0, int nan_at = 0) : nan_at_(nan_at) {
     spec_.name = "ActionEcho";
     spec_.observation_size = 1;
     spec_.action_size = 1;
-    spec_.action_low = Eigen::VectorXd::Constant(1, -1.0);
-    spec_.action_high = Eigen::VectorXd::Constant(1, 1.0);
+    spec_.action_low = Eigen::VectorXd::Constant(1, low);
+    spec_.action_high = Eigen::VectorXd::Constant(1, high);
     spec_.cost_names = {"none"};
     spec_.max_episode_steps = 10;
   }
@@ -124,6 +125,7 @@ class ActionEcho final : public Env {
     observation.setZero();
     costs.setZero();
     ++t_;
+    if (t_ == nan_at_) observation(0) = std::nan("");
     return StepOutcome{action(0), false, t_ >= 10};
   }
   TorsoState torso() const override { return {}; }
@@ -137,6 +139,7 @@ class ActionEcho final : public Env {
   EnvSpec spec_;
   std::string xml_;
   int t_ = 0;
+  int nan_at_ = 0;  // the step whose observation is NaN (0: none)
 };
 
 // Tests set_clip_actions: by default the environment gets the sample clipped to its box, with
@@ -154,6 +157,41 @@ TEST(Sampler, HandsTheEnvironmentTheClippedOrTheSampledAction) {
     const Eigen::VectorXd sampled = batch.actions.row(0).transpose();
     ASSERT_GT(sampled.cwiseAbs().maxCoeff(), 1.0);
     EXPECT_EQ(batch.rewards, clip ? Eigen::VectorXd(sampled.cwiseMax(-1.0).cwiseMin(1.0)) : sampled);
+  }
+}
+
+// Tests that a training refuses an environment (a plugin's) whose action box has low > high,
+// naming the environment and the dimension, before anything runs.
+TEST(Sampler, AnActionBoxWithLowAboveHighIsRefused) {
+  register_env("TestBadBox", [] { return std::make_unique<ActionEcho>(1.0, -1.0); });
+  TrainConfig c = default_config("TestBadBox");
+  c.env = "TestBadBox";
+  try {
+    validate(c);
+    ADD_FAILURE() << "a box with low > high was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("TestBadBox's action box has low > high (or NaN) in dimension 0"),
+              std::string::npos) << e.what();
+  }
+}
+
+// Tests that an environment's non-finite output stops the batch with the environment and the
+// step named (not "conjugate_gradient: right-hand side is not finite" later).
+TEST(Sampler, ANonFiniteObservationIsNamedWhereItHappens) {
+  GaussianPolicy policy(GaussianPolicySpec{1, 1, {4}, Activation::tanh, 1.0});
+  std::mt19937_64 rng(4);
+  policy.initialize(rng);
+  const ObservationNormalizer normalizer(1);
+  Sampler sampler([] { return std::make_unique<ActionEcho>(-1.0, 1.0, 3); }, CopyRange{0, 1, 1}, 1);
+  Batch batch;
+  try {
+    sampler.sample(policy, normalizer, 3, 7, 20, batch);
+    ADD_FAILURE() << "a NaN observation was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("environment ActionEcho returned a non-finite observation at step 3 of an episode "
+                                         "(copy 0, iteration 7)"),
+              std::string::npos)
+        << e.what();
   }
 }
 

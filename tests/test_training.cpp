@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include <saferl/train/checkpoint.hpp>
+#include <saferl/train/tensorboard.hpp>
 #include <saferl/train/trainer.hpp>
 
 #include "error_message.hpp"
@@ -540,6 +541,36 @@ TEST(Training, DamagedRunFilesAreRefusedOnResumeAndNothingChanges) {
   fs::remove(progress);
   EXPECT_NE(testing::error_message([&] { Trainer::resume(dir); }).find("is missing"), std::string::npos);
   { std::ofstream(progress, std::ios::binary) << good_progress; }
+  // the events file: emptied, or with an iteration's event twice
+  const fs::path events = fs::path(dir) / kTensorBoardFile;
+  const std::string good_events = read(events);
+  { std::ofstream(events, std::ios::binary) << ""; }
+  EXPECT_NE(testing::error_message<std::runtime_error>([&] { Trainer::resume(dir); }).find("is empty"), std::string::npos);
+  {
+    const std::vector<TensorBoardEvent> all = read_tensorboard_events(good_events, "events");
+    ASSERT_GE(all.size(), 4u);
+    std::ofstream(events, std::ios::binary) << good_events << tensorboard_scalars(1.0, 2, all[3].scalars);
+  }
+  EXPECT_NE(testing::error_message<std::runtime_error>([&] { Trainer::resume(dir); }).find("a duplicated or missing step"),
+            std::string::npos);
+  { std::ofstream(events, std::ios::binary) << good_events; }
+  // a checkpoint whose counters do not belong together
+  {
+    const fs::path ck = fs::path(dir) / "checkpoint.bin";
+    const std::string good_checkpoint = read(ck);
+    CheckpointData data = read_checkpoint(ck.string());
+    data["env_steps"](0) = 0;
+    write_checkpoint(ck.string(), data);
+    EXPECT_NE(testing::error_message<std::runtime_error>([&] { Trainer::resume(dir); })
+                  .find("counts 0 environment steps at iteration 4"),
+              std::string::npos);
+    data["iteration"](0) = 1000000;
+    data["env_steps"](0) = 1000000.0 * 2000;
+    write_checkpoint(ck.string(), data);
+    EXPECT_NE(testing::error_message<std::runtime_error>([&] { load_trained_policy(dir); }).find("past the run's 6"),
+              std::string::npos);
+    { std::ofstream(ck, std::ios::binary) << good_checkpoint; }
+  }
   for (const std::string& text : {std::string(), good_config.substr(0, good_config.find("\ntarget_kl") + 1)}) {
     { std::ofstream(config, std::ios::binary) << text; }
     const std::string message = testing::error_message([&] { Trainer::resume(dir); });

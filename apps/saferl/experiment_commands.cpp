@@ -649,7 +649,9 @@ int run_report(const ReportOptions& o) {
            << html_escaped(read_file((fs::path(dir) / "config.yaml").string())) << "</pre>\n</details>\n";
   page << "</body>\n</html>\n";
   write_file_atomically(o.out, page.str());
-  std::printf("wrote %s: %zu label(s), %zu run(s)\n", o.out.c_str(), groups.size(), o.runs.size());
+  std::size_t run_count = 0;  // a shell glob also brings the runs' .log files: directories only
+  for (const std::string& dir : o.runs) run_count += fs::is_directory(dir) ? 1 : 0;
+  std::printf("wrote %s: %zu label(s), %zu run(s)\n", o.out.c_str(), groups.size(), run_count);
   return 0;
 }
 

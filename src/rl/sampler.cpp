@@ -134,6 +134,15 @@ void Sampler::sample(const GaussianPolicy& policy, const ObservationNormalizer& 
       // batch keeps the sample
       clipped = clip_actions_ ? Eigen::VectorXd(action.cwiseMax(spec.action_low).cwiseMin(spec.action_high)) : action;
       const StepOutcome s = env.step(clipped, next, costs);
+      // an environment's output (a plugin's may go wrong) is finite, or the batch is refused here,
+      // named, instead of failing far away in the update (an observation after a terminal step,
+      // which nothing reads, may be what ended the episode: a simulation that diverged)
+      const bool bad_observation = !s.terminated && !next.allFinite();
+      if (bad_observation || !std::isfinite(s.reward) || !costs.allFinite())
+        throw std::runtime_error("environment " + spec.name + " returned a non-finite " +
+                                 (bad_observation ? "observation" : !std::isfinite(s.reward) ? "reward" : "cost") +
+                                 " at step " + std::to_string(episode_length + 1) + " of an episode (copy " +
+                                 std::to_string(range_.first + i) + ", iteration " + std::to_string(iteration) + ")");
       batch.rewards(col) = s.reward;
       batch.costs.col(col) = costs;
       episode_return += s.logged_reward();

@@ -762,6 +762,16 @@ void validate(TrainConfig& config) {
                                 " limit(s)");
   }
   const EnvSpec spec = run_env_spec(config);
+  // an environment's own description (a plugin's may be wrong): an action box with low <= high
+  if (spec.action_low.size() != spec.action_size || spec.action_high.size() != spec.action_size)
+    throw std::invalid_argument("env: " + config.env + " gives an action box of " + std::to_string(spec.action_low.size()) +
+                                " and " + std::to_string(spec.action_high.size()) + " bounds for " +
+                                std::to_string(spec.action_size) + " actions");
+  for (int j = 0; j < spec.action_size; ++j)
+    if (!(spec.action_low(j) <= spec.action_high(j)))
+      throw std::invalid_argument("env: " + config.env + "'s action box has low > high (or NaN) in dimension " +
+                                  std::to_string(j) + ": [" + std::to_string(spec.action_low(j)) + ", " +
+                                  std::to_string(spec.action_high(j)) + "]");
   if (config.saute)
     for (double d : config.cost_limit)
       if (!(d > 0.0)) throw std::invalid_argument("saute: the cost limits are its budgets and must be > 0");

@@ -170,8 +170,25 @@ std::vector<TensorBoardEvent> read_tensorboard_events(std::string_view bytes, co
 std::string tensorboard_keep_until(std::string_view bytes, std::int64_t last_step, const std::string& name) {
   std::string out;
   const std::vector<Record> all = records(bytes, name);
-  for (std::size_t i = 0; i < all.size(); ++i)
-    if (parse(all[i], i, name).step() <= last_step) out.append(bytes.substr(all[i].begin, all[i].end - all[i].begin));
+  // as saferl writes it: the file version first, then one event per iteration, in order
+  if (all.empty()) throw std::runtime_error(name + " is empty");
+  if (!parse(all[0], 0, name).has_file_version())
+    throw std::runtime_error(name + " does not start with an events file's version record");
+  std::int64_t next = 1;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const std::int64_t step = parse(all[i], i, name).step();
+    if (step > last_step) continue;
+    if (step >= 1) {
+      if (step != next)
+        throw std::runtime_error(name + " has the event of iteration " + std::to_string(step) + " where iteration " +
+                                 std::to_string(next) + "'s belongs (a duplicated or missing step)");
+      ++next;
+    }
+    out.append(bytes.substr(all[i].begin, all[i].end - all[i].begin));
+  }
+  if (next != last_step + 1)
+    throw std::runtime_error(name + " holds the events of iterations 1.." + std::to_string(next - 1) + " of the checkpoint's " +
+                             std::to_string(last_step));
   return out;
 }
 

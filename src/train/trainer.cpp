@@ -89,6 +89,23 @@ TrainConfig parse_run_config(const std::string& text, const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// a checkpoint's counters as saferl writes them: at most the run's iterations, and env_steps the
+// iterations' batches
+void check_checkpoint_counters(int iteration, std::int64_t env_steps, const TrainConfig& config, const std::string& path,
+                               bool within_iterations) {
+  if (within_iterations && iteration > config.iterations)
+    throw std::runtime_error(path + " is at iteration " + std::to_string(iteration) + ", past the run's " +
+                             std::to_string(config.iterations) + " (config.yaml): the two do not belong together");
+  if (env_steps != static_cast<std::int64_t>(iteration) * config.batch_size)
+    throw std::runtime_error(path + " counts " + std::to_string(env_steps) + " environment steps at iteration " +
+                             std::to_string(iteration) + " of batch_size " + std::to_string(config.batch_size) +
+                             ": it is damaged, or not this run's");
+}
+
+}  // namespace
+
 TrainConfig read_run_config(const std::string& run_dir) {
   const std::string path = (fs::path(run_dir) / "config.yaml").string();
   return parse_run_config(read_file(path), path);
@@ -993,6 +1010,8 @@ void Trainer::load_checkpoint(const std::string& bytes) {
   }
   const int iteration = static_cast<int>(checkpoint_integer(data, "iteration", 0, 1000000000));
   const std::int64_t env_steps = checkpoint_integer(data, "env_steps", 0, kMaxCounter);
+  // (resume names an --iterations below the checkpoint's itself)
+  check_checkpoint_counters(iteration, env_steps, config_, (fs::path(run_dir_) / "checkpoint.bin").string(), false);
 
   policy_->set_parameters(policy);
   auto load_fit = [&](const std::string& name, Mlp& net, Adam& adam) {
@@ -1027,6 +1046,8 @@ TrainedPolicy load_trained_policy(const std::string& run_dir) {
                            checkpoint_finite(data, "normalizer.variance", spec.observation_size, true),
                            checkpoint_finite(data, "normalizer.count", 1, true)(0));
   out.iteration = static_cast<int>(checkpoint_integer(data, "iteration", 0, 1000000000));
+  check_checkpoint_counters(out.iteration, checkpoint_integer(data, "env_steps", 0, kMaxCounter), out.config,
+                            (fs::path(run_dir) / "checkpoint.bin").string(), true);
   return out;
 }
 

@@ -54,7 +54,9 @@ struct TensorBoardEvent {
 std::vector<TensorBoardEvent> read_tensorboard_events(std::string_view bytes, const std::string& name);
 
 // the file's records without the events of steps after `last_step` (what a resumed run keeps; the
-// records themselves are copied byte for byte); throws as read_tensorboard_events
+// records themselves are copied byte for byte); throws as read_tensorboard_events, and when the
+// file is not as saferl writes it: empty, without its version record first, or without exactly
+// one event for each step 1..last_step in order
 std::string tensorboard_keep_until(std::string_view bytes, std::int64_t last_step, const std::string& name);
 
 // the seconds since the epoch, as TensorBoard's wall_time
