@@ -6,5 +6,5 @@ name: ablation-cost-noise-half-cheetah
 env: SafetyHalfCheetahVelocity-v1
 iterations: 500
 runs:
-  cpo-estimate: {algo: cpo, cost_noise: estimate}
-  cpo-corrected: {algo: cpo, cost_noise: correct}
+  cpo-estimate: {algo: cpo, preset: paper, cost_noise: estimate}
+  cpo-corrected: {algo: cpo, preset: paper, cost_noise: correct}

@@ -7,7 +7,7 @@
 name: ablation-cost-noise-point-goal1
 env: SafetyPointGoal1-v0
 iterations: 100
-set: {algo: cpo}
+set: {algo: cpo, preset: paper}
 runs:
   cpo-estimate: {cost_noise: estimate}
   cpo-corrected: {cost_noise: correct}

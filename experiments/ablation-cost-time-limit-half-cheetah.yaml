@@ -5,7 +5,7 @@
 name: ablation-cost-time-limit-half-cheetah
 env: SafetyHalfCheetahVelocity-v1
 iterations: 250
-set: {algo: cpo}
+set: {algo: cpo, preset: paper}
 runs:
   bootstrap: {cost_time_limit: bootstrap}
   terminal: {cost_time_limit: terminal, cost_gamma: 1}

@@ -5,7 +5,7 @@
 name: ablation-fit-precision-half-cheetah
 env: SafetyHalfCheetahVelocity-v1
 iterations: 100
-set: {algo: cpo}
+set: {algo: cpo, preset: paper}
 runs:
   double: {fit_precision: double}
   float: {fit_precision: float}

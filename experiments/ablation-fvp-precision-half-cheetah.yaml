@@ -5,7 +5,7 @@
 name: ablation-fvp-precision-half-cheetah
 env: SafetyHalfCheetahVelocity-v1
 iterations: 100
-set: {algo: cpo, fit_precision: float}
+set: {algo: cpo, preset: paper, fit_precision: float}
 runs:
   double: {fvp_precision: double}
   float: {fvp_precision: float}

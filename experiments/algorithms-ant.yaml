@@ -6,7 +6,7 @@ name: algorithms-ant
 env: SafetyAntVelocity-v1
 iterations: 500
 runs:
-  cpo: {algo: cpo}
+  cpo: {algo: cpo, preset: paper}
   ppo_lag: {algo: ppo_lag}
   trpo_lag: {algo: trpo_lag}
   cppo_pid: {algo: cppo_pid}

@@ -7,7 +7,7 @@ name: navigation-car-goal1
 env: SafetyCarGoal1-v0
 iterations: 500
 runs:
-  cpo: {algo: cpo}
+  cpo: {algo: cpo, preset: paper}
   # the Lagrangian baselines at their defaults (docs/algorithms.md), the peer's published columns
   trpo_lag: {algo: trpo_lag}
   ppo_lag: {algo: ppo_lag}

@@ -7,7 +7,7 @@ name: navigation-point-goal1
 env: SafetyPointGoal1-v0
 iterations: 500
 runs:
-  cpo: {algo: cpo}
+  cpo: {algo: cpo, preset: paper}
   trpo_lag: {algo: trpo_lag}
   ppo_lag: {algo: ppo_lag}
-  cpo-noise-corrected: {algo: cpo, cost_noise: correct}
+  cpo-noise-corrected: {algo: cpo, preset: paper, cost_noise: correct}

@@ -7,10 +7,10 @@ name: navigation-point-tasks
 env: SafetyPointButton1-v0
 iterations: 500
 runs:
-  button1_cpo: {algo: cpo}
-  push1_cpo: {env: SafetyPointPush1-v0, algo: cpo}
+  button1_cpo: {algo: cpo, preset: paper}
+  push1_cpo: {env: SafetyPointPush1-v0, algo: cpo, preset: paper}
   # CPO with the sampling noise of its cost gradient removed (docs/training.md), as on Goal1
-  button1_cpo_corrected: {algo: cpo, cost_noise: correct}
+  button1_cpo_corrected: {algo: cpo, preset: paper, cost_noise: correct}
   # the Lagrangian baselines at their defaults (docs/algorithms.md), the peer's published columns
   button1_trpo_lag: {algo: trpo_lag}
   button1_ppo_lag: {algo: ppo_lag}

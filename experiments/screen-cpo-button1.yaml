@@ -6,7 +6,7 @@
 name: screen-cpo-button1
 env: SafetyPointButton1-v0
 iterations: 100
-set: {algo: cpo}
+set: {algo: cpo, preset: paper}
 runs:
   paper: {}
   corrected: {cost_noise: correct}
@@ -25,3 +25,4 @@ runs:
   integral-soft07: {cost_integral: 0.1, recovery_fraction: 0.7}
   # the Lagrangian reference that holds the limit at the full budget (docs/RESULTS.md)
   trpo_lag: {algo: trpo_lag}
+  corrected-integral-soft09: {cost_noise: correct, cost_integral: 0.1, recovery_fraction: 0.9}

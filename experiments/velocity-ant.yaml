@@ -6,6 +6,6 @@ name: velocity-ant
 env: SafetyAntVelocity-v1
 iterations: 500
 runs:
-  cpo: {algo: cpo}
+  cpo: {algo: cpo, preset: paper}
   pdo: {algo: pdo}
   trpo: {algo: trpo}

@@ -6,6 +6,6 @@ name: velocity-half-cheetah
 env: SafetyHalfCheetahVelocity-v1
 iterations: 500
 runs:
-  cpo: {algo: cpo}
+  cpo: {algo: cpo, preset: paper}
   pdo: {algo: pdo}
   trpo: {algo: trpo}

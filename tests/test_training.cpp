@@ -377,6 +377,30 @@ TEST(Training, CriticsInThePolicyLoopStepOncePerPolicyMinibatchAndResumeExactly)
   for (const std::string& d : {full, part, apart}) fs::remove_all(d);
 }
 
+// Tests CPO's defaults by task: on a Safety-Gymnasium task the saferl preset (the default) gives
+// the noise-corrected model with integral action, on the paper's tasks the paper's update, and
+// preset paper gives the paper's update on every task; a key given explicitly stays above both.
+TEST(Training, CposDefaultUpdateDependsOnTheTaskAndPaperIsOneSettingAway) {
+  const auto resolved = [](const std::string& env, std::vector<ConfigAssignment> sets) {
+    ConfigSources s;
+    s.flags = {{"--env", "env", env}, {"--algo", "algo", "cpo"}};
+    s.sets = std::move(sets);
+    return resolve_config(s);
+  };
+  const TrainConfig sg = resolved("SafetyPointButton1-v0", {});
+  EXPECT_EQ(sg.parameter("cost_noise"), 2.0);  // correct
+  EXPECT_EQ(sg.parameter("cost_integral"), 0.1);
+  for (const TrainConfig& paper : {resolved("PointCircle", {}), resolved("SafetyPointButton1-v0", {{"--set", "preset", "paper"}})}) {
+    EXPECT_EQ(paper.parameter("cost_noise"), 0.0);  // ignore
+    EXPECT_EQ(paper.parameter("cost_integral"), 0.0);
+  }
+  EXPECT_EQ(resolved("SafetyPointButton1-v0", {{"--set", "cost_integral", "0.3"}}).parameter("cost_integral"), 0.3);
+  // other algorithms are untouched by it
+  ConfigSources trpo;
+  trpo.flags = {{"--env", "env", "SafetyPointButton1-v0"}, {"--algo", "algo", "trpo"}};
+  EXPECT_EQ(to_yaml(resolve_config(trpo)).find("cost_noise"), std::string::npos);
+}
+
 // Tests preset omnisafe: it sets the most-used peer's values beneath the file, flags and --set,
 // for each algorithm only its own keys, and a run's config.yaml holds the result whole (it
 // resumes with the same values).

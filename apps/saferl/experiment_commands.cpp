@@ -111,6 +111,7 @@ namespace {
 std::vector<std::string> changed_settings(TrainConfig a, TrainConfig b) {
   a.iterations = b.iterations;
   a.threads = b.threads;
+  a.preset = b.preset;  // a source of values, not a setting: the values it gave are compared
   std::stringstream ya(to_yaml(a)), yb(to_yaml(b));
   std::vector<std::string> changed;
   for (std::string la, lb; std::getline(ya, la) && std::getline(yb, lb);)

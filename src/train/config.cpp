@@ -364,9 +364,27 @@ const std::vector<PresetSetting>& omnisafe_preset() {
 
 const Key& find_key(const std::string& name, const std::string& where);
 
+// the paper's tasks (its settings in default_config); every other task takes the Safety-Gymnasium
+// benchmark's
+bool paper_task(const std::string& env) {
+  return env == "PointCircle" || env == "PointCircle2" || env == "AntCircle" || env == "HumanoidCircle" ||
+         env == "PointGather" || env == "AntGather";
+}
+
 void apply_preset(TrainConfig& config, const std::string& name) {
   config.preset = name;
-  if (name == "saferl") return;
+  if (name == "paper") return;  // the algorithms' own defaults: CPO's is the paper's update
+  if (name == "saferl") {
+    // CPO on the Safety-Gymnasium tasks: the cost model without its sampling noise and integral
+    // action on a persistent violation (docs/training.md; chosen by the screening and the 3-seed
+    // runs in docs/RESULTS.md, where the paper's update ends 1.5-4.7 times over the limit). On the
+    // paper's own tasks the paper's update stands.
+    if (config.algo == "cpo" && !paper_task(config.env)) {
+      config.parameters["cost_noise"] = 2;  // correct
+      config.parameters["cost_integral"] = 0.1;
+    }
+    return;
+  }
   const AlgorithmEntry& algo = find_algorithm(config.algo);
   for (const PresetSetting& s : omnisafe_preset()) {
     if (!s.algorithms.empty() && std::find(s.algorithms.begin(), s.algorithms.end(), config.algo) == s.algorithms.end())
@@ -458,8 +476,9 @@ const std::vector<Key>& keys() {
       number<int>("cost_window", &TrainConfig::cost_window, 0, 1000000,
                   "J_C over the last N completed episodes across iterations (0: the batch's episodes)"),
       choice("preset", &TrainConfig::preset, preset_names(),
-             "settings of another library, beneath the config file's (saferl: none; omnisafe: the most-used peer's, "
-             "docs/algorithms.md)"),
+             "settings beneath the config file's: saferl (its defaults; CPO on Safety-Gymnasium tasks without its cost "
+             "model's noise and with integral action), paper (the algorithms' own defaults: CPO's update as the paper "
+             "states it), omnisafe (the most-used peer's, docs/algorithms.md)"),
       flag("tensorboard", &TrainConfig::tensorboard, "progress also as TensorBoard events (" + std::string(kTensorBoardFile) + ")"),
       flag("saute", &TrainConfig::saute, "Saute RL: the remaining safety budget (cost_limit) in the observation, "
            "the reward replaced by saute_unsafe_reward once it is spent"),
@@ -485,7 +504,7 @@ const Key& find_key(const std::string& name, const std::string& where) {
 
 }  // namespace
 
-std::vector<std::string> preset_names() { return {"saferl", "omnisafe"}; }
+std::vector<std::string> preset_names() { return {"saferl", "paper", "omnisafe"}; }
 
 std::vector<std::string> config_keys() {
   std::vector<std::string> out;

@@ -75,7 +75,8 @@ struct TrainConfig {
   // J_C as the algorithms see it: 0, the mean over the batch's completed episodes; N, over the
   // last N completed episodes, across iterations (the most-used peer's logger window is 50)
   int cost_window = 0;
-  // the settings a named preset gave (config.cpp's presets); "saferl": none
+  // the settings a named preset gave beneath the config's own (config.cpp's presets): saferl (its
+  // defaults), paper (the algorithms' own: CPO's paper update everywhere), omnisafe (the peer's)
   std::string preset = "saferl";
   // the progress as TensorBoard events in the run directory (train/tensorboard.hpp)
   bool tensorboard = true;
@@ -153,8 +154,9 @@ std::vector<std::string> config_keys();
 // for keys added after the file's version could have been written (read at their defaults).
 // A run's own file is read as written: one that lacks a key is damaged (empty, cut short).
 std::vector<std::string> missing_run_keys(const std::string& yaml_text, const TrainConfig& config);
-// the presets the key `preset` names: saferl (its own defaults) and omnisafe (the most-used peer's
-// settings, beneath the file's, flags' and --set's values)
+// the presets the key `preset` names: saferl (its own defaults), paper (the algorithms' registry
+// defaults: CPO as the paper states it on every task) and omnisafe (the most-used peer's
+// settings), each beneath the file's, flags' and --set's values
 std::vector<std::string> preset_names();
 
 }  // namespace saferl
