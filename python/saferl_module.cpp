@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <mujoco/mujoco.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <mutex>
@@ -105,7 +106,16 @@ class PyEnv {
 class PyVecEnv {
  public:
   PyVecEnv(const std::string& name, int copies, int threads) : pool_(checked_threads(copies, threads)) {
-    for (int i = 0; i < copies; ++i) envs_.push_back(saferl::make_env(name));
+    // refused before allocating what the machine cannot hold (MuJoCo's allocation error would end
+    // the interpreter)
+    envs_.push_back(saferl::make_env(name));
+    const double bytes = static_cast<double>(copies) * static_cast<double>(envs_.front()->memory_bytes());
+    const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+    if (memory > 0 && bytes > memory)
+      throw std::invalid_argument("make_vec: " + std::to_string(copies) + " copies of " + name + " need about " +
+                                  std::to_string(static_cast<long long>(bytes / (1 << 20))) + " MiB, more than this "
+                                  "machine's " + std::to_string(static_cast<long long>(memory / (1 << 20))) + " MiB");
+    for (int i = 1; i < copies; ++i) envs_.push_back(saferl::make_env(name));
     const saferl::EnvSpec& spec = envs_.front()->spec();
     obs_.resize(copies, spec.observation_size);
     final_obs_.resize(copies, spec.observation_size);
@@ -117,14 +127,20 @@ class PyVecEnv {
 
   // copy i is reset with seed + i (or continues its own stream without a seed)
   Eigen::MatrixXd reset(std::optional<std::uint64_t> seed) {
-    py::gil_scoped_release release;
-    const int d = static_cast<int>(obs_.cols());
-    pool_.run(envs_.size(), [&](std::size_t i, std::size_t) {
-      Eigen::VectorXd o(d);
-      if (seed) envs_[i]->reset(*seed + i, o); else envs_[i]->reset(o);
-      obs_.row(static_cast<Eigen::Index>(i)) = o.transpose();
-    });
-    return obs_;
+    Eigen::MatrixXd out;
+    {
+      py::gil_scoped_release release;
+      // one caller at a time (two Python threads may share a vector env; its pool is not reentrant)
+      const std::lock_guard<std::mutex> lock(mutex_);
+      const int d = static_cast<int>(obs_.cols());
+      pool_.run(envs_.size(), [&](std::size_t i, std::size_t) {
+        Eigen::VectorXd o(d);
+        if (seed) envs_[i]->reset(*seed + i, o); else envs_[i]->reset(o);
+        obs_.row(static_cast<Eigen::Index>(i)) = o.transpose();
+      });
+      out = obs_;
+    }
+    return out;
   }
 
   py::tuple step(const Eigen::MatrixXd& actions) {
@@ -133,8 +149,12 @@ class PyVecEnv {
       throw std::invalid_argument("step: actions must be " + std::to_string(n) + " x " +
                                   std::to_string(envs_.front()->spec().action_size) + ", got " +
                                   std::to_string(actions.rows()) + " x " + std::to_string(actions.cols()));
+    Eigen::MatrixXd obs, final_obs, costs;
+    Eigen::VectorXd rewards;
+    std::vector<bool> terminated, truncated;
     {
       py::gil_scoped_release release;
+      const std::lock_guard<std::mutex> lock(mutex_);  // as reset()
       const int d = static_cast<int>(obs_.cols()), m = static_cast<int>(costs_.cols());
       pool_.run(envs_.size(), [&](std::size_t i, std::size_t) {
         const auto r = static_cast<Eigen::Index>(i);
@@ -150,8 +170,15 @@ class PyVecEnv {
         }
         obs_.row(r) = o.transpose();
       });
+      // the results copied out under the lock, for this caller
+      obs = obs_;
+      final_obs = final_obs_;
+      costs = costs_;
+      rewards = rewards_;
+      terminated = terminated_;
+      truncated = truncated_;
     }
-    return py::make_tuple(obs_, rewards_, costs_, terminated_, truncated_, final_obs_);
+    return py::make_tuple(obs, rewards, costs, terminated, truncated, final_obs);
   }
 
   const saferl::EnvSpec& spec() const { return envs_.front()->spec(); }
@@ -166,6 +193,7 @@ class PyVecEnv {
   std::vector<std::unique_ptr<saferl::Env>> envs_;
   // kept between steps: one step of N cheap copies is short beside starting threads
   saferl::ThreadPool pool_;
+  std::mutex mutex_;
   Eigen::MatrixXd obs_, final_obs_, costs_;
   Eigen::VectorXd rewards_;
   std::vector<bool> terminated_, truncated_;

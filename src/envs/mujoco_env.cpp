@@ -143,6 +143,16 @@ void MujocoEnv::check_model() {
 
 MujocoEnv::~MujocoEnv() { mj_deleteData(d_); }
 
+std::size_t MujocoEnv::memory_bytes() const {
+  // mjData's main buffer and its stack (counted in bytes as narena since MuJoCo 3), and this object
+#if mjVERSION_HEADER >= 300
+  const std::size_t stack = static_cast<std::size_t>(d_->narena);
+#else
+  const std::size_t stack = static_cast<std::size_t>(d_->nstack) * sizeof(mjtNum);
+#endif
+  return static_cast<std::size_t>(d_->nbuffer) + stack + sizeof(*this);
+}
+
 void MujocoEnv::reset(std::uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) {
   rng_.seed(seed);
   reset(observation);

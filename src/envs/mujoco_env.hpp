@@ -46,6 +46,7 @@ class MujocoEnv : public Env {
   std::shared_ptr<const mjModel> model() const { return model_; }
   const mjModel* simulation_model() const final { return m_; }
   const mjData* simulation_data() const final { return d_; }
+  std::size_t memory_bytes() const final;
 
  protected:
   // spec.frame_skip and spec.timestep are checked against the model

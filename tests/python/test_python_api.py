@@ -240,6 +240,36 @@ def test_vector_env_equals_single_environments_with_autoreset():
         saferl.make_vec(name, 0)
 
 
+def test_vector_env_stepped_from_two_threads_and_too_many_copies():
+    """Tests that one make_vec stepped from two Python threads at once finishes (each call has the
+    vector env to itself: before, the threads deadlocked in its thread pool) with results of the
+    right shapes, and that a number of copies this machine cannot hold is refused with a Python
+    exception before anything is allocated (MuJoCo's allocation error ended the interpreter)."""
+    import threading
+
+    vec = saferl.make_vec("SafetyPointGoal1-v0", 4, threads=2)
+    first, _ = vec.reset(seed=1)
+    errors, shapes = [], []
+
+    def run():
+        try:
+            for _ in range(200):
+                obs, reward, *_ = vec.step(np.zeros((4, 2)))
+                shapes.append((obs.shape, reward.shape))
+        except Exception as e:  # noqa: BLE001 - the test reports whatever a thread met
+            errors.append(e)
+
+    threads = [threading.Thread(target=run) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=120)
+    assert not any(t.is_alive() for t in threads), "stepping from two threads did not finish"
+    assert not errors and len(shapes) == 400 and set(shapes) == {(first.shape, (4,))}
+    with pytest.raises(ValueError, match="more than this machine's"):
+        saferl.make_vec("SafetyAntVelocity-v1", 10**7)
+
+
 class SpeedLimitTask:
     """A task that exists only in Python: a point on a line paid its speed to the right, with a
     cost at every step faster than 0.5; 50 steps an episode."""

@@ -108,6 +108,9 @@ class Env {
   // for one that has none, e.g. a user's task not on MuJoCo), and the shapes that show its
   // constraint where the model has none.
   virtual const mjModel_* simulation_model() const { return nullptr; }
+  // the memory one more copy of this environment takes, in bytes (its simulator's data; 0 when not
+  // known), for refusing a vector of copies the machine cannot hold before allocating it
+  virtual std::size_t memory_bytes() const { return 0; }
   virtual const mjData_* simulation_data() const { return nullptr; }
   virtual std::vector<RenderMarker> markers() const { return {}; }
 };
