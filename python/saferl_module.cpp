@@ -244,11 +244,27 @@ class PyObjectEnv final : public saferl::Env {
     if (out.size() != 6)
       throw std::invalid_argument(spec_.name + ": step must return (obs, reward, cost, terminated, truncated, info)");
     read_observation(out[0]);
+    // each field of the step's tuple checked by name before it is read (pybind's own message,
+    // "Unable to cast", names neither the task nor the field)
+    const auto number = [&](std::size_t k, const char* what) {
+      const py::handle v = out[k];
+      if (!py::isinstance<py::float_>(v) && !py::isinstance<py::int_>(v) && !py::hasattr(v, "__float__"))
+        throw py::type_error(spec_.name + ": step's " + what + " must be a number, got " +
+                             std::string(py::str(py::type::of(v).attr("__name__"))));
+      return py::float_(v).cast<double>();
+    };
+    const auto flag = [&](std::size_t k, const char* what) {
+      const py::handle v = out[k];
+      if (!py::isinstance<py::bool_>(v) && !py::isinstance<py::int_>(v) && !py::hasattr(v, "__bool__"))
+        throw py::type_error(spec_.name + ": step's " + what + " must be a bool, got " +
+                             std::string(py::str(py::type::of(v).attr("__name__"))));
+      return py::bool_(v).cast<bool>();
+    };
     saferl::StepOutcome s;
-    s.reward = out[1].cast<double>();
-    costs(0) = out[2].cast<double>();
-    s.terminated = out[3].cast<bool>();
-    s.truncated = out[4].cast<bool>() || ++steps_ >= spec_.max_episode_steps;
+    s.reward = number(1, "reward");
+    costs(0) = number(2, "cost");
+    s.terminated = flag(3, "terminated");
+    s.truncated = flag(4, "truncated") || ++steps_ >= spec_.max_episode_steps;
     if (!std::isfinite(s.reward) || !std::isfinite(costs(0)))
       throw std::runtime_error(spec_.name + ": step returned a non-finite reward or cost");
     observation = obs_;
@@ -343,6 +359,9 @@ py::dict run_trainer(saferl::Trainer& trainer, const py::object& callback) {
     }
     if (!callback.is_none()) {
       const py::object keep = callback(last_progress_row(trainer.run_dir()));
+      if (!keep.is_none() && !py::isinstance<py::bool_>(keep))
+        throw py::type_error("train's callback must return True, False or None (False stops the run), got " +
+                             std::string(py::str(py::type::of(keep).attr("__name__"))));
       stop = !keep.is_none() && !keep.cast<bool>();
     }
     if (stop && trainer.iteration() < trainer.config().iterations) {

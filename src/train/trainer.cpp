@@ -126,6 +126,9 @@ void Trainer::create_run() {
   if (fs::exists(dir / "checkpoint.bin") || fs::exists(dir / "progress.csv"))
     throw std::invalid_argument("run directory " + run_dir_ + " already holds a run: resume it with --resume " +
                                 run_dir_ + ", or choose another --out");
+  if (fs::is_symlink(dir))
+    throw std::invalid_argument("--out " + run_dir_ + " is a symbolic link: a run is made in place of a new directory; "
+                                "name the directory itself (" + fs::read_symlink(dir).string() + ") or a new one");
   if (fs::exists(dir) && (!fs::is_directory(dir) || !fs::is_empty(dir)))
     throw std::invalid_argument("--out " + run_dir_ + " exists and is not an empty directory: choose another --out");
   // The run is made whole in a directory of its own and renamed into place: a second process

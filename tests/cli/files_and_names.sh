@@ -152,6 +152,10 @@ else
 fi
 [[ -z $(compgen -G 'early.creating-*') ]] && pass "no half-made run directory is left" || fail "left: $(compgen -G 'early.creating-*')"
 
+mkdir -p empty-target && ln -s "$PWD/empty-target" link-out
+expect_error "train --out a symbolic link" "is a symbolic link" "$saferl" train --out link-out --iterations 1
+[[ -z $(ls empty-target) ]] && pass "the link's target is untouched" || fail "train wrote through a link: $(ls empty-target)"
+
 # ---- sweep names ----
 printf 'name: "a\\nb"\nenv: PointCircle\nruns:\n  cpo: {}\n' > newline-name.yaml
 expect_error "a sweep name with a newline" "control character" "$saferl" sweep newline-name.yaml --out sweeps --seeds 1 --set iterations=1 --set batch_size=1000

@@ -313,6 +313,27 @@ def test_cpo_holds_its_limit_on_a_python_task(tmp_path):
         saferl.register("PointCircle", SpeedLimitTask)
 
 
+class StringRewardTask(SpeedLimitTask):
+    """SpeedLimitTask whose step returns its reward as a str (a user's mistake)."""
+
+    def step(self, action):
+        obs, reward, cost, terminated, truncated, info = super().step(action)
+        return obs, str(reward), cost, terminated, truncated, info
+
+
+def test_a_python_task_or_callback_of_the_wrong_type_is_named(tmp_path):
+    """Tests that a registered task whose step returns a reward that is not a number, and a train
+    callback that returns something other than True, False or None, are refused with a TypeError
+    naming the task and the field (pybind's own message said only "Unable to cast")."""
+    saferl.register("StringReward", StringRewardTask, max_episode_steps=50)
+    config = {"iterations": 2, "batch_size": 200, "envs": 1, "cost_limit": [10], "shaping": False}
+    with pytest.raises(TypeError, match="StringReward: step's reward must be a number, got str"):
+        saferl.train(env="StringReward", config=config, out=str(tmp_path / "s"))
+    saferl.register("SpeedLimit2", SpeedLimitTask, max_episode_steps=50)
+    with pytest.raises(TypeError, match="callback must return True, False or None"):
+        saferl.train(env="SpeedLimit2", config=config, out=str(tmp_path / "c"), callback=lambda row: "yes")
+
+
 def test_a_plain_gymnasium_environment_trains_with_a_cost_added(tmp_path):
     """Tests WithCost: Gymnasium's Pendulum with a cost function (1 on every step whose next
     angular velocity exceeds 0.5 rad/s in size): the wrapper's costs are the function's values
