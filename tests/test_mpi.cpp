@@ -9,14 +9,14 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include <saferl/mpi.hpp>
 #include <saferl/train/trainer.hpp>
+
+#include "progress_rows.hpp"
 
 namespace saferl {
 namespace {
@@ -45,20 +45,8 @@ TrainConfig small_config(int iterations) {
 
 // a progress.csv column's values, row by row
 std::vector<double> progress_column(const std::string& dir, const std::string& name) {
-  std::ifstream in(fs::path(dir) / "progress.csv");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string f; std::getline(hs, f, ',');) header.push_back(f);
-  const auto column = static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   std::vector<double> out;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::string f;
-    for (std::size_t i = 0; i <= column && std::getline(ls, f, ','); ++i) {}
-    out.push_back(std::stod(f));
-  }
+  for (const testing::Row& r : testing::read_progress(dir)) out.push_back(r.number(name));
   return out;
 }
 

@@ -14,6 +14,7 @@
 #include <saferl/train/trainer.hpp>
 
 #include "error_message.hpp"
+#include "progress_rows.hpp"
 #include "temp_dir.hpp"
 
 namespace saferl {
@@ -22,28 +23,8 @@ namespace fs = std::filesystem;
 
 using testing::temp_dir;
 
-struct Row {
-  std::map<std::string, std::string> fields;
-  double number(const std::string& key) const { return std::stod(fields.at(key)); }
-};
-
-std::vector<Row> read_progress(const std::string& dir) {
-  std::ifstream in(fs::path(dir) / "progress.csv");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string f; std::getline(hs, f, ',');) header.push_back(f);
-  std::vector<Row> rows;
-  while (std::getline(in, line)) {
-    Row r;
-    std::stringstream ls(line);
-    std::size_t i = 0;
-    for (std::string f; std::getline(ls, f, ','); ++i) r.fields[header.at(i)] = f;
-    rows.push_back(r);
-  }
-  return rows;
-}
+using testing::read_progress;
+using testing::Row;
 
 TrainConfig point_circle(const std::string& algo, int iterations, std::int64_t batch) {
   TrainConfig c = default_config("PointCircle");
@@ -202,6 +183,23 @@ std::vector<std::string> without_timing(const std::vector<Row>& rows) {
   return out;
 }
 
+// Trains `c` whole in one directory and, in another, 3 iterations, then a resume to the end
+// (checkpoint_every 2: the resume starts at 2 and drops the third row); expects the two runs'
+// rows equal but for timings, and returns the whole run's rows. `full` is kept for the caller.
+std::vector<Row> trained_and_resumed(const TrainConfig& c, const std::string& full, const std::string& name) {
+  const std::string part = temp_dir(name + "-part");
+  Trainer(c, full).run(nullptr);
+  {
+    Trainer t(c, part);
+    for (int i = 0; i < 3; ++i) t.iterate(nullptr);
+  }
+  Trainer::resume(part, {{"test", "threads", "1"}})->run(nullptr);
+  const auto rows = read_progress(full);
+  EXPECT_EQ(without_timing(rows), without_timing(read_progress(part))) << name << ": the resumed run differs";
+  fs::remove_all(part);
+  return rows;
+}
+
 // Tests that the thread count does not change results: one and two threads (sampler copies, and
 // the policy update, value fits and predictor fit running side by side) give the same progress
 // rows (timings aside) and the same final state, bit for bit, with the fits and the Fisher-vector
@@ -261,20 +259,13 @@ TEST(Training, ResumedRunEqualsUninterruptedRun) {
 // errors plus the integral's share, the integral (CPO's state) survives a checkpoint so that a
 // resumed run equals an uninterrupted one, and it tightens c while the run is over its limit.
 TEST(Training, CpoMarginAndIntegralAreInItsCAndSurviveResume) {
-  const std::string full = temp_dir("integral-full"), part = temp_dir("integral-part");
+  const std::string full = temp_dir("integral-full");
   TrainConfig c = point_circle("cpo", 5, 3000);
   c.shaping = false;
   c.checkpoint_every = 2;
   apply_assignment(c, "cost_margin=0.5");
   apply_assignment(c, "cost_integral=0.2");
-  Trainer(c, full).run(nullptr);
-  {
-    Trainer t(c, part);
-    for (int i = 0; i < 3; ++i) t.iterate(nullptr);
-  }
-  Trainer::resume(part, {{"test", "threads", "1"}})->run(nullptr);
-  const auto rows = read_progress(full);
-  EXPECT_EQ(without_timing(rows), without_timing(read_progress(part)));
+  const auto rows = trained_and_resumed(c, full, "integral");
   double integral = 0.0;
   for (const Row& r : rows) {
     const double e = r.number("episode_cost") + 0.5 * r.number("episode_cost_se") - 5.0;
@@ -285,7 +276,6 @@ TEST(Training, CpoMarginAndIntegralAreInItsCAndSurviveResume) {
   }
   EXPECT_GT(rows.front().number("cpo_c"), rows.front().number("episode_cost") - 5.0);  // over its limit at first
   fs::remove_all(full);
-  fs::remove_all(part);
 }
 
 // Tests Proposition 2's columns on a short CPO run: the discounted cost return of each batch, and
@@ -313,19 +303,12 @@ TEST(Training, CpoLogsPropositionTwosBoundAndTheRealisedChangeStaysUnderIt) {
 // larger than the run: the running mean of every completed episode, each batch weighted by its
 // episode count), the window columns show it, and the window survives a checkpoint exactly.
 TEST(Training, CostWindowIsTheLastEpisodesMeanAndSurvivesResume) {
-  const std::string full = temp_dir("window-full"), part = temp_dir("window-part");
+  const std::string full = temp_dir("window-full");
   TrainConfig c = point_circle("cpo", 5, 2000);
   c.shaping = false;
   c.checkpoint_every = 2;
   c.cost_window = 1000000;
-  Trainer(c, full).run(nullptr);
-  {
-    Trainer t(c, part);
-    for (int i = 0; i < 3; ++i) t.iterate(nullptr);
-  }
-  Trainer::resume(part, {{"test", "threads", "1"}})->run(nullptr);
-  const auto rows = read_progress(full);
-  EXPECT_EQ(without_timing(rows), without_timing(read_progress(part)));
+  const auto rows = trained_and_resumed(c, full, "window");
   double cost_sum = 0.0, return_sum = 0.0, episodes = 0.0;
   for (const Row& r : rows) {
     const double n = r.number("episodes");
@@ -340,7 +323,6 @@ TEST(Training, CostWindowIsTheLastEpisodesMeanAndSurvivesResume) {
   // after the first iteration the window's J_C is not the batch's own
   EXPECT_NE(rows[2].number("cpo_c") + 5.0, rows[2].number("episode_cost"));
   fs::remove_all(full);
-  fs::remove_all(part);
 }
 
 // Tests value_fit_in_policy_loop end to end: in a PPO-Lag run the critics take one Adam step per
@@ -348,20 +330,13 @@ TEST(Training, CostWindowIsTheLastEpisodesMeanAndSurvivesResume) {
 // minibatches of 2000 times the epochs progress.csv records, the KL stop included), the run
 // resumes exactly, it differs from the separate fits, and a trust-region algorithm refuses the key.
 TEST(Training, CriticsInThePolicyLoopStepOncePerPolicyMinibatchAndResumeExactly) {
-  const std::string full = temp_dir("loop-full"), part = temp_dir("loop-part"), apart = temp_dir("loop-apart");
+  const std::string full = temp_dir("loop-full"), apart = temp_dir("loop-apart");
   TrainConfig c = point_circle("ppo_lag", 6, 2000);
   c.shaping = false;
   c.checkpoint_every = 2;
   TrainConfig separate = c;
   c.value_fit_in_policy_loop = true;
-  Trainer(c, full).run(nullptr);
-  {
-    Trainer t(c, part);
-    for (int i = 0; i < 3; ++i) t.iterate(nullptr);
-  }
-  Trainer::resume(part, {{"test", "threads", "1"}})->run(nullptr);
-  const auto rows = read_progress(full);
-  EXPECT_EQ(without_timing(rows), without_timing(read_progress(part)));
+  const auto rows = trained_and_resumed(c, full, "loop");
   double epochs = 0;
   for (const Row& r : rows) epochs += r.number("line_search_steps");
   ASSERT_GT(epochs, 6.0);
@@ -374,7 +349,7 @@ TEST(Training, CriticsInThePolicyLoopStepOncePerPolicyMinibatchAndResumeExactly)
   trust.value_fit_in_policy_loop = true;
   EXPECT_NE(testing::error_message([&] { validate(trust); }).find("value_fit_in_policy_loop: a setting of the first-order methods"),
             std::string::npos);
-  for (const std::string& d : {full, part, apart}) fs::remove_all(d);
+  for (const std::string& d : {full, apart}) fs::remove_all(d);
 }
 
 // Tests CPO's defaults by task: on a Safety-Gymnasium task the saferl preset (the default) gives
