@@ -165,8 +165,9 @@ TEST(Files, ASecondProcessOnARunIsRefusedByName) {
 }
 
 // Tests that a run is resumable from its first moment (a checkpoint of iteration 0 is written
-// with the run), and that a stop request finishes the iteration under way, writes a checkpoint
-// off the checkpoint_every schedule, and the resumed run equals the uninterrupted one.
+// with the run), that a stop request finishes the iteration under way (a stop already asked for
+// when run() starts: no further iteration), writes a checkpoint off the checkpoint_every
+// schedule, and that the resumed run equals the uninterrupted one.
 TEST(Files, StoppedRunsResumeExactly) {
   const std::string reference = temp_dir("stop-ref"), dir = temp_dir("stop");
   Trainer(small_run(5), reference).run(nullptr);
@@ -176,15 +177,18 @@ TEST(Files, StoppedRunsResumeExactly) {
   std::atomic<bool> stop{false};
   resumed->iterate(nullptr);
   stop = true;
-  EXPECT_FALSE(resumed->run(nullptr, &stop));  // one more iteration, then the stop
-  EXPECT_EQ(resumed->iteration(), 2);
+  EXPECT_FALSE(resumed->run(nullptr, &stop));  // asked before: no further iteration
+  EXPECT_EQ(resumed->iteration(), 1);
   resumed.reset();
   resumed = Trainer::resume(dir);
+  EXPECT_EQ(resumed->iteration(), 1);  // off the schedule of 2: its checkpoint was the stop's
   resumed->iterate(nullptr);
-  stop = true;
-  EXPECT_FALSE(resumed->run(nullptr, &stop));
-  EXPECT_EQ(resumed->iteration(), 4);  // 3 is off the schedule of 2: its checkpoint was the stop's
+  resumed->iterate(nullptr);
+  std::atomic<bool> later{false};
+  EXPECT_FALSE(resumed->run(nullptr, &later, [&] { later = true; }));  // one iteration, then the stop
+  EXPECT_EQ(resumed->iteration(), 4);
   resumed.reset();
+  EXPECT_EQ(Trainer::resume(dir)->iteration(), 4);
   EXPECT_TRUE(Trainer::resume(dir)->run(nullptr));
   EXPECT_EQ(rows_without_timing(dir), rows_without_timing(reference));
   fs::remove_all(reference);

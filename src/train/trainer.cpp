@@ -399,8 +399,12 @@ bool Trainer::run(std::ostream* log, const std::atomic<bool>* stop, const std::f
     if (comm_.distributed()) requested = comm_.sum(requested);
     return requested > 0.0;
   };
-  // a stop asked for before the first iteration (while the run was being set up) stops here
-  if (iteration_ < config_.iterations && stop_requested()) return false;
+  // a stop asked for before run() (while the run was being set up) stops before another
+  // iteration, with a checkpoint where the last one is not the schedule's
+  if (iteration_ < config_.iterations && stop_requested()) {
+    if (iteration_ % config_.checkpoint_every != 0) save_checkpoint();
+    return false;
+  }
   while (iteration_ < config_.iterations) {
     iterate(log);
     if (after_iteration) after_iteration();
