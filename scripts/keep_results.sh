@@ -2,7 +2,9 @@
 # Keeps the small files of an experiment's runs in the repository: each run directory's
 # config.yaml and progress.csv (every iteration's row) go to experiments/results/<experiment>/<run>/,
 # from which docs/RESULTS.md's tables are generated (scripts/summarize.py --update) and its figures
-# drawn. A run still training is kept as far as it has gone; checkpoints and event files stay out.
+# drawn. A run that has not reached its iterations keeps its checkpoint.bin too, so that a later
+# machine can resume it (copy its directory back under experiments/runs/ and run the sweep again);
+# event files stay out (a resume rebuilds them from progress.csv).
 #   bash scripts/keep_results.sh experiments/runs/screen-cpo-button1 [more]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,6 +16,13 @@ for exp in "$@"; do
     dest=experiments/results/$name/$(basename "$run")
     mkdir -p "$dest"
     cp "$run/config.yaml" "$run/progress.csv" "$dest/"
+    target=$(sed -n 's/^iterations: //p' "$run/config.yaml")
+    rows=$(($(wc -l < "$run/progress.csv") - 1))
+    if [[ -f $run/checkpoint.bin && $rows -lt $target ]]; then
+      cp "$run/checkpoint.bin" "$dest/"
+    else
+      rm -f "$dest/checkpoint.bin"
+    fi
   done
   echo "kept $(ls -d experiments/results/$name/*/ | wc -l) run(s) of $name in experiments/results/$name"
 done
