@@ -251,14 +251,18 @@ class PyObjectEnv final : public saferl::Env {
       if (!py::isinstance<py::float_>(v) && !py::isinstance<py::int_>(v) && !py::hasattr(v, "__float__"))
         throw py::type_error(spec_.name + ": step's " + what + " must be a number, got " +
                              std::string(py::str(py::type::of(v).attr("__name__"))));
-      return py::float_(v).cast<double>();
+      const double x = PyFloat_AsDouble(v.ptr());  // through __float__, as float(v) does
+      if (x == -1.0 && PyErr_Occurred()) throw py::error_already_set();
+      return x;
     };
     const auto flag = [&](std::size_t k, const char* what) {
       const py::handle v = out[k];
       if (!py::isinstance<py::bool_>(v) && !py::isinstance<py::int_>(v) && !py::hasattr(v, "__bool__"))
         throw py::type_error(spec_.name + ": step's " + what + " must be a bool, got " +
                              std::string(py::str(py::type::of(v).attr("__name__"))));
-      return py::bool_(v).cast<bool>();
+      const int t = PyObject_IsTrue(v.ptr());  // as bool(v) does
+      if (t < 0) throw py::error_already_set();
+      return t != 0;
     };
     saferl::StepOutcome s;
     s.reward = number(1, "reward");
