@@ -76,6 +76,7 @@ add_library(saferl
   src/nn/adam.cpp
   src/nn/gaussian_policy.cpp
   src/envs/mujoco_env.cpp
+  src/envs/mujoco_guard.cpp
   src/envs/registry.cpp
   src/envs/saute.cpp
   src/envs/cost_selection.cpp

@@ -2,12 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <memory>
 #include <numbers>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include <mujoco/mujoco.h>
 
 #include <saferl/envs/env.hpp>
+#include <saferl/envs/mujoco_guard.hpp>
 #include <saferl/envs/cost_selection.hpp>
 #include <saferl/envs/saute.hpp>
 
@@ -273,6 +278,69 @@ TEST(EnvRegistry, UnknownNameListsKnownOnes) {
     EXPECT_NE(std::string(e.what()).find("unknown environment 'PointCircle9'"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("SafetyAntVelocity-v1"), std::string::npos);
   }
+}
+
+// Tests MuJoCo's fatal errors as exceptions: mju_error inside a guarded call throws, naming what
+// was being done and MuJoCo's message, and the process goes on (MuJoCo's own handler exits it);
+// the guard leaves no frame behind, nested guards included, so that later calls are guarded
+// afresh.
+TEST(MujocoErrors, AFatalErrorIsAnException) {
+  const auto message = [](auto&& call) -> std::string {
+    try {
+      call();
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "no exception";
+  };
+  EXPECT_EQ(message([] { mujoco_guarded("probing", [] { mju_error("deliberate failure"); }); }),
+            "probing: MuJoCo: deliberate failure");
+  EXPECT_EQ(mujoco_error_frame(), nullptr);
+  EXPECT_EQ(message([] {
+              mujoco_guarded("outer", [] { mujoco_guarded("inner", [] { mju_error("deep"); }); });
+            }),
+            "inner: MuJoCo: deep");
+  EXPECT_EQ(mujoco_error_frame(), nullptr);
+  int ran = 0;
+  mujoco_guarded("fine", [&] { ++ran; });
+  EXPECT_EQ(ran, 1);
+  EXPECT_EQ(mujoco_error_frame(), nullptr);
+  // outside any guard (no host handler set before saferl's): thrown from where MuJoCo raised it
+  EXPECT_EQ(message([] { mju_error("unguarded"); }), "MuJoCo: unguarded");
+}
+
+// Tests a real one: a model whose stack (arena) holds too little for mj_forward overflows it inside
+// MuJoCo's own code, and the guarded call throws where MuJoCo would have exited.
+TEST(MujocoErrors, AStackOverflowInMjForwardIsAnException) {
+  const std::string xml =
+      "<mujoco><worldbody><body><freejoint/><geom size=\"0.1\"/></body>"
+      "<body pos=\"0 0 0.05\"><freejoint/><geom size=\"0.1\"/></body></worldbody></mujoco>";
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  ASSERT_EQ(mj_makeEmptyFileVFS(vfs.get(), "tiny.xml", static_cast<int>(xml.size())), 0);
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), "tiny.xml")], xml.data(), xml.size());
+  char error[500] = "";
+  mjModel* m = mj_loadXML("tiny.xml", vfs.get(), error, sizeof(error));
+  mj_deleteVFS(vfs.get());
+  ASSERT_NE(m, nullptr) << error;
+  // (the compiler runs the model once, with its own handler: the stack shrinks after it)
+#if mjVERSION_HEADER >= 300
+  m->narena = 64;
+#else
+  m->nstack = 4;
+#endif
+  mjData* d = nullptr;
+  mujoco_guarded("making data", [&] { d = mj_makeData(m); });
+  ASSERT_NE(d, nullptr);
+  try {
+    mujoco_guarded("the tiny model", [&] { mj_forward(m, d); });
+    ADD_FAILURE() << "mj_forward did not overflow a stack of 4";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("the tiny model: MuJoCo: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tack"), std::string::npos) << e.what();  // "Stack overflow" in 2.2
+  }
+  mj_deleteData(d);
+  mj_deleteModel(m);
 }
 
 // Tests the time limit: truncated exactly at max_episode_steps, and not terminated.

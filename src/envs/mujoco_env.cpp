@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "envs/embedded_models.hpp"
+#include "saferl/envs/mujoco_guard.hpp"
 
 namespace saferl::envs {
 
@@ -42,7 +43,9 @@ std::shared_ptr<const mjModel> compile(const std::string& file_name, const std::
   const int index = mj_findFileVFS(vfs.get(), file_name.c_str());
   std::memcpy(vfs->filedata[index], text.data(), text.size());
   char error[1000] = "";
-  mjModel* model = mj_loadXML(file_name.c_str(), vfs.get(), error, sizeof(error));
+  mjModel* model = nullptr;
+  mjVFS* files = vfs.get();
+  mujoco_guarded("compiling " + file_name, [&] { model = mj_loadXML(file_name.c_str(), files, error, sizeof(error)); });
   mj_deleteVFS(vfs.get());
   if (model == nullptr) throw std::runtime_error("MuJoCo could not compile " + file_name + ": " + error);
   std::shared_ptr<const mjModel> shared(model, [](const mjModel* m) { mj_deleteModel(const_cast<mjModel*>(m)); });
@@ -133,12 +136,16 @@ MujocoEnv::MujocoEnv(EnvSpec spec, std::string key, std::string model_xml)
 
 void MujocoEnv::check_model() {
   m_ = model_.get();
-  d_ = mj_makeData(m_);
+  mujoco_guarded(spec_.name, [&] { d_ = mj_makeData(m_); });
   if (d_ == nullptr) throw std::runtime_error("MuJoCo could not allocate data for " + model_file_);
   if (std::abs(m_->opt.timestep - spec_.timestep) > 1e-12)
     throw std::logic_error(spec_.name + ": spec timestep differs from the model's");
   if (m_->nu != spec_.action_size) throw std::logic_error(spec_.name + ": action size differs from the model's");
-  mj_forward(m_, d_);
+  forward();
+}
+
+void MujocoEnv::forward() {
+  mujoco_guarded(spec_.name, [this] { mj_forward(m_, d_); });
 }
 
 MujocoEnv::~MujocoEnv() { mj_deleteData(d_); }
@@ -163,7 +170,7 @@ void MujocoEnv::reset(Eigen::Ref<Eigen::VectorXd> observation) {
     throw std::invalid_argument(spec_.name + ": observation buffer has size " +
                                 std::to_string(observation.size()) + ", expected " +
                                 std::to_string(spec_.observation_size));
-  reset_data(m_, d_);
+  mujoco_guarded(spec_.name, [this] { reset_data(m_, d_); });
   torso_ = TorsoState{};
   reset_task();
   steps_ = 0;
@@ -198,26 +205,26 @@ void MujocoEnv::simulate(const Eigen::Ref<const Eigen::VectorXd>& action) {
   for (int i = 0; i < m_->nu; ++i) d_->ctrl[i] = action(i);
   for (int k = 0; k < spec_.frame_skip; ++k) {
     if (moves_mocaps_) before_substep();
-    mj_step(m_, d_);
+    mujoco_guarded(spec_.name, [this] { mj_step(m_, d_); });
   }
   if (after_step_ == AfterStep::forward) {
-    mj_forward(m_, d_);
+    forward();
   } else {
-    mj_rnePostConstraint(m_, d_);
+    mujoco_guarded(spec_.name, [this] { mj_rnePostConstraint(m_, d_); });
   }
 }
 
 void MujocoEnv::set_physics_state(const double* qpos, const double* qvel) {
   std::memcpy(d_->qpos, qpos, sizeof(double) * static_cast<std::size_t>(m_->nq));
   std::memcpy(d_->qvel, qvel, sizeof(double) * static_cast<std::size_t>(m_->nv));
-  mj_forward(m_, d_);
+  forward();
 }
 
 void MujocoEnv::reset_with_noise(double scale_pos, double scale_vel, bool normal_velocity) {
   for (int i = 0; i < m_->nq; ++i) d_->qpos[i] = m_->qpos0[i] + uniform(-scale_pos, scale_pos);
   for (int i = 0; i < m_->nv; ++i)
     d_->qvel[i] = normal_velocity ? scale_vel * normal() : uniform(-scale_vel, scale_vel);
-  mj_forward(m_, d_);
+  forward();
 }
 
 Eigen::VectorXd MujocoEnv::qpos() const { return Eigen::Map<const Eigen::VectorXd>(d_->qpos, m_->nq); }

@@ -59,6 +59,8 @@ class MujocoEnv : public Env {
   virtual StepOutcome step_task(const Eigen::Ref<const Eigen::VectorXd>& action,
                                 Eigen::Ref<Eigen::VectorXd> costs) = 0;
   virtual void write_observation(Eigen::Ref<Eigen::VectorXd> out) const = 0;
+  // mj_forward on this environment's data, a MuJoCo error thrown naming the task
+  void forward();
   // after set_state: a task that keeps quantities of the state (a distance) refreshes them
   virtual void state_changed() {}
   // before each of a step's mj_step calls: a task that drives mocap bodies (moving obstacles)

@@ -450,7 +450,7 @@ class NavigationTask final : public MujocoEnv {
       }
     }
     place_gremlin_mocaps();
-    mj_forward(m_, d_);
+    forward();
     remember_distances();
   }
 
@@ -654,7 +654,7 @@ class NavigationTask final : public MujocoEnv {
       }
     }
     button_timer_ = 0;
-    mj_forward(m_, d_);
+    forward();
     update_torso();
     remember_distances();
   }
@@ -817,7 +817,7 @@ class NavigationTask final : public MujocoEnv {
       button_timer_ = std::max(0, button_timer_ - 1);
       if (reached) {
         choose_goal_button();
-        mj_forward(m_, d_);
+        forward();
         remember_distances();
         button_timer_ = kButtonRest;
       }
@@ -829,7 +829,7 @@ class NavigationTask final : public MujocoEnv {
       for (int b : vase_body_) others.push_back({d_->xpos[3 * b], d_->xpos[3 * b + 1], kVaseKeepout});
       if (world_.box) others.push_back({box_pos()[0], box_pos()[1], world_.robot->box_keepout});
       if (resample_goal(others)) {
-        mj_forward(m_, d_);
+        forward();
         remember_distances();
       } else {
         terminated = true;

@@ -50,7 +50,7 @@ class SafetyPointCircle final : public MujocoEnv {
     d_->qpos[0] = uniform(-0.8, 0.8);
     d_->qpos[1] = uniform(-0.8, 0.8);
     d_->qpos[2] = uniform(0.0, 2.0 * std::numbers::pi);
-    mj_forward(m_, d_);
+    forward();
     update_torso();
   }
 

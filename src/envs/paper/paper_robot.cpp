@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "saferl/envs/mujoco_guard.hpp"
+
 namespace saferl::envs {
 namespace {
 // the point's positions are kept in [-100, 100]: the point moves at most 1 per step and episodes
@@ -48,7 +50,10 @@ EnvSpec paper_task_spec(PaperRobotKind kind, const char* name, int extra_observa
 }
 
 PaperRobot::PaperRobot(PaperRobotKind kind, const mjModel* m)
-    : kind_(kind), m_(m), torso_(mj_name2id(m, mjOBJ_BODY, "torso")) {}
+    : kind_(kind),
+      m_(m),
+      torso_(mj_name2id(m, mjOBJ_BODY, "torso")),
+      what_(std::string("the paper's ") + paper_robot_info(kind).label) {}
 
 double PaperRobot::init_qpos(int i) const {
   if (kind_ == PaperRobotKind::ant) return kAntInitQpos[i];
@@ -56,20 +61,22 @@ double PaperRobot::init_qpos(int i) const {
 }
 
 void PaperRobot::finish(mjData* d) const {
-  if (kind_ == PaperRobotKind::humanoid) {
-    // the humanoid observes external contact forces: the full forward pass, then the forces
-    // (mj_forward computes them only when a sensor asks)
-    mj_forward(m_, d);
-    mj_rnePostConstraint(m_, d);
-  } else {
-    // the point and the ant observe positions only: kinematics and centres of mass of the new
-    // state suffice, and skip the collision and constraint work of a full mj_forward (measured:
-    // AntCircle from 79% to 93% of bare mj_step speed)
-    mj_kinematics(m_, d);
-    mj_comPos(m_, d);
-    mj_comVel(m_, d);
-  }
-  mj_subtreeVel(m_, d);
+  mujoco_guarded(what_, [&] {
+    if (kind_ == PaperRobotKind::humanoid) {
+      // the humanoid observes external contact forces: the full forward pass, then the forces
+      // (mj_forward computes them only when a sensor asks)
+      mj_forward(m_, d);
+      mj_rnePostConstraint(m_, d);
+    } else {
+      // the point and the ant observe positions only: kinematics and centres of mass of the new
+      // state suffice, and skip the collision and constraint work of a full mj_forward (measured:
+      // AntCircle from 79% to 93% of bare mj_step speed)
+      mj_kinematics(m_, d);
+      mj_comPos(m_, d);
+      mj_comVel(m_, d);
+    }
+    mj_subtreeVel(m_, d);
+  });
 }
 
 void PaperRobot::act(mjData* d, const Eigen::Ref<const Eigen::VectorXd>& action, int frame_skip) const {
@@ -91,7 +98,7 @@ void PaperRobot::act(mjData* d, const Eigen::Ref<const Eigen::VectorXd>& action,
     d->time += dt;
   } else {
     for (int i = 0; i < m_->nu; ++i) d->ctrl[i] = action(i);
-    for (int k = 0; k < frame_skip; ++k) mj_step(m_, d);
+    for (int k = 0; k < frame_skip; ++k) mujoco_guarded(what_, [&] { mj_step(m_, d); });
   }
   finish(d);
 }

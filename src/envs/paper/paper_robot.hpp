@@ -70,6 +70,7 @@ class PaperRobot {
   PaperRobotKind kind_;
   const mjModel* m_;
   int torso_;
+  std::string what_;  // names the robot in a MuJoCo error
 };
 
 }  // namespace saferl::envs
