@@ -178,17 +178,22 @@ endif()
 
 if(SAFERL_BUILD_CLI)
   find_package(CLI11 CONFIG REQUIRED)
-  add_executable(saferl_cli apps/saferl/main.cpp apps/saferl/demo.cpp apps/saferl/env_commands.cpp
+  # the commands (their options in commands.cpp, each command's work in its file), apart from
+  # main() so that the command-line fuzzer (fuzz/fuzz_argv.cpp) parses with the same definitions
+  add_library(saferl_cli_commands STATIC apps/saferl/commands.cpp apps/saferl/demo.cpp apps/saferl/env_commands.cpp
     apps/saferl/train_commands.cpp
     apps/saferl/experiment_commands.cpp
     apps/saferl/bench_command.cpp
     apps/saferl/plugins.cpp
     apps/saferl/progress_bar.cpp
     apps/saferl/render_command.cpp)
+  target_link_libraries(saferl_cli_commands PUBLIC saferl saferl_render CLI11::CLI11 yaml-cpp ${CMAKE_DL_LIBS}
+                        PRIVATE saferl_warnings)
+  add_executable(saferl_cli apps/saferl/main.cpp)
   # ENABLE_EXPORTS: plugins (saferl/plugin.hpp) resolve saferl's symbols against the executable,
   # so that the environments they register join its registry
   set_target_properties(saferl_cli PROPERTIES OUTPUT_NAME saferl ENABLE_EXPORTS ON)
-  target_link_libraries(saferl_cli PRIVATE saferl saferl_render CLI11::CLI11 yaml-cpp saferl_warnings ${CMAKE_DL_LIBS})
+  target_link_libraries(saferl_cli PRIVATE saferl_cli_commands saferl_warnings)
 endif()
 
 # saferl::plugin: what a plugin builds with (the headers and Eigen; no library, see above)

@@ -59,6 +59,12 @@ set_tests_properties(cli.unknown_env_is_named PROPERTIES PASS_REGULAR_EXPRESSION
 saferl_test(test_training test_training.cpp)
 saferl_test(test_files test_files.cpp)
 saferl_test(test_external test_external.cpp)
+if(TARGET saferl_cli_commands)
+  # the commands themselves, in process: every file they write through the injected faults
+  saferl_test(test_command_writes test_command_writes.cpp)
+  target_link_libraries(test_command_writes PRIVATE saferl_cli_commands)
+  target_include_directories(test_command_writes PRIVATE ${PROJECT_SOURCE_DIR}/apps/saferl)
+endif()
 # hostile names, a run's own files as outputs, its lock, a full disk: the command line end to end
 add_test(NAME cli.files_and_names COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/files_and_names.sh
   $<TARGET_FILE:saferl_cli> ${CMAKE_CURRENT_BINARY_DIR}/files-and-names)

@@ -3,6 +3,7 @@
 // two heavy kernels (Fisher-vector product, value fit) against the machine's matrix multiply.
 #include "bench_command.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -186,7 +187,9 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
                                           precision},
                           init);
       const MlpSpec& vspec = value.network().spec();
-      const Eigen::Index used = obs.cols() / config.value_minibatch * config.value_minibatch;  // whole minibatches
+      // whole minibatches, of at most the batch (ValueFunction::fit)
+      const Eigen::Index minibatch = std::min<Eigen::Index>(config.value_minibatch, obs.cols());
+      const Eigen::Index used = obs.cols() / minibatch * minibatch;
       // the fit as a training calls it: its loss before comes from the advantages' predictions
       value_flops = training_step_flops(vspec) * static_cast<double>(used) * config.value_epochs;
       // as the product above: one untimed fit first (its first call sizes the fit's buffers, which

@@ -3,15 +3,14 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <random>
 #include <stdexcept>
 
 #include <optional>
 
 #include <saferl/envs/env.hpp>
-#include <saferl/train/trainer.hpp>
 #include <saferl/train/files.hpp>
+#include <saferl/train/trainer.hpp>
 
 namespace saferl::cli {
 
@@ -58,24 +57,17 @@ int run_rollout(const RolloutOptions& options) {
   PolicyWorkspace ws;
   Eigen::MatrixXd normalized;
   const EnvSpec& spec = env->spec();
-  // write to a temporary file and rename at the end: an interrupted or failed run leaves no half file
-  const std::string temporary = options.out + ".partial";
-  struct RemoveUnlessKept {
-    const std::string& path;
-    bool kept = false;
-    ~RemoveUnlessKept() {
-      if (!kept) std::remove(path.c_str());
-    }
-  } partial{temporary};
-  std::ofstream csv(temporary);
-  if (!csv) throw std::runtime_error("cannot write " + temporary);
-  csv << "episode,step,reward,cost";
+  // written beside the file and published whole at the end (saferl/train/files.hpp): an
+  // interrupted or failed run leaves no half file and the previous one as it was
+  FileWriter csv(options.out);
+  std::string row = "episode,step,reward,cost";
   if (spec.cost_count() > 1)
-    for (const std::string& c : spec.cost_names) csv << ",cost_" << c;
-  csv << ",terminated,truncated,x,y,vx,vy";
-  for (int i = 0; i < spec.observation_size; ++i) csv << ",obs_" << i;
-  for (int i = 0; i < spec.action_size; ++i) csv << ",act_" << i;
-  csv << '\n';
+    for (const std::string& c : spec.cost_names) row += ",cost_" + c;
+  row += ",terminated,truncated,x,y,vx,vy";
+  for (int i = 0; i < spec.observation_size; ++i) row += ",obs_" + std::to_string(i);
+  for (int i = 0; i < spec.action_size; ++i) row += ",act_" + std::to_string(i);
+  row += '\n';
+  csv.write(row);
 
   // actions uniform in the action box, from a stream of their own
   std::mt19937_64 action_rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
@@ -85,7 +77,7 @@ int run_rollout(const RolloutOptions& options) {
   char buffer[64];
   auto put = [&](double v) {
     std::snprintf(buffer, sizeof(buffer), ",%.10g", v);
-    csv << buffer;
+    row += buffer;
   };
   long rows = 0;
   for (int episode = 0; episode < options.episodes; ++episode) {
@@ -102,27 +94,24 @@ int run_rollout(const RolloutOptions& options) {
       }
       const StepOutcome out = env->step(act, next, costs);
       const TorsoState t = env->torso();
-      csv << episode << ',' << step;
+      row = std::to_string(episode) + ',' + std::to_string(step);
       put(out.reward);
       put(costs.sum());
       if (spec.cost_count() > 1)
         for (int i = 0; i < spec.cost_count(); ++i) put(costs(i));
-      csv << ',' << int(out.terminated) << ',' << int(out.truncated);
+      row += ',' + std::to_string(int(out.terminated)) + ',' + std::to_string(int(out.truncated));
       put(t.x); put(t.y); put(t.vx); put(t.vy);
       // the observation the action was taken in, and the action
       for (int i = 0; i < spec.observation_size; ++i) put(obs(i));
       for (int i = 0; i < spec.action_size; ++i) put(act(i));
-      csv << '\n';
+      row += '\n';
+      csv.write(row);
       ++rows;
       obs = next;
       if (out.terminated || out.truncated) break;
     }
   }
-  csv.close();
-  if (!csv) throw std::runtime_error("error writing " + temporary);
-  if (std::rename(temporary.c_str(), options.out.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + temporary + " to " + options.out);
-  partial.kept = true;
+  csv.commit();
   std::printf("wrote %ld steps of %d episode(s) of %s to %s\n", rows, options.episodes,
               spec.name.c_str(), options.out.c_str());
   return 0;

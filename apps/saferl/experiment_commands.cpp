@@ -375,10 +375,7 @@ void run_gnuplot(const std::string& script, const std::string& work, const std::
     std::remove(partial.c_str());
     throw;
   }
-  if (std::rename(partial.c_str(), out.c_str()) != 0) {
-    std::remove(partial.c_str());
-    throw std::runtime_error("cannot write " + out + ": " + std::strerror(errno));
-  }
+  publish_file(partial, out);
 }
 
 }  // namespace
@@ -407,17 +404,17 @@ int run_plot(const PlotOptions& o) {
     // Figure 5: the path of the agent, the target circle, the x_lim boundaries
     const auto rows = read_csv(o.trajectory);
     const std::string data = (work / "path.dat").string();
-    std::ofstream out(data);
+    std::string path_data;
     double extent = 1;
     std::string last_episode;
     for (const auto& r : rows) {
       const std::string& episode = field(r, "episode", o.trajectory);
-      if (episode != last_episode && !last_episode.empty()) out << "\n\n";
+      if (episode != last_episode && !last_episode.empty()) path_data += "\n\n";
       last_episode = episode;
-      out << field(r, "x", o.trajectory) << ' ' << field(r, "y", o.trajectory) << '\n';
+      path_data += field(r, "x", o.trajectory) + ' ' + field(r, "y", o.trajectory) + '\n';
       extent = std::max({extent, std::abs(number(r, "x")), std::abs(number(r, "y"))});
     }
-    out.close();
+    write_file_atomically(data, path_data);
     // the task's geometry: PointCircle d = 15, x_lim = 2.5 unless given in the title's env
     const double d = o.title.find("Ant") != std::string::npos || o.title.find("Humanoid") != std::string::npos ? 10 : 15;
     const double xlim = o.title.find("Ant") != std::string::npos ? 3 : 2.5;
@@ -476,6 +473,15 @@ int run_plot(const PlotOptions& o) {
     s.costs.push_back(c);
     s.shaped.push_back(sh);
   }
+  // an iteration's return is empty when no episode ended in it (a batch shorter than an episode)
+  bool any_episode = false;
+  for (const auto& [label, s] : groups)
+    for (const auto& run : s.returns)
+      for (double v : run) any_episode = any_episode || std::isfinite(v);
+  if (!groups.empty() && !any_episode)
+    throw std::invalid_argument("no iteration of these runs ended an episode (episode_return is empty in every row of "
+                                "their progress.csv): there is no curve to draw; train with a batch of at least one "
+                                "episode per environment copy");
   // 14 colours (a run with more groups reuses them, with a dash pattern per round)
   const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf",
                           "#e377c2", "#7f7f7f", "#bcbd22", "#000080", "#800000", "#008080", "#ff00ff"};
@@ -486,9 +492,14 @@ int run_plot(const PlotOptions& o) {
   for (const auto& [label, s] : groups) {
     const std::string color = colors[g % kColors];
     const std::string base = (work / ("g" + std::to_string(g))).string();
-    std::ofstream(base + ".ret") << [&] { std::ostringstream x; write_band(x, s.returns, band); return x.str(); }();
-    std::ofstream(base + ".cost") << [&] { std::ostringstream x; write_band(x, s.costs, band); return x.str(); }();
-    std::ofstream(base + ".shaped") << [&] { std::ostringstream x; write_band(x, s.shaped, band); return x.str(); }();
+    const auto write_data = [&](const std::string& path, const std::vector<std::vector<double>>& runs) {
+      std::ostringstream x;
+      write_band(x, runs, band);
+      write_file_atomically(path, x.str());
+    };
+    write_data(base + ".ret", s.returns);
+    write_data(base + ".cost", s.costs);
+    write_data(base + ".shaped", s.shaped);
     const std::string n = " (" + std::to_string(s.returns.size()) + ")";
     ret_plot << (g ? ", " : "") << quote(base + ".ret") << " u 1:3:4 w filledcurves fs transparent solid 0.2 lc rgb '" << color
              << "' notitle, " << quote(base + ".ret") << " u 1:2 w lines lw 2 lc rgb '" << color << "' title " << quote(label + n);

@@ -89,6 +89,17 @@ std::vector<ConfigAssignment> flag_assignments(const TrainOptions& o) {
 
 }  // namespace
 
+ConfigSources train_config_sources(const TrainOptions& o) {
+  ConfigSources sources;
+  if (!o.config_file.empty()) {
+    sources.file_name = o.config_file;
+    sources.file_text = config_file_text(o.config_file);
+  }
+  sources.flags = flag_assignments(o);
+  for (const std::string& a : o.set) sources.sets.push_back(parse_set(a));
+  return sources;
+}
+
 int run_train(const TrainOptions& o, const Communicator& comm) {
   // before anything is created: a signal while the run is being made stops it once it is whole
   // (with its checkpoint of iteration 0), never half made
@@ -121,14 +132,7 @@ int run_train(const TrainOptions& o, const Communicator& comm) {
                 << trainer->config().iterations << ranks() << "\n";
     return finish(*trainer, log, comm);
   }
-  ConfigSources sources;
-  if (!o.config_file.empty()) {
-    sources.file_name = o.config_file;
-    sources.file_text = config_file_text(o.config_file);
-  }
-  sources.flags = flag_assignments(o);
-  for (const std::string& a : o.set) sources.sets.push_back(parse_set(a));
-  const TrainConfig config = resolve_config(sources);
+  const TrainConfig config = resolve_config(train_config_sources(o));
   const std::string out = o.out.empty() ? "runs/" + config.env + "-" + config.algo + "-seed" + std::to_string(config.seed) : o.out;
   Trainer trainer(config, out, comm);
   if (comm.is_root())

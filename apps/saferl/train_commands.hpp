@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <saferl/core/communicator.hpp>
+#include <saferl/train/config.hpp>
 
 namespace saferl::cli {
 
@@ -26,6 +27,8 @@ struct TrainOptions {
   std::string resume;
   bool quiet = false;
 };
+// what `train` resolves its config from (the --config file read, the flags, --set); not for --resume
+ConfigSources train_config_sources(const TrainOptions& options);
 // under MPI every rank runs it; rank 0 prints and writes the run directory
 int run_train(const TrainOptions& options, const Communicator& communicator);
 

@@ -8,6 +8,7 @@
 
 #include "saferl/render.hpp"
 #include "saferl/io/external.hpp"
+#include "saferl/train/files.hpp"
 
 namespace saferl {
 
@@ -68,10 +69,9 @@ long VideoWriter::close() {
     throw std::runtime_error("video " + path_ + ": ffmpeg failed (status " + std::to_string(status) + ")");
   // ffmpeg may exit 0 after a failed write (a full disk): the file must be whole to replace path_
   check_complete_file(temporary_, "ffmpeg");
-  std::error_code error;
-  std::filesystem::rename(temporary_, path_, error);
-  if (error) throw std::runtime_error("video " + path_ + ": cannot rename the finished file: " + error.message());
+  const std::string finished = std::move(temporary_);
   temporary_.clear();
+  publish_file(finished, path_);
   return frames_;
 }
 

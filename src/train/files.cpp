@@ -82,13 +82,63 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
   if (fd < 0) fail("cannot write", temporary, errno);
   int error = write_all(fd, bytes, path, "write");
   if (::close(fd) != 0 && error == 0) error = errno;
-  if (error == 0) error = injected(path, "rename");
-  if (error == 0 && std::rename(temporary.c_str(), path.c_str()) != 0) error = errno;
   if (error != 0) {
     ::unlink(temporary.c_str());
     fail("cannot write", path, error);
   }
+  publish_file(temporary, path);
+}
+
+void publish_file(const std::string& finished, const std::string& path) {
+  int error = injected(path, "rename");
+  if (error == 0 && std::rename(finished.c_str(), path.c_str()) != 0) error = errno;
+  if (error != 0) {
+    ::unlink(finished.c_str());
+    fail("cannot write", path, error);
+  }
   sync_directory(path);
+}
+
+FileWriter::FileWriter(std::string path) : path_(std::move(path)), partial_(path_ + ".partial-" + std::to_string(::getpid())) {
+  fd_ = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail("cannot write", partial_, errno);
+}
+
+FileWriter::~FileWriter() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(partial_.c_str());
+  }
+}
+
+void FileWriter::write(std::string_view bytes) {
+  buffer_.append(bytes);
+  if (buffer_.size() >= (1u << 20)) flush();
+}
+
+void FileWriter::flush() {
+  if (const int e = injected(path_, "write")) fail("cannot write", path_, e);
+  std::size_t written = 0;
+  while (written < buffer_.size()) {
+    const ssize_t n = ::write(fd_, buffer_.data() + written, buffer_.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail("cannot write", path_, n < 0 ? errno : EIO);
+    written += static_cast<std::size_t>(n);
+  }
+  buffer_.clear();
+}
+
+void FileWriter::commit() {
+  flush();
+  int error = injected(path_, "fsync");
+  if (error == 0 && ::fsync(fd_) != 0) error = errno;
+  if (::close(fd_) != 0 && error == 0) error = errno;
+  fd_ = -1;
+  if (error != 0) {
+    ::unlink(partial_.c_str());
+    fail("cannot write", path_, error);
+  }
+  publish_file(partial_, path_);
 }
 
 void append_to_file(const std::string& path, std::string_view bytes) {

@@ -19,6 +19,30 @@ std::string read_file(const std::string& path);
 // names the file and the system's reason.
 void write_file_atomically(const std::string& path, std::string_view bytes);
 
+// puts `finished`, a complete file beside `path` (a tool's output), in the place of `path` in one
+// rename, and fsyncs the directory. On failure `finished` is removed, `path` is as it was, and
+// std::runtime_error names `path` and the reason.
+void publish_file(const std::string& finished, const std::string& path);
+
+// A file written in pieces (a rollout's rows) and published whole: until commit() the bytes go to
+// path.partial-PID beside `path`, in blocks, each write checked; commit() writes the rest, fsyncs,
+// closes and publishes it (publish_file). Destroyed without a commit (an exception, a failed
+// write), the partial file is removed and `path` is as it was. Throws as write_file_atomically.
+class FileWriter {
+ public:
+  explicit FileWriter(std::string path);
+  ~FileWriter();
+  void write(std::string_view bytes);
+  void commit();
+  FileWriter(const FileWriter&) = delete;
+  FileWriter& operator=(const FileWriter&) = delete;
+
+ private:
+  void flush();
+  std::string path_, partial_, buffer_;
+  int fd_ = -1;
+};
+
 // appends `bytes` to `path` in one go (written, fsync'd, closed, each checked); on a failure the
 // file is cut back to its previous length, so no partial row stays, and std::runtime_error names it
 void append_to_file(const std::string& path, std::string_view bytes);
