@@ -15,12 +15,12 @@ bash scripts/install-deps.sh clang libclang-rt-14-dev
 CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -gline-tables-only -DNDEBUG" -DSAFERL_FUZZ=ON \
   -DSAFERL_SANITIZE=address,undefined -DSAFERL_BUILD_TESTS=OFF -DSAFERL_BUILD_BENCHMARKS=OFF -DSAFERL_WITH_MPI=OFF
-cmake --build build-fuzz --parallel "$(nproc)" --target fuzz_config fuzz_checkpoint fuzz_experiment fuzz_tensorboard
+cmake --build build-fuzz --parallel "$(nproc)" --target fuzz_config fuzz_checkpoint fuzz_experiment fuzz_tensorboard fuzz_argv fuzz_run_files
 seconds=${FUZZ_SECONDS:-120}  # a cap: the runs below take about a minute each here
 seed=${FUZZ_SEED:-1}
-declare -A runs=([config]=100000 [checkpoint]=2000000 [experiment]=20000 [tensorboard]=200000)
+declare -A runs=([config]=100000 [checkpoint]=2000000 [experiment]=20000 [tensorboard]=200000 [argv]=20000 [run_files]=1500)
 mkdir -p build-fuzz/findings
-for target in config checkpoint experiment tensorboard; do
+for target in config checkpoint experiment tensorboard argv run_files; do
   scratch=$(mktemp -d)
   echo "fuzz_$target: ${runs[$target]} inputs from seed $seed and fuzz/corpus/$target (at most $seconds s)"
   log="build-fuzz/findings/fuzz_$target.log"
