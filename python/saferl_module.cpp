@@ -18,6 +18,7 @@
 #include <saferl/envs/env.hpp>
 #include <saferl/render.hpp>
 #include <saferl/rl/sampler.hpp>
+#include <saferl/train/export.hpp>
 #include <saferl/train/files.hpp>
 #include <saferl/train/trainer.hpp>
 #include <saferl/version.hpp>
@@ -411,6 +412,11 @@ class PyPolicy {
     return actions.transpose();
   }
 
+  // the policy's mean action as an ONNX model or a C++ header, as `saferl export` writes it
+  std::string export_to(const std::string& out, const std::string& name) const {
+    return saferl::export_policy(trained_, run_dir_, out, name);
+  }
+
   py::dict evaluate(int episodes, std::uint64_t seed, bool deterministic) {
     saferl::Sampler::EvaluationResult result;
     {
@@ -500,6 +506,7 @@ PYBIND11_MODULE(_saferl, m) {
       .def(py::init<const std::string&>(), py::arg("run_dir"))
       .def("act", &PyPolicy::act, py::arg("observations"), py::arg("deterministic"), py::arg("seed"))
       .def("evaluate", &PyPolicy::evaluate, py::arg("episodes"), py::arg("seed"), py::arg("deterministic"))
+      .def("export", &PyPolicy::export_to, py::arg("out"), py::arg("name"))
       .def_property_readonly("env", [](const PyPolicy& p) { return p.config().env; })
       .def_property_readonly("algo", [](const PyPolicy& p) { return p.config().algo; })
       .def_property_readonly("iteration", &PyPolicy::iteration)

@@ -172,19 +172,11 @@ int run_eval(const EvalOptions& o) {
 }
 
 int run_export(const std::string& run, const std::string& out, const std::string& name) {
-  check_output_path(out, "--out");
-  // the format by the name's extension, in any case; another extension is a mistake to name
-  std::string extension = std::filesystem::path(out).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const bool onnx = extension == ".onnx";
-  if (!onnx && extension != ".hpp" && extension != ".h" && extension != ".hh" && extension != ".hxx")
-    throw std::invalid_argument("--out " + out + ": name an ONNX model (NAME.onnx) or a C++ header (NAME.hpp or .h)");
   const TrainedPolicy trained = load_trained_policy(run);
-  write_file_atomically(out, onnx ? policy_onnx(trained, run) : policy_header(trained, name, run));
+  const std::string what = export_policy(trained, run, out, name);
   std::printf("wrote %s: the mean action of %s on %s (iteration %d), %d -> %d, %s\n", out.c_str(),
               trained.config.algo.c_str(), trained.config.env.c_str(), trained.iteration,
-              trained.policy->observation_size(), trained.policy->action_size(),
-              onnx ? "an ONNX model (float32)" : ("namespace " + name).c_str());
+              trained.policy->observation_size(), trained.policy->action_size(), what.c_str());
   return 0;
 }
 

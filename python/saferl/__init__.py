@@ -20,6 +20,8 @@ Training runs the C++ trainer; a trained policy acts from numpy:
     result = policy.evaluate(episodes=10)         # {"returns": [...], "costs": [...], ...}
 """
 
+import os
+
 import numpy as np
 
 from ._saferl import Env as _Env
@@ -289,6 +291,14 @@ class Policy:
         single = obs.ndim == 1
         actions = self._policy.act(np.atleast_2d(obs), deterministic, seed)
         return actions[0] if single else actions
+
+    def export(self, path, namespace="saferl_policy"):
+        """Writes the policy's mean action, its observation normaliser included, to ``path``: an
+        ONNX model for a name ending in .onnx, a C++ header with no dependencies (namespace
+        ``namespace``) for .hpp or .h; the same files as ``saferl export``, written whole or not at
+        all. Returns ``path``."""
+        self._policy.export(os.fspath(path), namespace)
+        return path
 
     def evaluate(self, env=None, episodes=10, seed=0, deterministic=True):
         """Episodes of the policy: {"returns", "costs" (per episode, one per cost), "lengths"}.

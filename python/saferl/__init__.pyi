@@ -1,4 +1,5 @@
 # Type stubs for saferl's Python API (the environments, training, trained policies).
+import os
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -74,6 +75,7 @@ class Policy:
     @property
     def cost_limit(self) -> List[float]: ...
     def act(self, obs: np.ndarray, deterministic: bool = ..., seed: int = ...) -> np.ndarray: ...
+    def export(self, path: Union[str, "os.PathLike[str]"], namespace: str = ...) -> Union[str, "os.PathLike[str]"]: ...
     def evaluate(self, env: Any = ..., episodes: int = ..., seed: int = ...,
                  deterministic: bool = ...) -> Dict[str, List[Any]]: ...
 

@@ -1,9 +1,12 @@
 // The policy as a dependency-free C++ header (export.hpp).
 #include "saferl/train/export.hpp"
 
+#include "saferl/train/files.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
@@ -97,6 +100,18 @@ std::string policy_header(const TrainedPolicy& trained, const std::string& name,
   }
   out << "}\n\n}  // namespace " << name << "\n";
   return out.str();
+}
+
+std::string export_policy(const TrainedPolicy& trained, const std::string& source, const std::string& out,
+                          const std::string& name) {
+  check_output_path(out, "--out");
+  std::string extension = std::filesystem::path(out).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool onnx = extension == ".onnx";
+  if (!onnx && extension != ".hpp" && extension != ".h" && extension != ".hh" && extension != ".hxx")
+    throw std::invalid_argument(out + ": name an ONNX model (NAME.onnx) or a C++ header (NAME.hpp or .h)");
+  write_file_atomically(out, onnx ? policy_onnx(trained, source) : policy_header(trained, name, source));
+  return onnx ? "an ONNX model (float32)" : "namespace " + name;
 }
 
 }  // namespace saferl

@@ -44,3 +44,30 @@ def test_onnx_runtime_acts_as_the_policy(tmp_path, activation, normalise, ops):
     expected = policy.act(obs, deterministic=True)
     assert got.shape == expected.shape == (80, 2)
     np.testing.assert_allclose(got, expected, rtol=1e-5, atol=1e-5 * np.abs(expected).max())
+
+
+def test_python_export_writes_the_clis_files(tmp_path):
+    """Policy.export writes what `saferl export` writes, byte for byte (ONNX and the header), the
+    ONNX model acts as the policy in onnxruntime, and a bad name is refused before anything is
+    written (an unknown extension, the run's own checkpoint)."""
+    run = tmp_path / "run"
+    saferl.train(env="PointCircle", algo="cpo", config={"iterations": 2, "batch_size": 2000, "envs": 4}, out=str(run))
+    policy = saferl.load(str(run))
+    for name, extra in (("policy.onnx", []), ("policy.hpp", ["--namespace", "robot"])):
+        ours = tmp_path / ("python-" + name)
+        assert policy.export(ours, **({"namespace": "robot"} if extra else {})) == ours
+        cli = tmp_path / ("cli-" + name)
+        done = subprocess.run([CLI, "export", "--run", str(run), "--out", str(cli)] + extra, capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
+        assert ours.read_bytes() == cli.read_bytes(), name
+    session = onnxruntime.InferenceSession(str(tmp_path / "python-policy.onnx"), providers=["CPUExecutionProvider"])
+    obs = np.random.default_rng(2).normal(size=(16, 9))
+    np.testing.assert_allclose(session.run(["action"], {"observation": obs.astype(np.float32)})[0],
+                               policy.act(obs, deterministic=True), rtol=1e-5, atol=1e-5)
+    with pytest.raises(ValueError, match="name an ONNX model"):
+        policy.export(tmp_path / "policy.txt")
+    before = (run / "checkpoint.bin").read_bytes()
+    with pytest.raises(ValueError, match="own checkpoint.bin"):
+        policy.export(run / "checkpoint.bin")
+    assert (run / "checkpoint.bin").read_bytes() == before
+    assert not (tmp_path / "policy.txt").exists()

@@ -22,4 +22,13 @@ std::string policy_header(const TrainedPolicy& policy, const std::string& name, 
 // it; float32 rounds what the library computes in double (relative error ~1e-6).
 std::string policy_onnx(const TrainedPolicy& policy, const std::string& source);
 
+// Writes `policy` (the run `source`'s) to `out` as the name's extension says, in any case: .onnx
+// an ONNX model, .hpp/.h/.hh/.hxx a header with namespace `name`; written whole or not at all
+// (write_file_atomically), never over one of a run directory's own files. Throws
+// std::invalid_argument for another extension (or a bad path or name, saying which), and
+// std::runtime_error when the write fails. Returns what was written, for a message: "an ONNX
+// model (float32)" or "namespace NAME". The CLI's `export` and Python's Policy.export call it.
+std::string export_policy(const TrainedPolicy& policy, const std::string& source, const std::string& out,
+                          const std::string& name);
+
 }  // namespace saferl
