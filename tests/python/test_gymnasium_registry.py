@@ -1,0 +1,48 @@
+"""gymnasium.make("saferl/NAME") through Gymnasium's plugin entry point: Gymnasium's own 5-tuple
+with the cost in info["cost"], the episodes saferl.make gives (same seed, same actions, step by
+step), the time limit in the registry's spec, and Gymnasium's check_env passing."""
+
+import warnings
+
+import gymnasium
+import numpy as np
+import pytest
+import saferl
+from gymnasium.utils.env_checker import check_env
+
+
+@pytest.mark.parametrize("name", ["SafetyPointGoal1-v0", "SafetyHalfCheetahVelocity-v1", "PointCircle"])
+def test_gymnasium_make_steps_as_saferl_make(name):
+    env = gymnasium.make(f"saferl/{name}")
+    ours = saferl.make(name)
+    assert env.spec.max_episode_steps == saferl.env_spec(name).max_episode_steps
+    obs, info = env.reset(seed=3)
+    obs_ours, _ = ours.reset(seed=3)
+    np.testing.assert_array_equal(obs, obs_ours)
+    rng = np.random.default_rng(0)
+    for _ in range(60):
+        action = rng.uniform(env.action_space.low, env.action_space.high).astype(np.float32)
+        out = env.step(action)
+        assert len(out) == 5
+        obs, reward, terminated, truncated, info = out
+        obs_ours, reward_ours, cost_ours, terminated_ours, truncated_ours, info_ours = ours.step(action)
+        np.testing.assert_array_equal(obs, obs_ours)
+        assert (reward, info["cost"], terminated, truncated) == (reward_ours, cost_ours, terminated_ours, truncated_ours)
+        assert info["costs"] == info_ours["costs"]
+        if terminated or truncated:
+            break
+
+
+def test_gymnasium_check_env_passes():
+    """Every warning but the one on the observation box's infinite bounds (Safety-Gymnasium's
+    boxes are unbounded too: a lidar or a velocity has no bound to give) is an error."""
+    env = gymnasium.make("saferl/SafetyPointGoal1-v0")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        warnings.filterwarnings("ignore", message=".*Box observation space (minimum|maximum) value is")
+        check_env(env.unwrapped, skip_render_check=True)
+
+
+def test_every_environment_is_registered():
+    registered = {k for k in gymnasium.registry if k.startswith("saferl/")}
+    assert registered == {f"saferl/{n}" for n in saferl.env_names()}
