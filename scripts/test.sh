@@ -1,20 +1,29 @@
 #!/usr/bin/env bash
-# Installs what is needed, builds, runs every test:
+# Installs what is needed, builds, runs the tests. By default (what a contributor runs before a
+# change, minutes with a warm ccache):
 #  1. the C++ suites (ctest),
 #  2. a separate consumer project built against the installed package (find_package(saferl)),
 #     and the example of a user's own task (examples/custom_task) built and trained the same way,
-#  3. the C++ tests under AddressSanitizer and UndefinedBehaviorSanitizer, the threaded parts under
-#     ThreadSanitizer (scripts/sanitize.sh),
-#  4. the fuzzers of the config parser, the checkpoint reader and the experiment-file reader, for a
-#     bounded time each (scripts/fuzz.sh),
-#  5. the Python module installed with `pip install .` into a virtual environment (built on the
+#  3. the Python module installed with `pip install .` into a virtual environment (built on the
 #     mujoco package's MuJoCo), and its tests, the alignment of our environments with
-#     Safety-Gymnasium among them; then the alignment's per-step and free-running tests again on a
-#     module built on the system's MuJoCo, the one the C++ build and the CLI run on, at level 1 of
-#     the navigation tasks (and every velocity task), the levels' code being shared (last: its
-#     closing line is the run's).
+#     Safety-Gymnasium among them.
+# With --full (what CI runs, .ci/run), also:
+#  4. the C++ tests under AddressSanitizer and UndefinedBehaviorSanitizer, the threaded parts under
+#     ThreadSanitizer (scripts/sanitize.sh),
+#  5. the fuzzers (scripts/fuzz.sh), for a bounded number of inputs each,
+#  6. the alignment's per-step and free-running tests again on a module built on the system's
+#     MuJoCo, the one the C++ build and the CLI run on, at level 1 of the navigation tasks (and
+#     every velocity task), the levels' code being shared (last: its closing line is the run's).
+#   bash scripts/test.sh [--full]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+full=0
+for arg in "$@"; do
+  case $arg in
+    --full) full=1 ;;
+    *) echo "test.sh: unknown option $arg (--full: also the sanitizers, the fuzzers and the system-MuJoCo module)" >&2; exit 2 ;;
+  esac
+done
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 # each stage's start, in seconds since the command began (CI's limit is on the whole)
 stage() { echo "== test.sh at ${SECONDS} s: $*"; }
@@ -39,10 +48,6 @@ cmake --build "$prefix/example-build"
 "$prefix/bin/saferl" train --plugin "$prefix/example-build/libdot_reach_plugin.so" --env DotReach \
   --iterations 2 --batch-size 2000 --cost-limit 2 --quiet --out "$prefix/dot-reach-cli"
 
-stage "sanitizers"
-bash scripts/sanitize.sh
-stage "fuzzing"
-bash scripts/fuzz.sh
 
 stage "the Python module (pip install .)"
 venv=build/pyenv
@@ -62,6 +67,15 @@ bash scripts/install-deps.sh chromium
 workers=(-n "$(nproc)" --dist worksteal --durations=15)
 stage "pytest"
 (cd tests/python && "../../$venv/bin/python" -m pytest -q -p no:cacheprovider "${workers[@]}" .)
+
+if [[ $full -eq 0 ]]; then
+  stage "done (bash scripts/test.sh --full adds the sanitizers, the fuzzers and the system-MuJoCo module)"
+  exit 0
+fi
+stage "sanitizers"
+bash scripts/sanitize.sh
+stage "fuzzing"
+bash scripts/fuzz.sh
 
 # the other route: the module on the system's MuJoCo (as the C++ build), outside the venv's
 # site-packages, and the alignment with Safety-Gymnasium checked on it too
