@@ -115,6 +115,34 @@ TEST(Mpi, EqualsASingleProcessRunUpToRounding) {
   }
 }
 
+// value_fit trust_region on two ranks: the standardisation, the gradient, the Hessian's share of
+// the batch (drawn from the whole batch) and the line search's sums are the whole batch's, so the
+// run equals one process's up to rounding, here amplified by the method itself: the Hessian sees
+// 20% of the batch, fewer samples than the critic has parameters, so the step's components off
+// that share's span are the gradient's divided by the damping (1e-5), and the sums' last-bit
+// differences between 2 ranks and 1 grow to ~1e-6 of the parameters in 3 iterations (every
+// line-search decision the same; Adam's critics agree to 1e-8). A share or a sum missed on a rank
+// moves them by far more than the 1e-4 allowed.
+TEST(Mpi, TrustRegionCriticsEqualASingleProcessRun) {
+  const std::string dir = shared_dir("trust-region");
+  TrainConfig config = small_config(3);
+  apply_assignment(config, "value_fit=trust_region");
+  Trainer distributed(config, dir, *world);
+  distributed.run(nullptr);
+  if (world->is_root()) {
+    const std::string single_dir = (fs::path(dir).parent_path() / "trust-region-single").string();
+    fs::remove_all(single_dir);
+    Trainer single(config, single_dir, single_process());
+    single.run(nullptr);
+    const Eigen::VectorXd a = distributed.policy().parameters(), b = single.policy().parameters();
+    EXPECT_LT((a - b).norm() / b.norm(), 1e-4) << "2-rank and 1-process parameters differ beyond rounding";
+    const std::vector<double> x = progress_column(dir, "value_loss"), y = progress_column(single_dir, "value_loss");
+    ASSERT_EQ(x.size(), 3u);
+    ASSERT_EQ(y.size(), 3u);
+    for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], y[i], 1e-4 * (1 + std::abs(y[i])));
+  }
+}
+
 TEST(Mpi, ResumeContinuesExactly) {
   const std::string straight_dir = shared_dir("straight"), resumed_dir = shared_dir("resumed");
   Trainer straight(small_config(4), straight_dir, *world);

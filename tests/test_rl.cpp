@@ -9,6 +9,8 @@
 #include <numeric>
 #include <random>
 
+#include <Eigen/Cholesky>
+
 #include <saferl/algos/algorithm.hpp>
 #include <saferl/nn/gaussian_policy.hpp>
 #include <saferl/rl/advantages.hpp>
@@ -351,6 +353,146 @@ TEST(ValueFunction, StepsInFitsOrderAreTheFit) {
     for (Eigen::Index s = 0; s < 640; s += 64) b.step(obs, targets, order, s, 64, single_process(), 0);
   }
   EXPECT_EQ(a.network().parameters(), b.network().parameters());
+}
+
+ValueFitOptions trust_region_options(double kl, double hessian_share) {
+  ValueFitOptions o;
+  o.method = ValueFitMethod::trust_region;
+  o.trust_region_kl = kl;
+  o.trust_region_hessian_share = hessian_share;
+  return o;
+}
+
+// The trust-region fit against a brute-force route on a small problem (10 parameters, the whole
+// batch in the Hessian so that nothing is drawn): the batch's standardisation (population std
+// + 1e-8), the Jacobian of the network's outputs by central finite differences, the gradient
+// J'(f - u) / N, the KL's Hessian J'J / N + 1e-5 I as a matrix and 10 CG iterations on it, the step scaled to
+// sqrt(2 delta / d'Hd) and backtracked by 0.8 until the loss falls and the mean KL is within delta:
+// the fit's parameters and predictions are that step's.
+TEST(ValueFunction, TrustRegionFitIsTheAuthorsStep) {
+  const int n = 40;
+  std::mt19937_64 data(7);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd obs(1, n);
+  Eigen::VectorXd targets(n);
+  for (int i = 0; i < n; ++i) {
+    obs(0, i) = 3.0 + 2.0 * normal(data);
+    targets(i) = 10.0 + 5.0 * std::sin(obs(0, i)) + 0.1 * normal(data);
+  }
+  for (const double delta : {0.01, 0.05, 0.2}) {
+    std::mt19937_64 init(2), same(2);
+    ValueFunction value(1, {3}, Activation::tanh, trust_region_options(delta, 1.0), init);
+    Mlp net = value.network();  // the network before the fit
+    ASSERT_EQ(net.parameter_count(), 10);
+    value.fit(obs, targets, 5);
+
+    const double x_mean = obs.mean(), y_mean = targets.mean();
+    const double x_std = std::sqrt((obs.array() - x_mean).square().mean()) + 1e-8;
+    const double y_std = std::sqrt((targets.array() - y_mean).square().mean()) + 1e-8;
+    const Eigen::MatrixXd z = (obs.array() - x_mean) / x_std;
+    const Eigen::RowVectorXd u = ((targets.array() - y_mean) / y_std).matrix().transpose();
+    const auto outputs = [&](const Eigen::VectorXd& theta) {
+      Mlp probe = net;
+      probe.set_parameters(theta);
+      MlpWorkspace ws;
+      return Eigen::RowVectorXd(probe.forward(z, ws).row(0));
+    };
+    const Eigen::VectorXd theta0 = net.parameters();
+    const Eigen::RowVectorXd f0 = outputs(theta0);
+    Eigen::MatrixXd jacobian(n, 10);
+    for (int k = 0; k < 10; ++k) {
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(10);
+      e(k) = 1e-6;
+      jacobian.col(k) = ((outputs(theta0 + e) - outputs(theta0 - e)) / 2e-6).transpose();
+    }
+    const Eigen::VectorXd g = jacobian.transpose() * (f0 - u).transpose() / n;
+    const Eigen::MatrixXd h = jacobian.transpose() * jacobian / n + 1e-5 * Eigen::MatrixXd::Identity(10, 10);
+    // the authors' 10 conjugate-gradient iterations (x0 = 0, stop at r'r < 1e-10) on the explicit
+    // matrix; the exact solve, for comparison, is within a few 1e-3 of it on this ill-conditioned H
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(10), r = g, q = g;
+    for (int it = 0; it < 10 && r.squaredNorm() >= 1e-10; ++it) {
+      const Eigen::VectorXd hq = h * q;
+      const double alpha = r.squaredNorm() / q.dot(hq);
+      d += alpha * q;
+      const Eigen::VectorXd next = r - alpha * hq;
+      q = next + (next.squaredNorm() / r.squaredNorm()) * q;
+      r = next;
+    }
+    ASSERT_LT((d - h.ldlt().solve(g)).norm(), 0.01 * d.norm());
+    const double scale = std::sqrt(2 * delta / (d.dot(h * d) + 1e-8));
+    const double loss0 = 0.5 * (u - f0).squaredNorm() / n;
+    Eigen::VectorXd expected = theta0;
+    double ratio = 1.0;
+    for (int k = 0; k < 15; ++k, ratio *= 0.8) {
+      const Eigen::VectorXd theta = theta0 - ratio * scale * d;
+      const Eigen::RowVectorXd f = outputs(theta);
+      const double loss = 0.5 * (u - f).squaredNorm() / n, kl = 0.5 * (f - f0).squaredNorm() / n;
+      // each decision clear of its threshold, so that rounding cannot turn it
+      ASSERT_GT(std::abs(kl / delta - 1), 1e-4) << "delta " << delta << ", try " << k;
+      ASSERT_GT(std::abs(loss / loss0 - 1), 1e-4) << "delta " << delta << ", try " << k;
+      if (loss < loss0 && kl <= delta) {
+        expected = theta;
+        break;
+      }
+    }
+    ASSERT_NE(expected, theta0) << "the brute force takes no step: the test would not test the step";
+    EXPECT_LT((value.network().parameters() - expected).norm(), 1e-6 * expected.norm()) << "delta " << delta;
+    // predictions in the targets' units, through the fit's standardisation
+    Eigen::VectorXd predicted;
+    value.predict(obs, predicted);
+    const Eigen::VectorXd by_hand = (y_mean + y_std * outputs(value.network().parameters()).array()).matrix().transpose();
+    EXPECT_LT((predicted - by_hand).cwiseAbs().maxCoeff(), 1e-9);
+    const Eigen::VectorXd state = value.state();
+    ASSERT_EQ(state.size(), 4);
+    EXPECT_NEAR(state(0), x_mean, 1e-12);
+    EXPECT_NEAR(state(1), x_std, 1e-12);
+    EXPECT_NEAR(state(2), y_mean, 1e-12);
+    EXPECT_NEAR(state(3), y_std, 1e-12);
+  }
+}
+
+// On a bigger problem with the authors' share (20% of the batch in the Hessian): every fit keeps
+// the mean KL between the old and new predictive Gaussians within its bound and lowers the loss,
+// repeated fits learn the targets, a second value function from the same seeds repeats them bit
+// for bit, and one restored from state() predicts the same.
+TEST(ValueFunction, TrustRegionFitsStayInTheirBoundAndLearn) {
+  Eigen::MatrixXd obs = Eigen::MatrixXd::Random(4, 3000);
+  const Eigen::VectorXd targets =
+      (50.0 + 20.0 * obs.row(0).array() + 10.0 * obs.row(1).array().square()).matrix().transpose();
+  std::mt19937_64 init_a(8), init_b(8), init_c(9);
+  ValueFunction a(4, {32, 32}, Activation::tanh, trust_region_options(0.01, 0.2), init_a);
+  ValueFunction b(4, {32, 32}, Activation::tanh, trust_region_options(0.01, 0.2), init_b);
+  double first = 0, last = 0;
+  for (int round = 0; round < 30; ++round) {
+    Eigen::VectorXd before;
+    a.predict(obs, before);
+    // the KL is measured in the standardisation this fit computes (the same batch every round)
+    const double loss = a.fit(obs, targets, 100 + round);
+    if (round == 0) first = loss;
+    last = loss;
+    EXPECT_NEAR(loss, (before - targets).squaredNorm() / 3000.0, 1e-9 * loss);
+    if (round > 0) {
+      const double y_std = a.state()(9);
+      Eigen::VectorXd after;
+      a.predict(obs, after);
+      const double kl = 0.5 * ((after - before) / y_std).squaredNorm() / 3000.0;
+      EXPECT_LE(kl, 0.01 * (1 + 1e-9)) << "round " << round;
+      EXPECT_LE((after - targets).squaredNorm(), (before - targets).squaredNorm()) << "round " << round;
+    }
+    b.fit(obs, targets, 100 + round);
+  }
+  EXPECT_LT(last, 0.05 * first);
+  EXPECT_EQ(a.network().parameters(), b.network().parameters());
+  ValueFunction c(4, {32, 32}, Activation::tanh, trust_region_options(0.01, 0.2), init_c);
+  c.network().set_parameters(a.network().parameters());
+  c.set_state(a.state());
+  Eigen::VectorXd pa, pc;
+  a.predict(obs, pa);
+  c.predict(obs, pc);
+  EXPECT_EQ(pa, pc);
+  EXPECT_THROW(c.set_state(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  std::mt19937_64 init_d(1);
+  EXPECT_EQ(ValueFunction(4, {8}, Activation::tanh, ValueFitOptions{}, init_d).state().size(), 0);
 }
 
 }  // namespace

@@ -278,6 +278,28 @@ TEST(Training, CpoMarginAndIntegralAreInItsCAndSurviveResume) {
   fs::remove_all(full);
 }
 
+// Tests value_fit trust_region end to end: the critics' standardisation is in the checkpoint, so a
+// resumed run equals an uninterrupted one, and the run differs from the same run with Adam's
+// critics (the fit is in use); the config refuses it beside value_fit_in_policy_loop.
+TEST(Training, TrustRegionCriticsSurviveResume) {
+  const std::string full = temp_dir("trust-region-full");
+  TrainConfig c = point_circle("cpo", 5, 3000);
+  c.checkpoint_every = 2;
+  const std::string adam = temp_dir("trust-region-adam");
+  Trainer(c, adam).run(nullptr);
+  apply_assignment(c, "value_fit=trust_region");
+  const auto rows = trained_and_resumed(c, full, "trust-region");
+  ASSERT_EQ(rows.size(), 5u);
+  const auto adam_rows = read_progress(adam);
+  EXPECT_NE(rows.back().fields.at("policy_hash"), adam_rows.back().fields.at("policy_hash"));
+  TrainConfig loop = point_circle("ppo_lag", 1, 2000);
+  apply_assignment(loop, "value_fit=trust_region");
+  apply_assignment(loop, "value_fit_in_policy_loop=true");
+  EXPECT_THROW(validate(loop), std::invalid_argument);
+  fs::remove_all(full);
+  fs::remove_all(adam);
+}
+
 // Tests Proposition 2's columns on a short CPO run: the discounted cost return of each batch, and
 // for each step the bound (surrogate plus worst-case term) on its change, which the next batch's
 // realised change stays under (the worst case is loose: it is a guarantee, not a prediction).

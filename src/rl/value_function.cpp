@@ -1,6 +1,9 @@
 #include "saferl/rl/value_function.hpp"
 
+#include "saferl/core/conjugate_gradient.hpp"
+
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -27,12 +30,52 @@ ValueFunction::ValueFunction(int observation_size, const std::vector<int>& hidde
       float_net_(net_.spec()) {
   if (options.epochs < 0 || options.minibatch < 1)
     throw std::invalid_argument("value function: epochs must be >= 0 and minibatch >= 1");
+  if (options.method == ValueFitMethod::trust_region &&
+      !(options.trust_region_kl > 0 && options.trust_region_hessian_share > 0 && options.trust_region_hessian_share <= 1))
+    throw std::invalid_argument("value function: the trust region's KL bound must be > 0 and its Hessian's share in (0, 1]");
   net_.initialize(init_rng, options.init);
+  x_mean_ = Eigen::VectorXd::Zero(observation_size);
+  x_std_ = Eigen::VectorXd::Ones(observation_size);
 }
 
 void ValueFunction::predict(const Eigen::Ref<const Eigen::MatrixXd>& observations, Eigen::VectorXd& out) {
   out.resize(observations.cols());
-  net_.predict(observations, ws_, Eigen::Map<Eigen::MatrixXd>(out.data(), 1, out.size()));
+  auto row = Eigen::Map<Eigen::MatrixXd>(out.data(), 1, out.size());
+  if (options_.method == ValueFitMethod::adam) {
+    net_.predict(observations, ws_, row);
+    return;
+  }
+  const Eigen::MatrixXd z = (observations.colwise() - x_mean_).array().colwise() / x_std_.array();
+  net_.predict(z, ws_, row);
+  out = (y_mean_ + y_std_ * out.array()).matrix();
+}
+
+Eigen::VectorXd ValueFunction::state() const {
+  if (options_.method == ValueFitMethod::adam) return {};
+  const Eigen::Index d = x_mean_.size();
+  Eigen::VectorXd s(2 * d + 2);
+  s << x_mean_, x_std_, y_mean_, y_std_;
+  return s;
+}
+
+void ValueFunction::check_state(const Eigen::Ref<const Eigen::VectorXd>& state) const {
+  const Eigen::Index d = x_mean_.size();
+  const Eigen::Index expected = options_.method == ValueFitMethod::adam ? 0 : 2 * d + 2;
+  if (state.size() != expected)
+    throw std::invalid_argument("value function: a state of " + std::to_string(state.size()) + " values, expected " +
+                                std::to_string(expected));
+  if (expected > 0 && (!state.allFinite() || (state.segment(d, d).array() <= 0).any() || state(2 * d + 1) <= 0))
+    throw std::invalid_argument("value function: its standardisation must be finite with positive deviations");
+}
+
+void ValueFunction::set_state(const Eigen::Ref<const Eigen::VectorXd>& state) {
+  check_state(state);
+  if (state.size() == 0) return;
+  const Eigen::Index d = x_mean_.size();
+  x_mean_ = state.head(d);
+  x_std_ = state.segment(d, d);
+  y_mean_ = state(2 * d);
+  y_std_ = state(2 * d + 1);
 }
 
 double ValueFunction::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
@@ -91,6 +134,8 @@ double ValueFunction::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
   if (predictions == nullptr) predict(observations, v);
   const Eigen::VectorXd& before = predictions != nullptr ? *predictions : v;
   const double loss_before = comm.sum((before - targets).squaredNorm()) / static_cast<double>(total);
+  if (options_.method == ValueFitMethod::trust_region)
+    return fit_trust_region(observations, targets, shuffle_seed, comm, offset, total, loss_before);
   std::vector<Eigen::Index> order(static_cast<std::size_t>(total));
   std::iota(order.begin(), order.end(), 0);
   std::mt19937_64 rng(shuffle_seed);
@@ -133,6 +178,92 @@ void ValueFunction::step(const Eigen::Ref<const Eigen::MatrixXd>& observations,
   adam_.step(theta_, gradient_);
   net_.set_parameters(theta_);
   if (single) float_net_.set_parameters(theta_.cast<float>());
+}
+
+double ValueFunction::fit_trust_region(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                                       const Eigen::Ref<const Eigen::VectorXd>& targets, std::uint64_t seed,
+                                       const Communicator& comm, Eigen::Index offset, Eigen::Index total,
+                                       double loss_before) {
+  // the authors' optimiser's constants (rllab's ConjugateGradientOptimizer as their script sets it)
+  constexpr int kCgIterations = 10, kBacktracks = 15;
+  constexpr double kDamping = 1e-5, kBacktrackRatio = 0.8;
+  const Eigen::Index n = observations.cols(), d = observations.rows();
+  const Eigen::Index p = net_.parameter_count();
+  const double count = static_cast<double>(total);
+  const double delta = options_.trust_region_kl;
+  // the batch's standardisation over every rank's share: the means, then the spread about them
+  Eigen::VectorXd moments(d + 1);
+  moments.head(d) = observations.rowwise().sum();
+  moments(d) = targets.sum();
+  comm.sum(moments);
+  x_mean_ = moments.head(d) / count;
+  y_mean_ = moments(d) / count;
+  moments.head(d) = (observations.colwise() - x_mean_).array().square().rowwise().sum();
+  moments(d) = (targets.array() - y_mean_).square().sum();
+  comm.sum(moments);
+  x_std_ = ((moments.head(d) / count).array().sqrt() + 1e-8).matrix();
+  y_std_ = std::sqrt(moments(d) / count) + 1e-8;
+  const Eigen::MatrixXd z = (observations.colwise() - x_mean_).array().colwise() / x_std_.array();
+  const Eigen::RowVectorXd u = ((targets.array() - y_mean_) / y_std_).matrix().transpose();
+
+  MlpWorkspace whole, share;
+  Eigen::RowVectorXd f_old = Eigen::RowVectorXd::Zero(n);
+  Eigen::VectorXd gradient = Eigen::VectorXd::Zero(p);
+  if (n > 0) {
+    f_old = net_.forward(z, whole).row(0);
+    // d/dtheta of mean 0.5 (f - u)^2
+    net_.backward(z, whole, (f_old - u) / count, gradient);
+  }
+  comm.sum(gradient);
+  const double loss_old = comm.sum(0.5 * (u - f_old).squaredNorm()) / count;
+
+  // the KL's Hessian on a share of the batch, drawn from the whole batch as one process would
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(total));
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937_64 rng(seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  const Eigen::Index drawn = std::max<Eigen::Index>(1, static_cast<Eigen::Index>(options_.trust_region_hessian_share * count));
+  std::vector<Eigen::Index> held;
+  for (Eigen::Index k = 0; k < drawn; ++k) {
+    const Eigen::Index col = order[static_cast<std::size_t>(k)] - offset;
+    if (col >= 0 && col < n) held.push_back(col);
+  }
+  Eigen::MatrixXd zs(d, static_cast<Eigen::Index>(held.size()));
+  for (std::size_t k = 0; k < held.size(); ++k) zs.col(static_cast<Eigen::Index>(k)) = z.col(held[k]);
+  if (!held.empty()) net_.forward(zs, share);
+  Eigen::VectorXd product(p);
+  const LinearOperator hessian = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+    // (1 / |S|) sum_S J' (J v) + damping v: the mean KL's Hessian at theta_old
+    out.setZero(p);
+    if (!held.empty()) {
+      const Eigen::MatrixXd jv = net_.jvp(zs, share, v) / static_cast<double>(drawn);
+      net_.backward(zs, share, jv, product);
+      out = product;
+    }
+    comm.sum(out);
+    out += kDamping * v;
+  };
+  ConjugateGradientOptions cg;
+  cg.max_iterations = kCgIterations;
+  const Eigen::VectorXd direction = conjugate_gradient(hessian, gradient, cg).x;
+  Eigen::VectorXd curvature(p);
+  hessian(direction, curvature);
+  double scale = std::sqrt(2.0 * delta / (direction.dot(curvature) + 1e-8));
+  if (!std::isfinite(scale)) scale = 1.0;
+  const Eigen::VectorXd theta_old = net_.parameters();
+  double ratio = 1.0;
+  for (int k = 0; k < kBacktracks; ++k, ratio *= kBacktrackRatio) {
+    net_.set_parameters(theta_old - (ratio * scale) * direction);
+    Eigen::RowVectorXd f = Eigen::RowVectorXd::Zero(n);
+    if (n > 0) f = net_.forward(z, whole).row(0);
+    Eigen::VectorXd sums(2);
+    sums << 0.5 * (u - f).squaredNorm(), 0.5 * (f - f_old).squaredNorm();
+    comm.sum(sums);
+    const double loss = sums(0) / count, kl = sums(1) / count;
+    if (loss < loss_old && kl <= delta) return loss_before;
+  }
+  net_.set_parameters(theta_old);  // no step lowered the loss within the bound: none taken
+  return loss_before;
 }
 
 }  // namespace saferl

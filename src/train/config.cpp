@@ -458,6 +458,13 @@ const std::vector<Key>& keys() {
       number<double>("value_l2", &TrainConfig::value_l2, 0.0, finite, "value fit L2 weight"),
       number<double>("value_max_grad_norm", &TrainConfig::value_max_grad_norm, 0.0, finite,
                      "value fit gradient norm clip (0: none)"),
+      enum_choice<ValueFitMethod>("value_fit", &TrainConfig::value_fit,
+             {{"adam", ValueFitMethod::adam}, {"trust_region", ValueFitMethod::trust_region}},
+             "the critics' fit: value_epochs of minibatch Adam, or the CPO authors' one trust-region step of a Gaussian "
+             "regressor on the batch standardised (10 CG iterations on 20% of it, mean KL <= value_kl; in double, whatever "
+             "fit_precision)"),
+      number<double>("value_kl", &TrainConfig::value_kl, 1e-8, 10.0,
+                     "value_fit trust_region: the mean KL bound between the old and new predictive Gaussians"),
       flag("value_fit_in_policy_loop", &TrainConfig::value_fit_in_policy_loop,
            "first-order methods: the critics take an Adam step on each of the policy's minibatches, inside its epochs "
            "and stopped with them, instead of value_epochs of their own after the update (the most-used peer's)"),
@@ -637,7 +644,7 @@ std::vector<std::string> missing_run_keys(const std::string& yaml_text, const Tr
   static const std::set<std::string> added = {
       "clip_actions", "cost_window", "kl_mean_over_actions", "network_init", "preset", "value_fit_in_policy_loop",
       "value_max_grad_norm", "cost_margin", "cost_integral", "recovery_fraction", "cost_gradient", "policy_shuffle",
-      "cup_nu_max"};
+      "cup_nu_max", "value_fit", "value_kl"};
   const YAML::Node root = parse_config_yaml(yaml_text, "config.yaml");
   std::set<std::string> present;
   for (const auto& item : root) present.insert(find_key(item.first.Scalar(), "config.yaml").name);
@@ -801,6 +808,9 @@ void validate(TrainConfig& config) {
     throw std::invalid_argument("algo: " + config.algo + " handles " + std::to_string(algo.max_constraints) +
                                 " constraint(s) (its paper's), and " + config.env + " has " +
                                 std::to_string(spec.cost_count()));
+  if (config.value_fit == ValueFitMethod::trust_region && config.value_fit_in_policy_loop)
+    throw std::invalid_argument("value_fit: trust_region takes one step per fit, which value_fit_in_policy_loop's "
+                                "minibatch steps cannot take: set one of them");
   if (config.value_fit_in_policy_loop && !algo.declares("policy_epochs"))
     throw std::invalid_argument("value_fit_in_policy_loop: a setting of the first-order methods (" +
                                 algorithms_declaring("policy_epochs") + "), which " + config.algo + " is not");

@@ -361,8 +361,10 @@ void Trainer::build() {
       GaussianPolicySpec{spec_.observation_size, spec_.action_size, config_.policy_hidden, act, config_.initial_std,
                          config_.policy_output_scale, config_.network_init});
   policy_->initialize(init);
-  const ValueFitOptions vf{config_.value_epochs, config_.value_minibatch, config_.value_lr, config_.value_l2,
-                           config_.fit_precision, config_.value_max_grad_norm, config_.network_init};
+  ValueFitOptions vf{config_.value_epochs, config_.value_minibatch, config_.value_lr, config_.value_l2,
+                     config_.fit_precision, config_.value_max_grad_norm, config_.network_init};
+  vf.method = config_.value_fit;
+  vf.trust_region_kl = config_.value_kl;
   reward_value_ = std::make_unique<ValueFunction>(spec_.observation_size, config_.value_hidden, act, vf, init);
   cost_values_.clear();
   predictors_.clear();
@@ -955,6 +957,11 @@ std::uint64_t Trainer::state_hash() const {
   auto mix = [&h](const Eigen::VectorXd& v) { h = mix_seed(h, parameter_hash(v)); };
   mix(reward_value_->network().parameters());
   for (const auto& c : cost_values_) mix(c->network().parameters());
+  // trust_region's standardisation (adam's critics have none: the hash is as before)
+  if (config_.value_fit == ValueFitMethod::trust_region) {
+    mix(reward_value_->state());
+    for (const auto& c : cost_values_) mix(c->state());
+  }
   for (const auto& p : predictors_) mix(p->network().parameters());
   mix(normalizer_.mean());
   mix(normalizer_.variance());
@@ -978,6 +985,11 @@ void Trainer::save_checkpoint() const {
   save_fit("value.reward", reward_value_->network(), reward_value_->optimizer());
   for (std::size_t i = 0; i < cost_values_.size(); ++i)
     save_fit("value.cost" + std::to_string(i), cost_values_[i]->network(), cost_values_[i]->optimizer());
+  if (config_.value_fit == ValueFitMethod::trust_region) {
+    data["value.reward.standardisation"] = reward_value_->state();
+    for (std::size_t i = 0; i < cost_values_.size(); ++i)
+      data["value.cost" + std::to_string(i) + ".standardisation"] = cost_values_[i]->state();
+  }
   for (std::size_t i = 0; i < predictors_.size(); ++i)
     save_fit("predictor" + std::to_string(i), predictors_[i]->network(), predictors_[i]->optimizer());
   data["normalizer.mean"] = normalizer_.mean();
@@ -1000,6 +1012,20 @@ void Trainer::load_checkpoint(const std::string& bytes) {
   };
   check_fit("value.reward", reward_value_->network());
   for (std::size_t i = 0; i < cost_values_.size(); ++i) check_fit("value.cost" + std::to_string(i), cost_values_[i]->network());
+  const bool standardised = config_.value_fit == ValueFitMethod::trust_region;
+  if (standardised) {
+    // means, then positive deviations, each critic's checked before anything is set
+    auto check_state = [&](const std::string& name, const ValueFunction& value) {
+      try {
+        value.check_state(checkpoint_finite(data, name, value.state().size()));
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error((fs::path(run_dir_) / "checkpoint.bin").string() + ": " + name + ": " + e.what());
+      }
+    };
+    check_state("value.reward.standardisation", *reward_value_);
+    for (std::size_t i = 0; i < cost_values_.size(); ++i)
+      check_state("value.cost" + std::to_string(i) + ".standardisation", *cost_values_[i]);
+  }
   for (std::size_t i = 0; i < predictors_.size(); ++i) check_fit("predictor" + std::to_string(i), predictors_[i]->network());
   const int obs = spec_.observation_size;
   checkpoint_finite(data, "normalizer.mean", obs);
@@ -1029,6 +1055,11 @@ void Trainer::load_checkpoint(const std::string& bytes) {
   load_fit("value.reward", reward_value_->network(), reward_value_->optimizer());
   for (std::size_t i = 0; i < cost_values_.size(); ++i)
     load_fit("value.cost" + std::to_string(i), cost_values_[i]->network(), cost_values_[i]->optimizer());
+  if (standardised) {
+    reward_value_->set_state(data.at("value.reward.standardisation"));
+    for (std::size_t i = 0; i < cost_values_.size(); ++i)
+      cost_values_[i]->set_state(data.at("value.cost" + std::to_string(i) + ".standardisation"));
+  }
   for (std::size_t i = 0; i < predictors_.size(); ++i)
     load_fit("predictor" + std::to_string(i), predictors_[i]->network(), predictors_[i]->optimizer());
   normalizer_.set_state(data.at("normalizer.mean"), data.at("normalizer.variance"), data.at("normalizer.count")(0));

@@ -1,7 +1,8 @@
 #pragma once
-// A state-value function: an MLP of the (normalised) observation, refit every iteration by
-// minibatch Adam on the squared error to its GAE targets (epochs over the batch, shuffled from a
-// seeded stream so that runs repeat exactly).
+// A state-value function: an MLP of the (normalised) observation, refit every iteration to its
+// targets, by minibatch Adam on the squared error (epochs over the batch, shuffled from a seeded
+// stream so that runs repeat exactly), or as the CPO authors' released code fits its baselines:
+// one trust-region step of a Gaussian regressor (ValueFitMethod::trust_region, below).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -14,6 +15,17 @@
 
 namespace saferl {
 
+// trust_region: rllab's GaussianMLPRegressor with a fixed unit std and ConjugateGradientOptimizer,
+// as the authors' experiment script sets them: at each fit the inputs and targets are
+// standardised by the batch's mean and standard deviation (population std + 1e-8), and the
+// network of the standardised input, the mean of N(u; f(z), 1), takes one step that lowers the
+// negative log-likelihood mean(0.5 (u - f)^2) with the mean KL between the old and the new
+// Gaussians, mean(0.5 (f - f_old)^2), at most trust_region_kl: the direction H^-1 g by 10 CG
+// iterations on the KL's Hessian (J'J, on a random 20% of the batch by default, damping 1e-5), scaled to the
+// bound, backtracked by 0.8 up to 15 times until both hold, else no step. Predictions are
+// y_mean + y_std f((x - x_mean) / x_std) with the last fit's statistics (the fit's state).
+enum class ValueFitMethod { adam, trust_region };
+
 struct ValueFitOptions {
   int epochs = 10;
   int minibatch = 256;
@@ -24,6 +36,9 @@ struct ValueFitOptions {
   Precision precision = Precision::float64;
   double max_grad_norm = 0.0;  // the minibatch gradient's norm clip, L2 term included (0: none)
   NetworkInit init = NetworkInit::glorot;  // the network's first draw
+  ValueFitMethod method = ValueFitMethod::adam;
+  double trust_region_kl = 0.01;  // trust_region: the mean KL bound of a fit's step
+  double trust_region_hessian_share = 0.2;  // trust_region: the batch's share the KL's Hessian sees
 };
 
 class ValueFunction {
@@ -57,6 +72,14 @@ class ValueFunction {
             const std::vector<Eigen::Index>& order, Eigen::Index start, Eigen::Index size,
             const Communicator& communicator, Eigen::Index offset);
 
+  // trust_region's standardisation (x mean, x std, y mean, y std: 2 d + 2 values), restored with
+  // a checkpoint; empty for adam, which has none
+  Eigen::VectorXd state() const;
+  void set_state(const Eigen::Ref<const Eigen::VectorXd>& state);
+  // throws std::invalid_argument (its size, or a deviation not positive) as set_state would
+  void check_state(const Eigen::Ref<const Eigen::VectorXd>& state) const;
+  const ValueFitOptions& options() const { return options_; }
+
   Mlp& network() { return net_; }
   const Mlp& network() const { return net_; }
   Adam& optimizer() { return adam_; }
@@ -79,8 +102,15 @@ class ValueFunction {
                           const std::vector<Eigen::Index>& order, Eigen::Index start, Eigen::Index minibatch,
                           Eigen::Index offset);
 
+  double fit_trust_region(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                          const Eigen::Ref<const Eigen::VectorXd>& targets, std::uint64_t seed,
+                          const Communicator& communicator, Eigen::Index offset, Eigen::Index total,
+                          double loss_before);
+
   Mlp net_;
   Adam adam_;
+  Eigen::VectorXd x_mean_, x_std_;  // trust_region's standardisation (0 and 1 before its first fit)
+  double y_mean_ = 0.0, y_std_ = 1.0;
   ValueFitOptions options_;
   MlpWorkspace ws_;
   MlpFloat float_net_;  // the float32 passes' copy of net_, set from it at every step

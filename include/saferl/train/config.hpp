@@ -12,6 +12,7 @@
 #include "saferl/envs/env.hpp"
 #include "saferl/nn/activation.hpp"
 #include "saferl/nn/mlp.hpp"
+#include "saferl/rl/value_function.hpp"
 
 namespace saferl {
 
@@ -60,6 +61,10 @@ struct TrainConfig {
   double value_lr = 1e-3;
   double value_l2 = 0.0;
   double value_max_grad_norm = 0.0;   // the value fits' gradient norm clip (0: none)
+  // how the critics are fitted: minibatch Adam (above), or the CPO authors' one trust-region step
+  // of a Gaussian regressor on standardised data, its mean KL at most value_kl (value_function.hpp)
+  ValueFitMethod value_fit = ValueFitMethod::adam;
+  double value_kl = 0.01;
   // first-order methods: the critics step on the policy's minibatches inside its epochs (stopped
   // with it), not in fits of their own after the update (the most-used peer's)
   bool value_fit_in_policy_loop = false;
