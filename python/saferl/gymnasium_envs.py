@@ -8,19 +8,22 @@ vector environments and ``check_env`` take it. ``saferl.make`` keeps Safety-Gymn
 Gymnasium calls ``register_envs`` through its plugin entry point (``gymnasium.envs`` in
 pyproject.toml) when it is imported; the environments are made only by ``gymnasium.make``."""
 
-# from the modules, not the package: Gymnasium calls register_envs while its own import is under way
+# Gymnasium imports this module while its own import is under way, and often while saferl's is
+# (saferl imports Gymnasium): only Gymnasium's modules that are loaded by then are imported here,
+# saferl's parts when an environment is made or registered, and nothing here may raise, since an
+# error would end `import gymnasium` itself (register_envs' errors Gymnasium logs as warnings).
 from gymnasium.core import Env
 from gymnasium.envs.registration import register
-
-from . import SaferlEnv, env_names, env_spec
 
 
 class GymnasiumEnv(Env):
     """A saferl environment with Gymnasium's step API: the cost moves into ``info["cost"]``."""
 
-    metadata = SaferlEnv.metadata
+    metadata = {"render_modes": ["rgb_array"]}
 
     def __init__(self, name, render_mode=None, width=640, height=480, camera_name=None):
+        from . import SaferlEnv
+
         self._env = SaferlEnv(name, render_mode=render_mode, width=width, height=height, camera_name=camera_name)
         self.render_mode = render_mode
         self.observation_space = self._env.observation_space
@@ -49,6 +52,8 @@ def register_envs():
     """Registers every saferl environment as ``saferl/NAME`` (Gymnasium's plugin namespace is the
     entry point's name, ``saferl``), with its time limit; names registered since (a Python task's
     ``saferl.register``) are not among them."""
+    from ._saferl import env_names, env_spec
+
     for name in env_names():
         register(id=name, entry_point=GymnasiumEnv, kwargs={"name": name},
                  max_episode_steps=env_spec(name).max_episode_steps)

@@ -46,3 +46,27 @@ def test_gymnasium_check_env_passes():
 def test_every_environment_is_registered():
     registered = {k for k in gymnasium.registry if k.startswith("saferl/")}
     assert registered == {f"saferl/{n}" for n in saferl.env_names()}
+
+
+@pytest.mark.parametrize("first", ["import saferl, gymnasium", "import gymnasium, saferl",
+                                   "import saferl, safety_gymnasium, gymnasium",
+                                   "import safety_gymnasium, saferl, gymnasium"])
+def test_any_import_order_leaves_both_gymnasium_and_safety_gymnasium_whole(first):
+    """Gymnasium loads the plugin during its own import, which saferl's import may be running:
+    in every order Gymnasium ends whole (Safety-Gymnasium's wrappers read gymnasium.core), the
+    registry holds saferl's names, and no plugin warning is printed."""
+    import os
+    import subprocess
+    import sys
+
+    # conftest's patch first: Safety-Gymnasium 1.0.0 needs it on Python 3.11
+    code = ("import conftest\n"
+            f"{first}\n"
+            "import gymnasium.core\n"
+            "assert hasattr(gymnasium, 'core') and hasattr(gymnasium, 'make')\n"
+            "env = gymnasium.make('saferl/SafetyPointGoal1-v0')\n"
+            "assert len(env.step(env.action_space.sample()) if env.reset(seed=0) else ()) == 5\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=os.path.dirname(os.path.abspath(__file__)))
+    assert done.returncode == 0, done.stderr
+    assert "plugin" not in done.stderr, done.stderr
