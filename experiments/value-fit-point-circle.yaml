@@ -1,0 +1,11 @@
+# The critics' fit on the main job's task: minibatch Adam (saferl's default) against the CPO
+# authors' one trust-region step of a Gaussian regressor (value_fit: trust_region), CPO with the
+# paper's PointCircle settings, 100 iterations of 50,000 steps.
+#   saferl sweep experiments/value-fit-point-circle.yaml --seeds 5 --jobs 1 --set threads=1
+name: value-fit-point-circle
+env: PointCircle
+iterations: 100
+set: {algo: cpo}
+runs:
+  adam: {}
+  trust-region: {value_fit: trust_region}
