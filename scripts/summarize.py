@@ -84,7 +84,10 @@ def table(dirs):
             steps = int(runs[0][iters - 1]["env_steps"])
             wall = sum(sum(float(x["time_sample_s"]) + float(x["time_update_s"]) for x in r) for r in runs) / len(runs)
             sh = f"{shaped[0]:.2f} +- {shaped[1]:.2f}" if shaped else "-"
-            out.append(f"| {label} | {len(runs)} | {iters} | {steps:,} | {ret[0]:.1f} +- {ret[1]:.1f} | "
+            longest = max(len(r) for r in runs)
+            # seeds at different iterations (a sweep under way): the row says so, min to max
+            its = f"{iters}" if longest == iters else f"{iters}-{longest} (unequal)"
+            out.append(f"| {label} | {len(runs)} | {its} | {steps:,} | {ret[0]:.1f} +- {ret[1]:.1f} | "
                        f"{cost[0]:.2f} +- {cost[1]:.2f} | {sh} | {wall / 60:.1f} min | {over} |")
     return "\n".join(out) + "\n"
 
