@@ -11,6 +11,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 
 #include <saferl/mpi.hpp>
@@ -84,19 +85,28 @@ TEST(Mpi, RanksEndWithIdenticalParametersOnAnUnevenBatch) {
   }
 }
 
+// Trains `config` on every rank in shared_dir(name) and, on rank 0, the same run in one process
+// holding every copy beside it; calls `compare(distributed, single, their directories)` on rank 0.
+using Comparison = std::function<void(const Trainer& distributed, const Trainer& single, const std::string& dir,
+                                      const std::string& single_dir)>;
+void against_one_process(const TrainConfig& config, const std::string& name, const Comparison& compare) {
+  const std::string dir = shared_dir(name);
+  Trainer distributed(config, dir, *world);
+  distributed.run(nullptr);
+  if (!world->is_root()) return;
+  const std::string single_dir = (fs::path(dir).parent_path() / (name + "-single")).string();
+  fs::remove_all(single_dir);
+  Trainer single(config, single_dir, single_process());
+  single.run(nullptr);
+  compare(distributed, single, dir, single_dir);
+}
+
 TEST(Mpi, EqualsASingleProcessRunUpToRounding) {
-  const std::string dir = shared_dir("distributed");
   TrainConfig config = small_config(3);
   apply_assignment(config, "cost_margin=1");   // c holds the standard error of J_C
   apply_assignment(config, "cost_window=40");  // of the last 40 episodes: every rank's, gathered
-  Trainer distributed(config, dir, *world);
-  distributed.run(nullptr);
-  // the reference: one process holding every copy, on rank 0
-  if (world->is_root()) {
-    const std::string single_dir = (fs::path(dir).parent_path() / "single").string();
-    fs::remove_all(single_dir);
-    Trainer single(config, single_dir, single_process());
-    single.run(nullptr);
+  against_one_process(config, "distributed", [&](const Trainer& distributed, const Trainer& single, const std::string& dir,
+                                                 const std::string& single_dir) {
     const Eigen::VectorXd a = distributed.policy().parameters(), b = single.policy().parameters();
     const double relative = (a - b).norm() / b.norm();
     EXPECT_LT(relative, 1e-8) << "2-rank and 1-process parameters differ beyond rounding";
@@ -112,7 +122,7 @@ TEST(Mpi, EqualsASingleProcessRunUpToRounding) {
         EXPECT_GT(x[0], 0.0);
       }
     }
-  }
+  });
 }
 
 // value_fit trust_region on two ranks: the standardisation, the gradient, the Hessian's share of
@@ -124,23 +134,17 @@ TEST(Mpi, EqualsASingleProcessRunUpToRounding) {
 // line-search decision the same; Adam's critics agree to 1e-8). A share or a sum missed on a rank
 // moves them by far more than the 1e-4 allowed.
 TEST(Mpi, TrustRegionCriticsEqualASingleProcessRun) {
-  const std::string dir = shared_dir("trust-region");
   TrainConfig config = small_config(3);
   apply_assignment(config, "value_fit=trust_region");
-  Trainer distributed(config, dir, *world);
-  distributed.run(nullptr);
-  if (world->is_root()) {
-    const std::string single_dir = (fs::path(dir).parent_path() / "trust-region-single").string();
-    fs::remove_all(single_dir);
-    Trainer single(config, single_dir, single_process());
-    single.run(nullptr);
+  against_one_process(config, "trust-region", [&](const Trainer& distributed, const Trainer& single, const std::string& dir,
+                                                  const std::string& single_dir) {
     const Eigen::VectorXd a = distributed.policy().parameters(), b = single.policy().parameters();
     EXPECT_LT((a - b).norm() / b.norm(), 1e-4) << "2-rank and 1-process parameters differ beyond rounding";
     const std::vector<double> x = progress_column(dir, "value_loss"), y = progress_column(single_dir, "value_loss");
     ASSERT_EQ(x.size(), 3u);
     ASSERT_EQ(y.size(), 3u);
     for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], y[i], 1e-4 * (1 + std::abs(y[i])));
-  }
+  });
 }
 
 TEST(Mpi, ResumeContinuesExactly) {
