@@ -951,17 +951,27 @@ void Trainer::write_log_line(const IterationRecord& r, std::ostream& log) const 
   log << std::endl;
 }
 
+namespace {
+
+// the critics as the checkpoint names them: value.reward, then value.cost0, value.cost1, ...
+std::vector<std::pair<std::string, ValueFunction*>> named_critics(
+    const std::unique_ptr<ValueFunction>& reward, const std::vector<std::unique_ptr<ValueFunction>>& costs) {
+  std::vector<std::pair<std::string, ValueFunction*>> out{{"value.reward", reward.get()}};
+  for (std::size_t i = 0; i < costs.size(); ++i) out.emplace_back("value.cost" + std::to_string(i), costs[i].get());
+  return out;
+}
+
+}  // namespace
+
 std::uint64_t Trainer::state_hash() const {
   // the checkpoint's arrays (less the counters), hashed in turn
   std::uint64_t h = parameter_hash(policy_->parameters());
   auto mix = [&h](const Eigen::VectorXd& v) { h = mix_seed(h, parameter_hash(v)); };
-  mix(reward_value_->network().parameters());
-  for (const auto& c : cost_values_) mix(c->network().parameters());
+  const auto critics = named_critics(reward_value_, cost_values_);
+  for (const auto& [name, critic] : critics) mix(critic->network().parameters());
   // trust_region's standardisation (adam's critics have none: the hash is as before)
-  if (config_.value_fit == ValueFitMethod::trust_region) {
-    mix(reward_value_->state());
-    for (const auto& c : cost_values_) mix(c->state());
-  }
+  for (const auto& [name, critic] : critics)
+    if (critic->state().size() > 0) mix(critic->state());
   for (const auto& p : predictors_) mix(p->network().parameters());
   mix(normalizer_.mean());
   mix(normalizer_.variance());
@@ -982,13 +992,10 @@ void Trainer::save_checkpoint() const {
     data[name + ".adam_v"] = adam.second_moment();
     data[name + ".adam_t"] = Eigen::VectorXd::Constant(1, static_cast<double>(adam.step_count()));
   };
-  save_fit("value.reward", reward_value_->network(), reward_value_->optimizer());
-  for (std::size_t i = 0; i < cost_values_.size(); ++i)
-    save_fit("value.cost" + std::to_string(i), cost_values_[i]->network(), cost_values_[i]->optimizer());
-  if (config_.value_fit == ValueFitMethod::trust_region) {
-    data["value.reward.standardisation"] = reward_value_->state();
-    for (std::size_t i = 0; i < cost_values_.size(); ++i)
-      data["value.cost" + std::to_string(i) + ".standardisation"] = cost_values_[i]->state();
+  for (const auto& [name, critic] : named_critics(reward_value_, cost_values_)) {
+    save_fit(name, critic->network(), critic->optimizer());
+    // trust_region's standardisation; adam's critics have none, and their checkpoints are as before
+    if (Eigen::VectorXd state = critic->state(); state.size() > 0) data[name + ".standardisation"] = std::move(state);
   }
   for (std::size_t i = 0; i < predictors_.size(); ++i)
     save_fit("predictor" + std::to_string(i), predictors_[i]->network(), predictors_[i]->optimizer());
@@ -1010,21 +1017,17 @@ void Trainer::load_checkpoint(const std::string& bytes) {
     checkpoint_finite(data, name + ".adam_v", net.parameter_count(), true);
     checkpoint_integer(data, name + ".adam_t", 0, kMaxCounter);
   };
-  check_fit("value.reward", reward_value_->network());
-  for (std::size_t i = 0; i < cost_values_.size(); ++i) check_fit("value.cost" + std::to_string(i), cost_values_[i]->network());
-  const bool standardised = config_.value_fit == ValueFitMethod::trust_region;
-  if (standardised) {
-    // means, then positive deviations, each critic's checked before anything is set
-    auto check_state = [&](const std::string& name, const ValueFunction& value) {
+  const auto critics = named_critics(reward_value_, cost_values_);
+  for (const auto& [name, critic] : critics) {
+    check_fit(name, critic->network());
+    // a standardisation (trust_region's): means, then positive deviations
+    if (const Eigen::Index size = critic->state().size(); size > 0) {
       try {
-        value.check_state(checkpoint_finite(data, name, value.state().size()));
+        critic->check_state(checkpoint_finite(data, name + ".standardisation", size));
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error((fs::path(run_dir_) / "checkpoint.bin").string() + ": " + name + ": " + e.what());
       }
-    };
-    check_state("value.reward.standardisation", *reward_value_);
-    for (std::size_t i = 0; i < cost_values_.size(); ++i)
-      check_state("value.cost" + std::to_string(i) + ".standardisation", *cost_values_[i]);
+    }
   }
   for (std::size_t i = 0; i < predictors_.size(); ++i) check_fit("predictor" + std::to_string(i), predictors_[i]->network());
   const int obs = spec_.observation_size;
@@ -1052,13 +1055,9 @@ void Trainer::load_checkpoint(const std::string& bytes) {
     adam.set_state(data.at(name + ".adam_m"), data.at(name + ".adam_v"),
                    static_cast<std::int64_t>(data.at(name + ".adam_t")(0)));
   };
-  load_fit("value.reward", reward_value_->network(), reward_value_->optimizer());
-  for (std::size_t i = 0; i < cost_values_.size(); ++i)
-    load_fit("value.cost" + std::to_string(i), cost_values_[i]->network(), cost_values_[i]->optimizer());
-  if (standardised) {
-    reward_value_->set_state(data.at("value.reward.standardisation"));
-    for (std::size_t i = 0; i < cost_values_.size(); ++i)
-      cost_values_[i]->set_state(data.at("value.cost" + std::to_string(i) + ".standardisation"));
+  for (const auto& [name, critic] : critics) {
+    load_fit(name, critic->network(), critic->optimizer());
+    if (critic->state().size() > 0) critic->set_state(data.at(name + ".standardisation"));
   }
   for (std::size_t i = 0; i < predictors_.size(); ++i)
     load_fit("predictor" + std::to_string(i), predictors_[i]->network(), predictors_[i]->optimizer());
