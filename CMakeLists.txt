@@ -183,6 +183,7 @@ if(SAFERL_BUILD_CLI)
   add_library(saferl_cli_commands STATIC apps/saferl/commands.cpp apps/saferl/demo.cpp apps/saferl/env_commands.cpp
     apps/saferl/train_commands.cpp
     apps/saferl/experiment_commands.cpp
+    apps/saferl/sweep_command.cpp
     apps/saferl/bench_command.cpp
     apps/saferl/plugins.cpp
     apps/saferl/progress_bar.cpp

@@ -150,6 +150,22 @@ add_test(NAME experiments.sweep_only_rejects_unknown_label COMMAND saferl_cli sw
   ${PROJECT_SOURCE_DIR}/experiments/figure1-point-circle.yaml --only cpo tpro --out ${CMAKE_CURRENT_BINARY_DIR}/never)
 set_tests_properties(experiments.sweep_only_rejects_unknown_label PROPERTIES
   PASS_REGULAR_EXPRESSION "--only tpro: .* has no run of that name \\(its runs: cpo, pdo, trpo, pdo-nu1000\\)")
+# the launcher's options: each misuse named, and a Ray driver that cannot start said so, before
+# any training starts (the Ray cluster itself: tests/python/test_ray_sweep.py)
+set(sweep_file ${PROJECT_SOURCE_DIR}/experiments/figure1-point-circle.yaml)
+add_test(NAME experiments.sweep_launcher_unknown COMMAND saferl_cli sweep ${sweep_file} --launcher slurm --out ${CMAKE_CURRENT_BINARY_DIR}/never)
+set_tests_properties(experiments.sweep_launcher_unknown PROPERTIES
+  PASS_REGULAR_EXPRESSION "--launcher slurm: local \\(processes on this machine\\) or ray \\(a Ray cluster\\)")
+add_test(NAME experiments.sweep_address_needs_ray COMMAND saferl_cli sweep ${sweep_file} --address 127.0.0.2:6379 --out ${CMAKE_CURRENT_BINARY_DIR}/never)
+set_tests_properties(experiments.sweep_address_needs_ray PROPERTIES
+  PASS_REGULAR_EXPRESSION "--address 127.0.0.2:6379 is a Ray cluster's: add --launcher ray")
+add_test(NAME experiments.sweep_ray_has_no_jobs COMMAND saferl_cli sweep ${sweep_file} --launcher ray --jobs 2 --out ${CMAKE_CURRENT_BINARY_DIR}/never)
+set_tests_properties(experiments.sweep_ray_has_no_jobs PROPERTIES
+  PASS_REGULAR_EXPRESSION "--jobs is the local launcher's")
+add_test(NAME experiments.sweep_ray_without_its_python COMMAND ${CMAKE_COMMAND} -E env SAFERL_PYTHON=/nonexistent/python3
+  bash -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/no-driver' && ! $<TARGET_FILE:saferl_cli> sweep '${sweep_file}' --seeds 1 --launcher ray --out '${CMAKE_CURRENT_BINARY_DIR}/no-driver' && ls '${CMAKE_CURRENT_BINARY_DIR}/no-driver/figure1-point-circle'")
+set_tests_properties(experiments.sweep_ray_without_its_python PROPERTIES
+  PASS_REGULAR_EXPRESSION "cannot start the Ray driver /nonexistent/python3 -m saferl.ray_sweep: No such file or directory \\(SAFERL_PYTHON names [^\n]*\n\\s*ray-driver.log\n$")
 add_test(NAME experiments.plot_learning_curves COMMAND saferl_cli plot
   ${CMAKE_CURRENT_BINARY_DIR}/smoke/figure1-point-circle/cpo-seed0 ${CMAKE_CURRENT_BINARY_DIR}/smoke/figure1-point-circle/trpo-seed0
   --title smoke --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/curves.png)

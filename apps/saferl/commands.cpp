@@ -155,6 +155,12 @@ void define_commands(CLI::App& app, Commands& c) {
                           "output is not a terminal; 0: none (on a terminal the status is redrawn every second)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  c.sweep_cmd->add_option("--launcher", c.sweep.launcher,
+                          "local: processes on this machine; ray: tasks on a Ray cluster, each asking for its run's "
+                          "threads in CPUs (pip install 'saferl[ray]'; docs/cluster.md)")
+      ->capture_default_str();
+  c.sweep_cmd->add_option("--address", c.sweep.address,
+                          "the Ray cluster's HOST:PORT (default: RAY_ADDRESS, or the cluster started on this machine)");
 
   c.plot_cmd = app.add_subcommand("plot", "learning curves of runs (the mean over seeds with a bootstrap confidence "
                                                 "interval, the limit dashed), or with --trajectory a rollout's path (Figure 5 layout)");

@@ -1,5 +1,5 @@
 #pragma once
-// `saferl sweep` (every run x seed of an experiment file) and `saferl plot` (learning curves and
+// `saferl sweep` (every run x seed of an experiment file; sweep_command.cpp) and `saferl plot` (learning curves and
 // trajectories with gnuplot).
 
 #include <string>
@@ -15,6 +15,8 @@ struct SweepOptions {
   std::vector<std::string> set;  // extra key=value for every run (e.g. iterations=3 for a smoke test)
   std::vector<std::string> only;  // run labels to do (empty: all of the file's runs)
   double status_every = 600;      // seconds between status blocks when output is not a terminal (0: none)
+  std::string launcher = "local";  // local (processes here) or ray (tasks on a Ray cluster)
+  std::string address;             // the Ray cluster's (empty: RAY_ADDRESS, or the one started on this machine)
 };
 int run_sweep(const SweepOptions& options);
 

@@ -255,6 +255,47 @@ def train(env="PointCircle", algo="cpo", config=None, out=None, seed=0, callback
     return _train(keys, str(out), callback)
 
 
+def sweep(file, seeds=5, out="experiments/runs", set=None, only=None, jobs=0, launcher="local", address=None,
+          cli=None):
+    """Runs ``saferl sweep``: every run x seed of an experiment file, finished runs skipped and
+    interrupted ones resumed, on this machine (``launcher="local"``, ``jobs`` at a time) or as
+    tasks on a Ray cluster (``launcher="ray"``, at ``address`` or RAY_ADDRESS; docs/cluster.md).
+    ``set`` maps config keys to values for every run. The sweep is the command-line tool's
+    (``cli``: its path; default the ``saferl`` on PATH, or SAFERL_CLI), its lines printed as they
+    come; a sweep that fails raises RuntimeError, one stopped by Ctrl-C KeyboardInterrupt after
+    its trainings have written their checkpoints. The runs are in ``out``/NAME (the file's name)."""
+    import shutil
+    import subprocess
+    import sys
+
+    program = cli or os.environ.get("SAFERL_CLI") or shutil.which("saferl")
+    if not program:
+        raise RuntimeError("saferl.sweep runs the saferl command-line tool, and none is on PATH: install it "
+                           "(docs/building.md) or pass cli=PATH")
+    args = [program, "sweep", str(file), "--seeds", str(int(seeds)), "--out", str(out), "--launcher", launcher]
+    if launcher == "local":
+        args += ["--jobs", str(int(jobs))]
+    elif jobs:
+        raise ValueError("jobs is the local launcher's: a Ray cluster runs as many at once as its CPUs hold")
+    if address:
+        args += ["--address", str(address)]
+    for key, value in (set or {}).items():
+        args += ["--set", f"{key}={_yaml_value(value)}"]
+    if only:
+        args += ["--only", *[str(label) for label in ([only] if isinstance(only, str) else only)]]
+    # the Ray driver runs in this Python, which has saferl (and, for launcher="ray", Ray)
+    environment = dict(os.environ, SAFERL_PYTHON=os.environ.get("SAFERL_PYTHON") or sys.executable)
+    process = subprocess.Popen(args, env=environment)
+    try:
+        status = process.wait()
+    except KeyboardInterrupt:
+        process.send_signal(2)  # the sweep stops its trainings with a checkpoint
+        process.wait()
+        raise
+    if status != 0:
+        raise RuntimeError(f"saferl sweep {file} failed (exit status {status}); its output says why")
+
+
 def resume(run_dir, iterations=None, callback=None):
     """Continues the run in ``run_dir`` from its checkpoint (to ``iterations``, a new target, if
     given), as ``train`` runs it. Returns {"run_dir", "iterations", "stopped"}."""

@@ -61,6 +61,9 @@ ConfigValue = Union[bool, int, float, str, Sequence[Union[int, float]]]
 
 def train(env: str = ..., algo: str = ..., config: Optional[Dict[str, ConfigValue]] = ..., out: Optional[str] = ...,
           seed: int = ..., callback: Optional[Callable[[Dict[str, Any]], Optional[bool]]] = ...) -> Dict[str, Any]: ...
+def sweep(file: str, seeds: int = ..., out: str = ..., set: Optional[Dict[str, ConfigValue]] = ...,
+          only: Optional[Union[str, List[str]]] = ..., jobs: int = ..., launcher: str = ...,
+          address: Optional[str] = ..., cli: Optional[str] = ...) -> None: ...
 def resume(run_dir: str, iterations: Optional[int] = ...,
            callback: Optional[Callable[[Dict[str, Any]], Optional[bool]]] = ...) -> Dict[str, Any]: ...
 

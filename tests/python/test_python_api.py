@@ -1,5 +1,6 @@
 """The Python module: Gymnasium API, Safety-Gymnasium's cost convention, errors."""
 
+import os
 import numpy as np
 import pytest
 
@@ -394,3 +395,21 @@ def test_rgb_array_frames_follow_the_state():
     assert saferl.make("SafetyPointGoal1-v0").render() is None
     with pytest.raises(ValueError, match="render_mode 'human'"):
         saferl.make("PointCircle", render_mode="human")
+
+
+CLI = os.environ.get("SAFERL_CLI", os.path.join(os.path.dirname(__file__), "..", "..", "build", "saferl"))
+
+
+@pytest.mark.skipif(not os.access(CLI, os.X_OK), reason="needs the CLI (SAFERL_CLI, or build/saferl)")
+def test_sweep_from_python_is_the_clis_and_names_its_mistakes(tmp_path, monkeypatch):
+    (tmp_path / "exp.yaml").write_text("name: tiny\nenv: PointCircle\niterations: 2\nruns:\n  cpo: {}\n  trpo: {algo: trpo}\n")
+    monkeypatch.chdir(tmp_path)
+    saferl.sweep("exp.yaml", seeds=1, out="runs", set={"batch_size": 1000}, only=["trpo"], jobs=1, cli=CLI)
+    assert sorted(os.listdir(tmp_path / "runs" / "tiny")) == ["trpo-seed0", "trpo-seed0.log"]
+    assert len((tmp_path / "runs" / "tiny" / "trpo-seed0" / "progress.csv").read_text().splitlines()) == 3
+    # again: finished, so nothing is done; a changed setting is the CLI's error, raised
+    saferl.sweep("exp.yaml", seeds=1, out="runs", set={"batch_size": 1000}, only="trpo", cli=CLI)
+    with pytest.raises(RuntimeError, match="saferl sweep exp.yaml failed"):
+        saferl.sweep("exp.yaml", seeds=1, out="runs", set={"batch_size": 2000}, only="trpo", cli=CLI)
+    with pytest.raises(ValueError, match="jobs is the local launcher's"):
+        saferl.sweep("exp.yaml", launcher="ray", jobs=2, cli=CLI)
