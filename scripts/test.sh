@@ -12,7 +12,8 @@
 #     ThreadSanitizer (scripts/sanitize.sh),
 #  5. the fuzzers (scripts/fuzz.sh), for a bounded number of inputs each,
 #  6. beyond one machine (scripts/cluster_test.sh): sweeps on a Ray cluster of three nodes on this
-#     machine, a node and the head killed mid-sweep (tests/python/test_ray_sweep.py),
+#     machine, a node and the head killed mid-sweep (tests/python/test_ray_sweep.py), and one
+#     training by mpirun across two network namespaces, a rank killed (test_mpi_two_hosts.py),
 #  7. the alignment's per-step and free-running tests again on a module built on the system's
 #     MuJoCo, the one the C++ build and the CLI run on, at level 1 of the navigation tasks (and
 #     every velocity task), the levels' code being shared (last: its closing line is the run's).
@@ -68,8 +69,9 @@ bash scripts/install-deps.sh chromium
 # on every core (pytest-xdist): the alignment tests are single-threaded Python against the reference
 workers=(-n "$(nproc)" --dist worksteal --durations=15)
 stage "pytest"
-# (the Ray cluster's tests are stage 6's, with a cluster to themselves)
-(cd tests/python && "../../$venv/bin/python" -m pytest -q -p no:cacheprovider "${workers[@]}" --ignore=test_ray_sweep.py .)
+# (the cluster's tests are stage 6's, with the machine to themselves)
+(cd tests/python && "../../$venv/bin/python" -m pytest -q -p no:cacheprovider "${workers[@]}" \
+  --ignore=test_ray_sweep.py --ignore=test_mpi_two_hosts.py .)
 
 if [[ $full -eq 0 ]]; then
   stage "done (bash scripts/test.sh --full adds the sanitizers, the fuzzers and the system-MuJoCo module)"
