@@ -147,6 +147,7 @@ Plan plan_sweep(const SweepOptions& o) {
 std::string log_tail(const std::string& log) {
   std::error_code ec;
   if (!fs::exists(log, ec)) return "its log " + log + " was not written";
+  if (!fs::is_regular_file(log, ec)) return "its log " + log + " is not a file";
   if (fs::file_size(log, ec) == 0) return "its log " + log + " is empty (is the disk full?)";
   std::ifstream in(log);
   std::string line, last;
@@ -157,9 +158,9 @@ std::string log_tail(const std::string& log) {
 
 // What happened to a job, as a launcher tells it.
 struct LaunchEvent {
-  enum class Kind { started, finished, failed, stopped } kind;
+  enum class Kind { started, note, finished, failed, stopped } kind;
   std::size_t job = 0;
-  std::string detail;  // started: where ("" on this machine); failed: how
+  std::string detail;  // started: where ("" on this machine); note: what to know; failed: how
 };
 
 // What runs a sweep's trainings. The loop starts jobs while `can_start()`, and learns of them
@@ -289,8 +290,8 @@ std::string json_strings(const std::vector<std::string>& list) {
 // The trainings as tasks of a Ray cluster, through a driver in Python (saferl.ray_sweep) that
 // connects to it. The protocol, a line each way: this side writes each job as a JSON object, and
 // "stop"; the driver answers "ready<TAB>CPUs<TAB>nodes<TAB>address" once, then "started<TAB>job<TAB>
-// node", "finished<TAB>job<TAB>exit status", "failed<TAB>job<TAB>why", "stopped<TAB>job", and
-// "error<TAB>why" when it cannot go on. Every run directory, log and the saferl executable are
+// node", "note<TAB>job<TAB>text", "finished<TAB>job<TAB>exit status", "failed<TAB>job<TAB>why",
+// "stopped<TAB>job", and "error<TAB>why" when it cannot go on. Every run directory, log and the saferl executable are
 // named as this process sees them, with its working directory: the nodes see the same paths (a
 // shared file system, docs/cluster.md).
 class RayLauncher final : public Launcher {
@@ -373,14 +374,14 @@ class RayLauncher final : public Launcher {
       const std::vector<std::string> f = fields(line);
       if (f.empty()) continue;
       if (f[0] == "error") throw std::runtime_error(lost(f.size() > 1 ? f[1] : line));
-      const std::set<std::string> kinds{"started", "finished", "failed", "stopped"};
+      const std::set<std::string> kinds{"started", "note", "finished", "failed", "stopped"};
       if (f.size() < 2 || kinds.count(f[0]) == 0 || f[1].empty() || f[1].find_first_not_of("0123456789") != std::string::npos)
         throw std::runtime_error("the Ray driver said what it should not: '" + line + "'");
       const auto i = static_cast<std::size_t>(std::stoul(f[1]));
       if (submitted_.count(i) == 0) throw std::runtime_error("the Ray driver named a job it was not given: '" + line + "'");
       const std::string detail = f.size() > 2 ? f[2] : "";
-      if (f[0] == "started") {
-        out.push_back({LaunchEvent::Kind::started, i, detail});
+      if (f[0] == "started" || f[0] == "note") {
+        out.push_back({f[0] == "started" ? LaunchEvent::Kind::started : LaunchEvent::Kind::note, i, detail});
         continue;
       }
       submitted_.erase(i);
@@ -552,6 +553,9 @@ int run_sweep(const SweepOptions& o) {
           std::printf("  started %s%s\n", jobs[i].dir.c_str(), e.detail.empty() ? "" : (" on " + e.detail).c_str());
         started[i] = std::chrono::steady_clock::now();
         runs[i].state = SweepRun::State::running;
+        break;
+      case LaunchEvent::Kind::note:
+        std::printf("  %s: %s\n", jobs[i].dir.c_str(), e.detail.c_str());
         break;
       case LaunchEvent::Kind::finished:
         runs[i].state = SweepRun::State::finished;

@@ -4,8 +4,8 @@
 it; it starts this driver (``python -m saferl.ray_sweep [--address HOST:PORT]``) and talks to it
 a line at a time. In: a JSON object per job (its run directory, log, working directory, the saferl
 executable, its CPUs, the arguments that start it and those that resume it), and ``stop``. Out:
-``ready``, ``started``, ``finished``, ``failed``, ``stopped`` and ``error`` lines, tab-separated
-(apps/saferl/sweep_command.cpp reads them).
+``ready``, ``started``, ``note``, ``finished``, ``failed``, ``stopped`` and ``error`` lines,
+tab-separated (apps/saferl/sweep_command.cpp reads them).
 
 A task asks for as many CPUs as its run has threads and runs ``saferl train`` in the sweep's
 working directory, which every node sees at the same path (a shared file system). It chooses when
@@ -71,6 +71,10 @@ def _train(job, events):
     context = ray.get_runtime_context()
     node = "%s (node %s)" % (ray.util.get_node_ip_address(), context.get_node_id()[:8])
     events.put(("started", job["job"], node))
+    for path, what in ((job["cwd"], "the sweep's working directory"), (job["exe"], "the saferl executable")):
+        if not os.path.exists(path):
+            raise RuntimeError("%s %s is not on %s: every node must see it at the same path (a shared file system, "
+                               "docs/cluster.md)" % (what, path, node))
     run_dir = os.path.join(job["cwd"], job["dir"])
     resume = os.path.exists(os.path.join(run_dir, "checkpoint.bin"))
     if resume:
@@ -133,6 +137,7 @@ def main(argv=None):
         return 1
     nodes = [n for n in ray.nodes() if n.get("Alive")]
     cpus = int(ray.cluster_resources().get("CPU", 0))
+    largest = max([int(n.get("Resources", {}).get("CPU", 0)) for n in nodes] or [0])
     gcs = ray.get_runtime_context().gcs_address
     _say("ready", cpus, len(nodes), gcs)
     # the tasks' "started" messages, kept on this node (a lost node loses none of them)
@@ -147,6 +152,9 @@ def main(argv=None):
         while True:
             while jobs and not stopping:
                 job = jobs.pop(0)
+                if job["cpus"] > largest:
+                    _say("note", job["job"], "asks for %d CPUs (its threads) and no node has more than %d: it waits for "
+                         "such a node to join (or stop the sweep and set threads=%d)" % (job["cpus"], largest, largest))
                 ref = train.options(num_cpus=job["cpus"], max_retries=RETRIES, retry_exceptions=False).remote(job, events)
                 tasks[ref] = job["job"]
             if stop.is_set() and not stopping:
@@ -171,7 +179,8 @@ def main(argv=None):
                     if stopping:
                         _say("stopped", job)
                     else:
-                        _say("failed", job, "%s: %s" % (type(error).__name__, str(error).splitlines()[0]))
+                        cause = getattr(error, "cause", None) or error  # the task's own exception
+                        _say("failed", job, "%s: %s" % (type(cause).__name__, (str(cause).splitlines() or [""])[-1]))
                 except ray.exceptions.RayError as error:
                     if stopping:
                         _say("stopped", job)

@@ -319,3 +319,29 @@ def test_without_a_cluster_the_sweep_says_so(workdir):
     assert "--launcher ray: cannot reach the Ray cluster at 127.0.0.2:" in out.stderr, out.stdout + out.stderr
     # nothing was started, and nothing but the driver's log written
     assert sorted(os.listdir(workdir / "runs" / "lossless")) == ["ray-driver.log"]
+
+
+def test_a_run_that_cannot_start_is_named_and_the_others_go_on(workdir):
+    cluster = Cluster(str(workdir))
+    (workdir / "runs" / "lossless" / "cpo-seed0.log").mkdir(parents=True)  # its log cannot be opened
+    sweep = Sweep(workdir, cluster.env, "--launcher", "ray", "--address", cluster.address)
+    assert sweep.wait() == 1, "\n".join(sweep.lines)
+    failed = [line for line in sweep.lines if line.strip().startswith("FAILED")]
+    assert len(failed) == 1 and failed[0].startswith("  FAILED runs/lossless/cpo-seed0 (IsADirectoryError: "), failed
+    assert sum(1 for line in sweep.lines if line.strip().startswith("finished ")) == 3, "\n".join(sweep.lines)
+
+
+def test_runs_that_no_node_can_hold_are_named_and_ctrl_c_stops_them_queued(workdir):
+    cluster = Cluster(str(workdir))
+    sweep = Sweep(workdir, cluster.env, "--launcher", "ray", "--address", cluster.address, "--set", "threads=2")
+    deadline = time.monotonic() + 120
+    while sum(1 for line in sweep.lines if "asks for 2 CPUs" in line) < 4:
+        assert time.monotonic() < deadline and sweep.process.poll() is None, "\n".join(sweep.lines)
+        time.sleep(0.1)
+    sweep.process.send_signal(signal.SIGINT)
+    assert sweep.wait() == 128 + signal.SIGINT, "\n".join(sweep.lines)
+    assert "  runs/lossless/cpo-seed0: asks for 2 CPUs (its threads) and no node has more than 1: it waits for such " \
+           "a node to join (or stop the sweep and set threads=1)" in sweep.lines, "\n".join(sweep.lines)
+    assert any("stopping 0 running training(s)" in line for line in sweep.lines), "\n".join(sweep.lines)
+    assert not any(line.strip().startswith(("started", "stopped", "FAILED")) for line in sweep.lines)
+    assert sorted(os.listdir(workdir / "runs" / "lossless")) == ["ray-driver.log"]
