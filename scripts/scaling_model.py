@@ -13,8 +13,9 @@ threads, one process (src/rl/sampler.cpp, src/algos/trust_region.cpp, src/train/
     bookkeeping) is serial; p is fitted to the two-thread row when the CSV has one, else 0.85
     (AntCircle's, docs/PERFORMANCE.md);
   - the fits: each value network and each failure predictor is one sequential task (an Adam step
-    per minibatch), the tasks run side by side, so their wall time is the longest-first schedule
-    of 1 + m value tasks and the predictors on T threads: never below one task;
+    per minibatch; with value_fit trust_region one CG step on the batch), the tasks run side by
+    side, so their wall time is the longest-first schedule of 1 + m value tasks and the
+    predictors on T threads: never below one task;
   - the rest (advantages, normaliser, the predictor's predictions) serial.
 
 MPI ranks, one thread each (src/mpi, the traffic table of docs/PERFORMANCE.md)
@@ -32,6 +33,9 @@ import math
 import sys
 
 CHUNKS = 8  # the trust region's column chunks (src/algos/trust_region.cpp, kChunks)
+# value_fit trust_region's CG iterations (src/rl/value_function.cpp, kCgIterations) and the line
+# search tries assumed (up to 15; the first is taken when the step is within the KL bound)
+TR_CG, TR_LINE_SEARCH = 10, 1
 
 
 def number(row, key, cast=float):
@@ -63,6 +67,10 @@ class Iteration:
         self.minibatch = number(row, "value_minibatch", int)
         self.epochs = number(row, "value_epochs", int)
         self.cg = number(row, "cg_iterations", int)
+        # the critics' fit (a CSV of before the column: minibatch Adam, the only one then)
+        self.value_fit = row.get("value_fit") or "adam"
+        if self.value_fit not in ("adam", "trust_region"):
+            sys.exit(f"scaling_model: value_fit '{self.value_fit}' is neither adam nor trust_region")
         self.shaping_steps = number(row, "shaping_steps", int)
         self.sample = number(row, "sample_s")
         self.shaping = number(row, "shaping_s")
@@ -99,7 +107,6 @@ class Iteration:
     def traffic(self, line_search_candidates=1):
         """(calls, bytes) of one iteration's allreduces per rank (docs/PERFORMANCE.md's table)."""
         m, d = self.m, 8
-        minibatches = self.batch // self.minibatch
         items = [
             (2, None),  # normaliser: obs + 1 and obs doubles: small, counted as calls only
             (1, 3 + 3 * m),
@@ -108,8 +115,7 @@ class Iteration:
             (self.cg * (1 + m), self.P),
             (1 + m, 1),
             (line_search_candidates * (2 + m), 1),
-            ((1 + m) * self.epochs * minibatches, self.V),
-            (1 + m, 1),
+            *self.value_traffic(),
             (self.predictors * self.shaping_steps, self.Q),
             (self.predictors, 1),
             (2, 1),
@@ -118,14 +124,29 @@ class Iteration:
         data = sum(c * (n or 0) * d for c, n in items)
         return calls, data
 
+    def value_traffic(self):
+        """The critics' allreduces, (calls, doubles) each: with adam a gradient per minibatch and the
+        loss; with trust_region (src/rl/value_function.cpp) per critic the standardisation's two
+        moments, the gradient, the loss, TR_CG + 1 Hessian products and TR_LINE_SEARCH tries of
+        the line search (each the loss and the KL), the loss after."""
+        critics = 1 + self.m
+        if self.value_fit == "adam":
+            return [(critics * self.epochs * (self.batch // self.minibatch), self.V), (critics, 1)]
+        return [(2 * critics, None), (critics, self.V), (critics, 1), (critics * (TR_CG + 1), self.V),
+                (critics * TR_LINE_SEARCH, 2), (critics, 1)]
+
+    def adam_steps(self):
+        if self.value_fit == "trust_region":
+            return 0
+        return (1 + self.m) * self.epochs * (self.batch // self.minibatch)
+
     def ranks(self, K, alpha, beta, c_adam):
         """Seconds of one iteration at K ranks of one thread: (total, the parts)."""
         if K > self.copies:
             return math.nan, {}
         sample = self.sample * math.ceil(self.copies / K) / self.copies
         compute = (self.shaping + self.advantages + self.policy + self.value + self.other) / K
-        adam_steps = (1 + self.m) * self.epochs * (self.batch // self.minibatch)
-        adam = adam_steps * self.V * c_adam * (1 - 1 / K)  # repeated on every rank: only the split part scales
+        adam = self.adam_steps() * self.V * c_adam * (1 - 1 / K)  # repeated on every rank: only the split part scales
         calls, data = self.traffic()
         comm = 0.0 if K == 1 else calls * alpha * math.ceil(math.log2(K)) + 2 * (K - 1) / K * data / beta
         return sample + compute + adam + comm, {"sampling": sample, "compute": compute + adam, "comm": comm}
@@ -157,7 +178,7 @@ def main():
     base = Iteration(one[0], p, a.copies)
     copies = f"{base.copies} copies" + (f" (measured with {base.measured_copies})" if base.copies != base.measured_copies else "")
     print(f"{base.env}: batch {base.batch} over {copies}, {base.m} constraint(s), "
-          f"{base.predictors} predictor(s); P = {base.P}, V = {base.V}, Q = {base.Q}; policy update "
+          f"{base.predictors} predictor(s); P = {base.P}, V = {base.V}, Q = {base.Q}; value_fit {base.value_fit}; policy update "
           f"{100 * base.p:.0f}% in the {CHUNKS} chunks{' (fitted to the 2-thread row)' if two else ' (assumed)'}")
     calls, data = base.traffic()
     print(f"per iteration and rank: {calls} allreduces, {data / 1e6:.2f} MB; alpha {a.alpha * 1e6:g} us, "

@@ -9,10 +9,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <sstream>
 #include <thread>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <saferl/algos/algorithm.hpp>
 #include <saferl/nn/gaussian_policy.hpp>
@@ -219,21 +221,58 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
   }
 
   if (root && !o.out.empty()) {
+    // the columns, each its name and its value in one row: the header and the rows from one list
+    const std::string value_fit = YAML::Load(to_yaml(config))["value_fit"].as<std::string>();
+    using Write = std::function<void(std::ostream&, const Row&)>;
+    const auto same = [](auto value) { return Write([value](std::ostream& out, const Row&) { out << value; }); };
+    const std::vector<std::pair<const char*, Write>> columns{
+        {"env", same(config.env)},
+        {"algo", same(config.algo)},
+        {"batch", same(config.batch_size)},
+        {"ranks", same(comm.size())},
+        {"threads", [](std::ostream& out, const Row& r) { out << r.threads; }},
+        {"bare_sim_steps_s", [](std::ostream& out, const Row& r) { out << r.bare; }},
+        {"bare_processes_steps_s", [](std::ostream& out, const Row& r) { out << r.bare_processes; }},
+        {"env_steps_s", [](std::ostream& out, const Row& r) { out << r.env; }},
+        {"sampler_steps_s", [](std::ostream& out, const Row& r) { out << r.sampler; }},
+        {"training_steps_s", [](std::ostream& out, const Row& r) { out << r.iteration_rate; }},
+        {"iteration_s", [](std::ostream& out, const Row& r) { out << r.iteration.total(); }},
+        {"sample_s", [](std::ostream& out, const Row& r) { out << r.iteration.sample; }},
+        {"update_s", [](std::ostream& out, const Row& r) { out << r.iteration.update(); }},
+        {"shaping_s", [](std::ostream& out, const Row& r) { out << r.iteration.shaping; }},
+        {"advantages_s", [](std::ostream& out, const Row& r) { out << r.iteration.advantages; }},
+        {"policy_s", [](std::ostream& out, const Row& r) { out << r.iteration.policy; }},
+        {"value_s", [](std::ostream& out, const Row& r) { out << r.iteration.value; }},
+        {"matmul_flops", same(gemm)},
+        {"fvp_flops_s", same(fvp_rate)},
+        {"value_fit_flops_s", same(value_rate[0])},
+        {"matmul_float_flops", same(gemm_float)},
+        {"value_fit_float_flops_s", same(value_rate[1])},
+        {"copies", same(config.envs)},
+        {"constraints", same(sizes.constraints)},
+        {"predictors", same(sizes.predictors)},
+        {"policy_parameters", same(sizes.policy_parameters)},
+        {"value_parameters", same(sizes.value_parameters)},
+        {"predictor_parameters", same(sizes.predictor_parameters)},
+        {"value_minibatch", same(config.value_minibatch)},
+        {"value_epochs", same(config.value_epochs)},
+        {"cg_iterations", same(config.cg_iterations)},
+        {"fvp_fraction", same(config.fvp_fraction)},
+        {"shaping_steps", same(config.shaping_steps)},
+        {"fvp_float_flops_s", same(fvp_float_rate)},
+        {"value_fit", same(value_fit)},
+    };
     std::ostringstream csv;
     csv.precision(10);
-    csv << "env,algo,batch,ranks,threads,bare_sim_steps_s,bare_processes_steps_s,env_steps_s,sampler_steps_s,training_steps_s,"
-           "iteration_s,sample_s,update_s,shaping_s,advantages_s,policy_s,value_s,matmul_flops,fvp_flops_s,value_fit_flops_s,"
-           "matmul_float_flops,value_fit_float_flops_s,copies,constraints,predictors,policy_parameters,value_parameters,"
-           "predictor_parameters,value_minibatch,value_epochs,cg_iterations,fvp_fraction,shaping_steps,fvp_float_flops_s\n";
-    for (const Row& r : rows)
-      csv << config.env << ',' << config.algo << ',' << config.batch_size << ',' << comm.size() << ',' << r.threads << ','
-          << r.bare << ',' << r.bare_processes << ',' << r.env << ',' << r.sampler << ',' << r.iteration_rate << ',' << r.iteration.total() << ','
-          << r.iteration.sample << ',' << r.iteration.update() << ',' << r.iteration.shaping << ',' << r.iteration.advantages << ','
-          << r.iteration.policy << ',' << r.iteration.value << ',' << gemm << ',' << fvp_rate << ',' << value_rate[0]
-          << ',' << gemm_float << ',' << value_rate[1] << ',' << config.envs << ',' << sizes.constraints << ','
-          << sizes.predictors << ',' << sizes.policy_parameters << ',' << sizes.value_parameters << ','
-          << sizes.predictor_parameters << ',' << config.value_minibatch << ',' << config.value_epochs << ','
-          << config.cg_iterations << ',' << config.fvp_fraction << ',' << config.shaping_steps << ',' << fvp_float_rate << '\n';
+    for (std::size_t c = 0; c < columns.size(); ++c) csv << (c ? "," : "") << columns[c].first;
+    csv << '\n';
+    for (const Row& r : rows) {
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        if (c) csv << ',';
+        columns[c].second(csv, r);
+      }
+      csv << '\n';
+    }
     write_file_atomically(o.out, csv.str());
     std::printf("wrote %s\n", o.out.c_str());
   }

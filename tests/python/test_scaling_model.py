@@ -49,6 +49,23 @@ def test_threads_by_hand():
     assert it.threads(64)[0] == pytest.approx(it.threads(10)[0])
 
 
+def test_the_trust_region_fit_by_hand():
+    adam = model.Iteration(ROW, 0.5)
+    tr = model.Iteration(dict(ROW, value_fit="trust_region"), 0.5)
+    (adam_calls, adam_data), (tr_calls, tr_data) = adam.traffic(), tr.traffic()
+    # adam: 2 critics x 2 epochs x 10 minibatches of 50 doubles, and 2 losses; trust_region, per
+    # critic: 2 moments (calls only), the gradient (50), the loss, 11 Hessian products (50), one
+    # line-search try (2 doubles), the loss after
+    assert adam_calls - tr_calls == (40 + 2) - 2 * (2 + 1 + 1 + 11 + 1 + 1)
+    assert adam_data - tr_data == 8 * ((40 * 50 + 2) - 2 * (50 + 1 + 11 * 50 + 2 + 1))
+    # no Adam step repeated on every rank
+    alpha, beta, c_adam = 1e-3, 1e6, 1e-6
+    assert tr.ranks(4, alpha, beta, 0)[0] == pytest.approx(tr.ranks(4, alpha, beta, c_adam)[0])
+    assert adam.ranks(4, alpha, beta, 0)[0] < adam.ranks(4, alpha, beta, c_adam)[0]
+    with pytest.raises(SystemExit, match="neither adam nor trust_region"):
+        model.Iteration(dict(ROW, value_fit="sgd"), 0.5)
+
+
 def test_traffic_and_ranks_by_hand():
     it = model.Iteration(ROW, 0.5)
     calls, data = it.traffic()
