@@ -71,10 +71,12 @@ add_library(saferl
   src/core/conjugate_gradient.cpp
   src/core/cpo_dual.cpp
   src/core/line_search.cpp
+  src/core/seeds.cpp
   src/nn/activation.cpp
   src/nn/mlp.cpp
   src/nn/adam.cpp
   src/nn/gaussian_policy.cpp
+  src/envs/bare_simulation.cpp
   src/envs/mujoco_env.cpp
   src/envs/mujoco_guard.cpp
   src/envs/registry.cpp

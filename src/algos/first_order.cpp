@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "saferl/algos/first_order.hpp"
-#include "saferl/rl/sampler.hpp"
+#include "saferl/core/seeds.hpp"
 
 namespace saferl {
 namespace {

@@ -1,6 +1,5 @@
 #include "saferl/train/bench.hpp"
 
-#include <mujoco/mujoco.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "envs/mujoco_env.hpp"
 #include "saferl/core/parallel.hpp"
+#include "saferl/envs/bare_simulation.hpp"
 #include "saferl/rl/sampler.hpp"
 
 namespace saferl {
@@ -52,28 +51,7 @@ Eigen::MatrixXd random_actions(const EnvSpec& spec, std::uint64_t seed) {
 double bare_simulator_rate(const std::string& name, double seconds, int threads) {
   return on_threads(threads, [&](int t) {
     const auto env = make_env(name);
-    const auto* mujoco_env = dynamic_cast<const envs::MujocoEnv*>(env.get());
-    if (mujoco_env == nullptr) throw std::invalid_argument("bench: " + name + " is not a MuJoCo environment");
-    const std::shared_ptr<const mjModel> model = mujoco_env->model();
-    const mjModel* m = model.get();
-    mjData* d = mj_makeData(m);
-    const EnvSpec& spec = env->spec();
-    const Eigen::MatrixXd controls = random_actions(spec, 1 + static_cast<std::uint64_t>(t));
-    long steps = 0;
-    const auto t0 = Clock::now();
-    do {
-      for (int k = 0; k < 500; ++k, ++steps) {
-        // restart as often as the task's episodes would, so that the simulation stays in the
-        // regime the environment measures (no runaway states), by the reset the environments use
-        if (steps % spec.max_episode_steps == 0) envs::reset_data(m, d);
-        const double* c = controls.col(steps % controls.cols()).data();
-        for (int i = 0; i < m->nu; ++i) d->ctrl[i] = c[i];
-        for (int f = 0; f < spec.frame_skip; ++f) mj_step(m, d);
-      }
-    } while (since(t0) < seconds);
-    const double rate = static_cast<double>(steps) / since(t0);
-    mj_deleteData(d);
-    return rate;
+    return envs::bare_step_rate(*env, random_actions(env->spec(), 1 + static_cast<std::uint64_t>(t)), seconds);
   });
 }
 
@@ -81,8 +59,7 @@ double bare_simulator_rate_in_processes(const std::string& name, double seconds,
   if (processes < 1) throw std::invalid_argument("bench: processes must be >= 1");
   {
     const auto env = make_env(name);  // refused here, by name, rather than in every child
-    if (dynamic_cast<const envs::MujocoEnv*>(env.get()) == nullptr)
-      throw std::invalid_argument("bench: " + name + " is not a MuJoCo environment");
+    if (env->simulation_model() == nullptr) throw std::invalid_argument("bench: " + name + " is not a MuJoCo environment");
   }
   const auto fail = [](const std::string& what) {
     throw std::runtime_error("bench: " + what + ": " + std::strerror(errno));

@@ -513,12 +513,6 @@ const Key& find_key(const std::string& name, const std::string& where) {
 
 std::vector<std::string> preset_names() { return {"saferl", "paper", "omnisafe"}; }
 
-std::vector<std::string> config_keys() {
-  std::vector<std::string> out;
-  for (const Key& k : keys()) out.push_back(k.name);
-  return out;
-}
-
 TrainConfig default_config(const std::string& env) {
   TrainConfig c;
   c.env = env;

@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "saferl/core/parallel.hpp"
+#include "saferl/core/seeds.hpp"
 #include "saferl/rl/advantages.hpp"
 #include "saferl/train/checkpoint.hpp"
 #include "saferl/train/files.hpp"

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "saferl/core/seeds.hpp"
 #include "saferl/envs/env.hpp"
 #include "saferl/nn/gaussian_policy.hpp"
 #include "saferl/rl/normalizer.hpp"
@@ -96,8 +97,5 @@ class Sampler {
   int threads_;
   bool clip_actions_ = true;
 };
-
-// a 64-bit seed mixed from several integers (splitmix64 steps), for independent streams
-std::uint64_t mix_seed(std::uint64_t a, std::uint64_t b, std::uint64_t c = 0);
 
 }  // namespace saferl

@@ -153,8 +153,6 @@ std::unique_ptr<Env> make_run_env(const TrainConfig& config);
 EnvSpec run_env_spec(const TrainConfig& config);
 // the resolved config as YAML
 std::string to_yaml(const TrainConfig& config);
-// every key, for help texts and error messages
-std::vector<std::string> config_keys();
 // The keys a run directory's config.yaml lacks of those saferl writes for `config` (to_yaml), but
 // for keys added after the file's version could have been written (read at their defaults).
 // A run's own file is read as written: one that lacks a key is damaged (empty, cut short).
