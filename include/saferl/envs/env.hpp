@@ -123,7 +123,7 @@ std::vector<std::string> env_names();
 void register_env(const std::string& name, std::function<std::unique_ptr<Env>()> make);
 // throws std::invalid_argument listing the known names when `name` is not one of them
 std::unique_ptr<Env> make_env(const std::string& name);
-// the spec without building the simulator
+// the spec of `name`'s environment (one is built to read it)
 EnvSpec env_spec(const std::string& name);
 // the version of the MuJoCo library the environments run on (e.g. "2.2.2")
 std::string mujoco_version();

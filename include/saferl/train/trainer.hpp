@@ -86,7 +86,8 @@ class Trainer {
   ModelSizes sizes() const;
   // this rank's share of each batch, and the whole batch's size
   Eigen::Index share_size() const { return sampler_->share_size(config_.batch_size); }
-  // FNV-1a over every parameter and statistic the next iteration depends on
+  // every parameter and statistic the next iteration depends on: each array's FNV-1a
+  // (parameter_hash), mixed in turn by mix_seed
   std::uint64_t state_hash() const;
   void save_checkpoint() const;
 
