@@ -265,6 +265,7 @@ def sweep(file, seeds=5, out="experiments/runs", set=None, only=None, jobs=0, la
     come; a sweep that fails raises RuntimeError, one stopped by Ctrl-C KeyboardInterrupt after
     its trainings have written their checkpoints. The runs are in ``out``/NAME (the file's name)."""
     import shutil
+    import signal
     import subprocess
     import sys
 
@@ -289,7 +290,7 @@ def sweep(file, seeds=5, out="experiments/runs", set=None, only=None, jobs=0, la
     try:
         status = process.wait()
     except KeyboardInterrupt:
-        process.send_signal(2)  # the sweep stops its trainings with a checkpoint
+        process.send_signal(signal.SIGINT)  # the sweep stops its trainings with a checkpoint
         process.wait()
         raise
     if status != 0:
