@@ -74,7 +74,7 @@ stage "pytest"
   --ignore=test_ray_sweep.py --ignore=test_mpi_two_hosts.py .)
 
 if [[ $full -eq 0 ]]; then
-  stage "done (bash scripts/test.sh --full adds the sanitizers, the fuzzers and the system-MuJoCo module)"
+  stage "done (bash scripts/test.sh --full adds the sanitizers, the fuzzers, the cluster tests and the system-MuJoCo module)"
   exit 0
 fi
 stage "sanitizers"
