@@ -12,7 +12,7 @@
 #include <vector>
 
 #include <saferl/envs/env.hpp>
-#include <saferl/train/bench.hpp>
+#include <saferl/tools/bench.hpp>
 
 int main(int argc, char** argv) {
   const double budget = argc > 1 ? std::atof(argv[1]) : 1.0;

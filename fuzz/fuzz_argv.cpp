@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include <saferl/train/config.hpp>
+#include <saferl/config/config.hpp>
 
 #include "commands.hpp"
 

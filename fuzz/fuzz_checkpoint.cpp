@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <saferl/train/checkpoint.hpp>
+#include <saferl/run/checkpoint.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);

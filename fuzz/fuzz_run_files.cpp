@@ -13,9 +13,9 @@
 #include <stdexcept>
 #include <string>
 
-#include <saferl/train/config.hpp>
-#include <saferl/train/files.hpp>
-#include <saferl/train/tensorboard.hpp>
+#include <saferl/config/config.hpp>
+#include <saferl/io/files.hpp>
+#include <saferl/run/tensorboard.hpp>
 #include <saferl/train/trainer.hpp>
 
 namespace fs = std::filesystem;

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <saferl/train/tensorboard.hpp>
+#include <saferl/run/tensorboard.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;

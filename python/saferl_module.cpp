@@ -16,10 +16,10 @@
 
 #include <saferl/core/parallel.hpp>
 #include <saferl/envs/env.hpp>
+#include <saferl/io/files.hpp>
 #include <saferl/render.hpp>
 #include <saferl/rl/sampler.hpp>
-#include <saferl/train/export.hpp>
-#include <saferl/train/files.hpp>
+#include <saferl/tools/export.hpp>
 #include <saferl/train/trainer.hpp>
 #include <saferl/version.hpp>
 

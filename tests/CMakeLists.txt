@@ -7,6 +7,11 @@ function(saferl_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# the layers' include views (cmake/Layers.cmake): each layer sees only the layers it uses
+add_test(NAME layers.views_hold COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
+  -DLAYERS_DIR=${PROJECT_BINARY_DIR}/layers -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DLAYERS=${SAFERL_LAYERS}"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+
 saferl_test(test_cpo_dual test_cpo_dual.cpp)
 saferl_test(test_conjugate_gradient test_conjugate_gradient.cpp)
 saferl_test(test_line_search test_line_search.cpp)

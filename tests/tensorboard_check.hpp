@@ -13,8 +13,9 @@
 #include <string>
 #include <vector>
 
-#include <saferl/train/files.hpp>
-#include <saferl/train/tensorboard.hpp>
+#include <saferl/io/files.hpp>
+#include <saferl/run/run_directory.hpp>
+#include <saferl/run/tensorboard.hpp>
 
 namespace saferl::testing {
 

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include <saferl/io/external.hpp>
-#include <saferl/train/files.hpp>
+#include <saferl/io/files.hpp>
 #include <saferl/train/trainer.hpp>
 
 #include "bench_command.hpp"

@@ -1,4 +1,4 @@
-// Learning-curve statistics (saferl/train/curves.hpp) against hand computations and the
+// Learning-curve statistics (saferl/tools/curves.hpp) against hand computations and the
 // bootstrap's known limits.
 
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <limits>
 #include <random>
 
-#include <saferl/train/curves.hpp>
+#include <saferl/tools/curves.hpp>
 
 namespace saferl {
 namespace {

@@ -9,7 +9,7 @@
 #include <random>
 #include <sstream>
 
-#include <saferl/train/export.hpp>
+#include <saferl/tools/export.hpp>
 
 #include "error_message.hpp"
 #include "temp_dir.hpp"

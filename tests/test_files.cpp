@@ -12,8 +12,8 @@
 #include <sstream>
 #include <utility>
 
-#include <saferl/train/checkpoint.hpp>
-#include <saferl/train/files.hpp>
+#include <saferl/io/files.hpp>
+#include <saferl/run/checkpoint.hpp>
 #include <saferl/train/trainer.hpp>
 
 #include "error_message.hpp"

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <random>
 
+#include <saferl/config/config.hpp>
 #include <saferl/rl/sampler.hpp>
-#include <saferl/train/config.hpp>
-#include <saferl/train/bench.hpp>
+#include <saferl/tools/bench.hpp>
 
 namespace saferl {
 namespace {

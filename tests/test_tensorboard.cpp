@@ -8,8 +8,8 @@
 #include <fstream>
 #include <utility>
 
-#include <saferl/train/files.hpp>
-#include <saferl/train/tensorboard.hpp>
+#include <saferl/io/files.hpp>
+#include <saferl/run/tensorboard.hpp>
 #include <saferl/train/trainer.hpp>
 
 #include "error_message.hpp"

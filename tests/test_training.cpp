@@ -9,8 +9,8 @@
 #include <fstream>
 #include <sstream>
 
-#include <saferl/train/checkpoint.hpp>
-#include <saferl/train/tensorboard.hpp>
+#include <saferl/run/checkpoint.hpp>
+#include <saferl/run/tensorboard.hpp>
 #include <saferl/train/trainer.hpp>
 
 #include "error_message.hpp"

@@ -17,10 +17,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <saferl/algos/algorithm.hpp>
+#include <saferl/io/files.hpp>
 #include <saferl/nn/gaussian_policy.hpp>
 #include <saferl/rl/value_function.hpp>
-#include <saferl/train/bench.hpp>
-#include <saferl/train/files.hpp>
+#include <saferl/tools/bench.hpp>
 #include <saferl/train/trainer.hpp>
 
 namespace saferl::cli {

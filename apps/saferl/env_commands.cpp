@@ -9,7 +9,7 @@
 #include <optional>
 
 #include <saferl/envs/env.hpp>
-#include <saferl/train/files.hpp>
+#include <saferl/io/files.hpp>
 #include <saferl/train/trainer.hpp>
 
 namespace saferl::cli {
@@ -57,7 +57,7 @@ int run_rollout(const RolloutOptions& options) {
   PolicyWorkspace ws;
   Eigen::MatrixXd normalized;
   const EnvSpec& spec = env->spec();
-  // written beside the file and published whole at the end (saferl/train/files.hpp): an
+  // written beside the file and published whole at the end (saferl/io/files.hpp): an
   // interrupted or failed run leaves no half file and the previous one as it was
   FileWriter csv(options.out);
   std::string row = "episode,step,reward,cost";

@@ -19,11 +19,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <saferl/config/experiment.hpp>
 #include <saferl/io/external.hpp>
-#include <saferl/train/checkpoint.hpp>
-#include <saferl/train/curves.hpp>
-#include <saferl/train/experiment.hpp>
-#include <saferl/train/files.hpp>
+#include <saferl/io/files.hpp>
+#include <saferl/run/checkpoint.hpp>
+#include <saferl/tools/curves.hpp>
 #include <saferl/train/trainer.hpp>
 
 namespace saferl::cli {
@@ -86,7 +86,7 @@ struct ScratchDirectory {
   }
 };
 
-// each iteration's mean and band over the seeds (saferl/train/curves.hpp), over the iterations
+// each iteration's mean and band over the seeds (saferl/tools/curves.hpp), over the iterations
 // all seeds have: "iteration mean low high" lines
 void write_band(std::ostream& out, const std::vector<std::vector<double>>& runs, const BandOptions& options) {
   const CurveBand band = curve_band(runs, options);

@@ -5,8 +5,8 @@
 #include <random>
 #include <stdexcept>
 
+#include <saferl/io/files.hpp>
 #include <saferl/render.hpp>
-#include <saferl/train/files.hpp>
 #include <saferl/train/trainer.hpp>
 
 namespace saferl::cli {

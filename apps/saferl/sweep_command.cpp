@@ -29,9 +29,9 @@
 #include <stdexcept>
 #include <thread>
 
-#include <saferl/train/checkpoint.hpp>
-#include <saferl/train/experiment.hpp>
-#include <saferl/train/files.hpp>
+#include <saferl/config/experiment.hpp>
+#include <saferl/io/files.hpp>
+#include <saferl/run/checkpoint.hpp>
 #include <saferl/train/trainer.hpp>
 
 extern char** environ;

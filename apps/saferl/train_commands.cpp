@@ -15,8 +15,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <saferl/train/export.hpp>
-#include <saferl/train/files.hpp>
+#include <saferl/io/files.hpp>
+#include <saferl/tools/export.hpp>
 #include <saferl/train/trainer.hpp>
 
 #include <signal.h>

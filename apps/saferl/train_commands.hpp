@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <saferl/config/config.hpp>
 #include <saferl/core/communicator.hpp>
-#include <saferl/train/config.hpp>
 
 namespace saferl::cli {
 
@@ -39,7 +39,7 @@ struct EvalOptions {
   std::uint64_t seed = 12345;
 };
 int run_eval(const EvalOptions& options);
-// saferl export: the policy of `run` as a header (saferl/train/export.hpp), written whole or not at all
+// saferl export: the policy of `run` as a header (saferl/tools/export.hpp), written whole or not at all
 int run_export(const std::string& run, const std::string& out, const std::string& name);
 
 }  // namespace saferl::cli

@@ -19,10 +19,10 @@
 
 #include "saferl/algos/algorithm.hpp"
 
-#include "saferl/train/checkpoint.hpp"
-#include "saferl/train/config.hpp"
+#include "saferl/config/config.hpp"
+#include "saferl/run/checkpoint.hpp"
+#include "saferl/tools/export.hpp"
 #include "saferl/train/trainer.hpp"
-#include "saferl/train/export.hpp"
 
 #include "saferl/nn/activation.hpp"
 #include "saferl/nn/adam.hpp"

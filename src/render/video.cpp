@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "saferl/render.hpp"
 #include "saferl/io/external.hpp"
-#include "saferl/train/files.hpp"
+#include "saferl/io/files.hpp"
+#include "saferl/render.hpp"
 
 namespace saferl {
 

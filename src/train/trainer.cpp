@@ -21,20 +21,17 @@
 
 #include "saferl/core/parallel.hpp"
 #include "saferl/core/seeds.hpp"
+#include "saferl/io/files.hpp"
 #include "saferl/rl/advantages.hpp"
-#include "saferl/train/checkpoint.hpp"
-#include "saferl/train/files.hpp"
-#include "saferl/train/tensorboard.hpp"
+#include "saferl/run/checkpoint.hpp"
+#include "saferl/run/tensorboard.hpp"
 
 namespace saferl {
 namespace fs = std::filesystem;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-// counters in a checkpoint (steps, Adam's t) are whole numbers a double holds exactly
-constexpr std::int64_t kMaxCounter = std::int64_t{1} << 53;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using Clock = std::chrono::steady_clock;double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 int hardware_threads() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
 
@@ -69,48 +66,10 @@ void on_root(const Communicator& comm, Work&& work) {
   throw std::runtime_error(failure.substr(1));
 }
 
-TrainConfig parse_run_config(const std::string& text, const std::string& path) {
-  // the env decides the defaults the file's keys override
-  TrainConfig probe;
-  apply_yaml(probe, text, path);
-  TrainConfig config = default_config(probe.env);
-  apply_yaml(config, text, path);
-  // a run's own file holds every key saferl wrote: a missing one is damage, never a default
-  const std::vector<std::string> missing = missing_run_keys(text, config);
-  if (!missing.empty()) {
-    std::string list;
-    for (std::size_t i = 0; i < missing.size() && i < 8; ++i) list += (i ? ", " : "") + missing[i];
-    if (missing.size() > 8) list += ", ... (" + std::to_string(missing.size()) + " in all)";
-    throw std::invalid_argument(path + " lacks keys saferl writes (" + list + "): the run's config is damaged "
-                                "(emptied or cut short); restore it from a copy before resuming or evaluating");
-  }
-  validate(config);
-  return config;
-}
 
 }  // namespace
 
-namespace {
 
-// a checkpoint's counters as saferl writes them: at most the run's iterations, and env_steps the
-// iterations' batches
-void check_checkpoint_counters(int iteration, std::int64_t env_steps, const TrainConfig& config, const std::string& path,
-                               bool within_iterations) {
-  if (within_iterations && iteration > config.iterations)
-    throw std::runtime_error(path + " is at iteration " + std::to_string(iteration) + ", past the run's " +
-                             std::to_string(config.iterations) + " (config.yaml): the two do not belong together");
-  if (env_steps != static_cast<std::int64_t>(iteration) * config.batch_size)
-    throw std::runtime_error(path + " counts " + std::to_string(env_steps) + " environment steps at iteration " +
-                             std::to_string(iteration) + " of batch_size " + std::to_string(config.batch_size) +
-                             ": it is damaged, or not this run's");
-}
-
-}  // namespace
-
-TrainConfig read_run_config(const std::string& run_dir) {
-  const std::string path = (fs::path(run_dir) / "config.yaml").string();
-  return parse_run_config(read_file(path), path);
-}
 
 Trainer::Trainer(TrainConfig config, std::string run_dir, const Communicator& communicator)
     : config_(std::move(config)), run_dir_(std::move(run_dir)), comm_(communicator) {
@@ -124,7 +83,7 @@ void Trainer::create_run() {
   if (!dir.has_filename()) dir = dir.parent_path();  // runs/x/ is runs/x
   if (dir.empty() || dir.filename() == "." || dir.filename() == "..")
     throw std::invalid_argument("--out " + run_dir_ + ": name a new directory for the run");
-  if (fs::exists(dir / "checkpoint.bin") || fs::exists(dir / "progress.csv"))
+  if (fs::exists(dir / kCheckpointFile) || fs::exists(dir / kProgressFile))
     throw std::invalid_argument("run directory " + run_dir_ + " already holds a run: resume it with --resume " +
                                 run_dir_ + ", or choose another --out");
   if (fs::is_symlink(dir))
@@ -155,8 +114,8 @@ void Trainer::create_run() {
     lock_ = std::make_unique<DirectoryLock>(staging.string());
     const std::string final_dir = run_dir_;
     run_dir_ = staging.string();
-    write_file_atomically((staging / "config.yaml").string(), to_yaml(config_));
-    write_file_atomically((staging / "progress.csv").string(), progress_header() + "\n");
+    write_file_atomically((staging / kRunConfigFile).string(), to_yaml(config_));
+    write_file_atomically((staging / kProgressFile).string(), progress_header() + "\n");
     if (config_.tensorboard)
       write_file_atomically((staging / kTensorBoardFile).string(), tensorboard_start(tensorboard_wall_time(), to_yaml(config_)));
     save_checkpoint();
@@ -186,8 +145,8 @@ Trainer::~Trainer() = default;
 std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, const std::vector<ConfigAssignment>& changes,
                                          const Communicator& comm) {
   // rank 0 locks the run, reads its files and hands them to the others
-  const std::string config_path = (fs::path(run_dir) / "config.yaml").string();
-  const std::string checkpoint_path = (fs::path(run_dir) / "checkpoint.bin").string();
+  const std::string config_path = (fs::path(run_dir) / kRunConfigFile).string();
+  const std::string checkpoint_path = (fs::path(run_dir) / kCheckpointFile).string();
   std::string config_text, checkpoint_bytes;
   std::unique_ptr<DirectoryLock> lock;
   on_root(comm, [&] {
@@ -256,7 +215,7 @@ void Trainer::rewrite_progress() const {
   // kept are written under this version's header by column name: a column added since is empty
   // in them; a column they have that this config does not write (config.yaml was edited, e.g.
   // shaping turned off) is refused, since rewriting would lose it.
-  const std::string path = (fs::path(run_dir_) / "progress.csv").string();
+  const std::string path = (fs::path(run_dir_) / kProgressFile).string();
   const std::string header = progress_header();
   const std::vector<std::string> columns = split_csv(header);
   std::vector<std::vector<std::string>> rows;
@@ -930,7 +889,7 @@ void Trainer::write_progress(const IterationRecord& record) const {
     if (m > 1)
       for (Eigen::Index i = 0; i < m; ++i) row += "," + format(known ? v.values(i) : std::nan(""));
   }
-  append_to_file((fs::path(run_dir_) / "progress.csv").string(), row + "\n");
+  append_to_file((fs::path(run_dir_) / kProgressFile).string(), row + "\n");
   if (config_.tensorboard)
     append_to_file((fs::path(run_dir_) / kTensorBoardFile).string(),
                    tensorboard_scalars(tensorboard_wall_time(), iteration_,
@@ -1005,18 +964,18 @@ void Trainer::save_checkpoint() const {
   data["normalizer.count"] = Eigen::VectorXd::Constant(1, normalizer_.count());
   data["algorithm"] = algorithm_->state();
   if (window_) data["episode_window"] = window_->state();
-  write_checkpoint((fs::path(run_dir_) / "checkpoint.bin").string(), data);
+  write_checkpoint((fs::path(run_dir_) / kCheckpointFile).string(), data);
 }
 
 void Trainer::load_checkpoint(const std::string& bytes) {
-  const CheckpointData data = parse_checkpoint(bytes, (fs::path(run_dir_) / "checkpoint.bin").string());
+  const CheckpointData data = parse_checkpoint(bytes, (fs::path(run_dir_) / kCheckpointFile).string());
   // every entry is checked (its size and its values' range) before anything is changed
   const auto& policy = checkpoint_finite(data, "policy", policy_->parameter_count());
   auto check_fit = [&](const std::string& name, Mlp& net) {
     checkpoint_finite(data, name, net.parameter_count());
     checkpoint_finite(data, name + ".adam_m", net.parameter_count());
     checkpoint_finite(data, name + ".adam_v", net.parameter_count(), true);
-    checkpoint_integer(data, name + ".adam_t", 0, kMaxCounter);
+    checkpoint_integer(data, name + ".adam_t", 0, kCheckpointMaxCounter);
   };
   const auto critics = named_critics(reward_value_, cost_values_);
   for (const auto& [name, critic] : critics) {
@@ -1026,7 +985,7 @@ void Trainer::load_checkpoint(const std::string& bytes) {
       try {
         critic->check_state(checkpoint_finite(data, name + ".standardisation", size));
       } catch (const std::invalid_argument& e) {
-        throw std::runtime_error((fs::path(run_dir_) / "checkpoint.bin").string() + ": " + name + ": " + e.what());
+        throw std::runtime_error((fs::path(run_dir_) / kCheckpointFile).string() + ": " + name + ": " + e.what());
       }
     }
   }
@@ -1042,13 +1001,13 @@ void Trainer::load_checkpoint(const std::string& bytes) {
     try {
       check.set_state(checkpoint_entry(data, "episode_window"));
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error((fs::path(run_dir_) / "checkpoint.bin").string() + ": " + e.what());
+      throw std::runtime_error((fs::path(run_dir_) / kCheckpointFile).string() + ": " + e.what());
     }
   }
   const int iteration = static_cast<int>(checkpoint_integer(data, "iteration", 0, 1000000000));
-  const std::int64_t env_steps = checkpoint_integer(data, "env_steps", 0, kMaxCounter);
+  const std::int64_t env_steps = checkpoint_integer(data, "env_steps", 0, kCheckpointMaxCounter);
   // (resume names an --iterations below the checkpoint's itself)
-  check_checkpoint_counters(iteration, env_steps, config_, (fs::path(run_dir_) / "checkpoint.bin").string(), false);
+  check_checkpoint_counters(iteration, env_steps, config_, (fs::path(run_dir_) / kCheckpointFile).string(), false);
 
   policy_->set_parameters(policy);
   auto load_fit = [&](const std::string& name, Mlp& net, Adam& adam) {
@@ -1069,24 +1028,5 @@ void Trainer::load_checkpoint(const std::string& bytes) {
   env_steps_ = env_steps;
 }
 
-TrainedPolicy load_trained_policy(const std::string& run_dir) {
-  TrainedPolicy out;
-  out.config = read_run_config(run_dir);
-  const EnvSpec spec = run_env_spec(out.config);
-  const CheckpointData data = read_checkpoint((fs::path(run_dir) / "checkpoint.bin").string());
-  out.policy = std::make_unique<GaussianPolicy>(GaussianPolicySpec{spec.observation_size, spec.action_size,
-                                                                   out.config.policy_hidden,
-                                                                   out.config.activation,
-                                                                   out.config.initial_std});
-  out.policy->set_parameters(checkpoint_finite(data, "policy", out.policy->parameter_count()));
-  out.normalizer = ObservationNormalizer(spec.observation_size);
-  out.normalizer.set_state(checkpoint_finite(data, "normalizer.mean", spec.observation_size),
-                           checkpoint_finite(data, "normalizer.variance", spec.observation_size, true),
-                           checkpoint_finite(data, "normalizer.count", 1, true)(0));
-  out.iteration = static_cast<int>(checkpoint_integer(data, "iteration", 0, 1000000000));
-  check_checkpoint_counters(out.iteration, checkpoint_integer(data, "env_steps", 0, kMaxCounter), out.config,
-                            (fs::path(run_dir) / "checkpoint.bin").string(), true);
-  return out;
-}
 
 }  // namespace saferl

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include <saferl/train/files.hpp>
+#include <saferl/io/files.hpp>
 #include <saferl/train/trainer.hpp>
 
 #include "../temp_dir.hpp"

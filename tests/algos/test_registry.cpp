@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include <saferl/algos/algorithm.hpp>
-#include <saferl/train/config.hpp>
-#include <saferl/train/files.hpp>
+#include <saferl/config/config.hpp>
+#include <saferl/io/files.hpp>
 #include <saferl/train/trainer.hpp>
 
 #include "../temp_dir.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// The simulator alone, as the yardstick of saferl's own speed (saferl bench, src/train/bench.cpp).
+// The simulator alone, as the yardstick of saferl's own speed (saferl bench, src/tools/bench.cpp).
 
 #include <Eigen/Core>
 

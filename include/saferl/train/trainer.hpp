@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "saferl/algos/algorithm.hpp"
+#include "saferl/config/config.hpp"
 #include "saferl/core/communicator.hpp"
 #include "saferl/nn/gaussian_policy.hpp"
 #include "saferl/rl/episode_window.hpp"
@@ -26,8 +27,7 @@
 #include "saferl/rl/normalizer.hpp"
 #include "saferl/rl/sampler.hpp"
 #include "saferl/rl/value_function.hpp"
-#include "saferl/train/config.hpp"
-#include "saferl/train/files.hpp"
+#include "saferl/run/run_directory.hpp"
 
 namespace saferl {
 
@@ -140,17 +140,5 @@ class Trainer {
   std::int64_t env_steps_ = 0;
   std::unique_ptr<DirectoryLock> lock_;  // rank 0's lock on the run directory
 };
-
-// a trained policy and its observation normaliser, read from a run directory's checkpoint
-struct TrainedPolicy {
-  TrainConfig config;
-  std::unique_ptr<GaussianPolicy> policy;
-  ObservationNormalizer normalizer;
-  int iteration = 0;
-};
-TrainedPolicy load_trained_policy(const std::string& run_dir);
-
-// reads and validates a run directory's config.yaml
-TrainConfig read_run_config(const std::string& run_dir);
 
 }  // namespace saferl

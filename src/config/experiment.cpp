@@ -1,4 +1,4 @@
-#include "saferl/train/experiment.hpp"
+#include "saferl/config/experiment.hpp"
 
 #include <yaml-cpp/yaml.h>
 

@@ -4,7 +4,7 @@
 // function), for a robot's controller.
 #include <string>
 
-#include "saferl/train/trainer.hpp"
+#include "saferl/run/run_directory.hpp"
 
 namespace saferl {
 

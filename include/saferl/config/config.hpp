@@ -83,7 +83,7 @@ struct TrainConfig {
   // the settings a named preset gave beneath the config's own (config.cpp's presets): saferl (its
   // defaults), paper (the algorithms' own: CPO's paper update everywhere), omnisafe (the peer's)
   std::string preset = "saferl";
-  // the progress as TensorBoard events in the run directory (train/tensorboard.hpp)
+  // the progress as TensorBoard events in the run directory (run/tensorboard.hpp)
   bool tensorboard = true;
   // the environment's costs trained against, by name (a navigation task's hazards, gremlins, ...);
   // empty: its default (every cost; for a navigation task the reference's summed indicator)

@@ -1,4 +1,4 @@
-#include "saferl/train/tensorboard.hpp"
+#include "saferl/run/tensorboard.hpp"
 
 #include <boost/crc.hpp>
 

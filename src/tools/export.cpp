@@ -1,7 +1,7 @@
 // The policy as a dependency-free C++ header (export.hpp).
-#include "saferl/train/export.hpp"
+#include "saferl/tools/export.hpp"
 
-#include "saferl/train/files.hpp"
+#include "saferl/io/files.hpp"
 
 #include <algorithm>
 #include <cctype>

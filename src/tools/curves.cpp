@@ -1,4 +1,4 @@
-#include "saferl/train/curves.hpp"
+#include "saferl/tools/curves.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,8 @@
-#include "saferl/train/checkpoint.hpp"
+#include "saferl/run/checkpoint.hpp"
 
 #include <filesystem>
 
-#include "saferl/train/files.hpp"
+#include "saferl/io/files.hpp"
 
 #include <cmath>
 #include <cstdint>

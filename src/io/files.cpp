@@ -1,7 +1,6 @@
-#include "saferl/train/files.hpp"
+#include "saferl/io/files.hpp"
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -163,81 +162,6 @@ void append_to_file(const std::string& path, std::string_view bytes) {
   }
   if (::close(fd) != 0 && error == 0) error = errno;
   if (error != 0) fail("cannot append to", path, error);
-}
-
-DirectoryLock::DirectoryLock(const std::string& directory) {
-  const std::string path = (fs::path(directory) / "lock").string();
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
-  if (fd_ < 0 && errno == ELOOP)
-    throw std::runtime_error("cannot lock the run directory: " + path +
-                             " is a symbolic link (a run's lock is its own file; remove the link)");
-  if (fd_ < 0) fail("cannot lock the run directory: cannot open", path, errno);
-  struct stat st {};
-  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd_);
-    fd_ = -1;
-    throw std::runtime_error("cannot lock the run directory: " + path + " is not a regular file");
-  }
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int e = errno;
-    char pid[32] = {0};
-    const ssize_t n = ::pread(fd_, pid, sizeof(pid) - 1, 0);
-    ::close(fd_);
-    fd_ = -1;
-    if (e == EWOULDBLOCK) {
-      std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : std::string("?");
-      while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
-      throw std::runtime_error("run directory " + directory + " is in use by process " + holder +
-                               " (another saferl trains in it); wait for it or stop it");
-    }
-    fail("cannot lock the run directory", directory, e);
-  }
-  const std::string pid = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
-    // the lock holds without the pid in it; a second process is told "?"
-  }
-}
-
-void DirectoryLock::verify(const std::string& directory) const {
-  const std::string path = (fs::path(directory) / "lock").string();
-  struct stat held {}, now {};
-  const bool same = ::fstat(fd_, &held) == 0 && ::lstat(path.c_str(), &now) == 0 && held.st_dev == now.st_dev &&
-                    held.st_ino == now.st_ino;
-  if (!same)
-    throw std::runtime_error(path + " was removed or replaced while this process trained in " + directory +
-                             ": stopping, so that no second process trains the same run (the last checkpoint is "
-                             "intact; resume with --resume " + directory + ")");
-}
-
-bool is_run_file_name(const std::string& name) {
-  static const char* const names[] = {"config.yaml", "progress.csv", "checkpoint.bin", "lock",
-                                      "events.out.tfevents.saferl"};
-  for (const char* n : names)
-    if (name == n) return true;
-  return false;
-}
-
-bool is_run_directory(const std::string& directory) {
-  std::error_code ec;
-  for (const char* n : {"config.yaml", "progress.csv", "checkpoint.bin"})
-    if (fs::exists(fs::path(directory) / n, ec)) return true;
-  return false;
-}
-
-void check_output_path(const std::string& path, const std::string& option) {
-  if (path.empty()) throw std::invalid_argument(option + " is empty: name the file to write");
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw std::invalid_argument(option + " " + path + " is a directory: name the file to write");
-  const fs::path target = fs::weakly_canonical(fs::absolute(path, ec), ec);
-  const fs::path parent = (ec ? fs::path(path) : target).parent_path();
-  const std::string name = (ec ? fs::path(path) : target).filename().string();
-  if (is_run_file_name(name) && is_run_directory(parent.empty() ? "." : parent.string()))
-    throw std::invalid_argument(option + " " + path + " is the run directory's own " + name +
-                                ": writing it would destroy the run; choose another file name");
-}
-
-DirectoryLock::~DirectoryLock() {
-  if (fd_ >= 0) ::close(fd_);  // closing releases the lock; the file stays (removing it would race)
 }
 
 namespace testing {

@@ -1,4 +1,4 @@
-#include "saferl/train/config.hpp"
+#include "saferl/config/config.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -14,11 +14,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "saferl/envs/env.hpp"
 #include "saferl/envs/cost_selection.hpp"
+#include "saferl/envs/env.hpp"
 #include "saferl/envs/saute.hpp"
-#include "saferl/train/files.hpp"
-#include "saferl/train/tensorboard.hpp"
+#include "saferl/io/files.hpp"
 
 namespace saferl {
 namespace fs = std::filesystem;
@@ -486,7 +485,7 @@ const std::vector<Key>& keys() {
              "settings beneath the config file's: saferl (its defaults; CPO on Safety-Gymnasium tasks without its cost "
              "model's noise and with integral action), paper (the algorithms' own defaults: CPO's update as the paper "
              "states it), omnisafe (the most-used peer's, docs/algorithms.md)"),
-      flag("tensorboard", &TrainConfig::tensorboard, "progress also as TensorBoard events (" + std::string(kTensorBoardFile) + ")"),
+      flag("tensorboard", &TrainConfig::tensorboard, "progress also as TensorBoard events in the run directory"),
       flag("saute", &TrainConfig::saute, "Saute RL: the remaining safety budget (cost_limit) in the observation, "
            "the reward replaced by saute_unsafe_reward once it is spent"),
       number<double>("saute_gamma", &TrainConfig::saute_gamma, 1e-6, 1.0, "Saute: the budget's discount"),

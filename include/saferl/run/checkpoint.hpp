@@ -5,12 +5,16 @@
 // corrupt file is an error and never half-loaded.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <map>
 #include <string>
 
 namespace saferl {
 
 using CheckpointData = std::map<std::string, Eigen::VectorXd>;
+
+// the largest counter a checkpoint holds (steps, Adam's t): whole numbers a double holds exactly
+inline constexpr std::int64_t kCheckpointMaxCounter = std::int64_t{1} << 53;
 
 void write_checkpoint(const std::string& path, const CheckpointData& data);
 // throws std::runtime_error naming the file and what is wrong with it

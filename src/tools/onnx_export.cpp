@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "onnx_model.pb.h"
-#include "saferl/train/export.hpp"
+#include "saferl/tools/export.hpp"
 #include "saferl/version.hpp"
 
 namespace saferl {

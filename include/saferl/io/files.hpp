@@ -1,8 +1,7 @@
 #pragma once
-// The run directory's files, written so that nothing already written is lost: every write is
-// checked after it is flushed to disk (a full disk shows up at write, fsync or close), a file is
-// replaced only by renaming a complete temporary copy over it, and a failed append is cut back to
-// where it started. A run directory is locked while a process trains in it.
+// Files written so that nothing already written is lost: every write is checked after it is
+// flushed to disk (a full disk shows up at write, fsync or close), a file is replaced only by
+// renaming a complete temporary copy over it, and a failed append is cut back to where it started.
 
 #include <functional>
 #include <string>
@@ -46,34 +45,6 @@ class FileWriter {
 // appends `bytes` to `path` in one go (written, fsync'd, closed, each checked); on a failure the
 // file is cut back to its previous length, so no partial row stays, and std::runtime_error names it
 void append_to_file(const std::string& path, std::string_view bytes);
-
-// An advisory lock (flock) on DIR/lock, which holds the holder's pid, for as long as the object
-// lives. A second process gets std::runtime_error naming the directory and the holder's pid.
-// The lock is the directory's own file: a symbolic link there is refused, never followed.
-class DirectoryLock {
- public:
-  explicit DirectoryLock(const std::string& directory);
-  ~DirectoryLock();
-  // throws std::runtime_error when DIR/lock is no longer the file this object locked (removed,
-  // or replaced): another process may then lock the directory and train in it too
-  void verify(const std::string& directory) const;
-  DirectoryLock(const DirectoryLock&) = delete;
-  DirectoryLock& operator=(const DirectoryLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
-
-// The files of a run directory that saferl writes and reads back; a run directory is one holding
-// config.yaml, progress.csv or checkpoint.bin.
-bool is_run_file_name(const std::string& name);
-bool is_run_directory(const std::string& directory);
-
-// Checks a file a command is about to write (`option` names where it came from, e.g. "--out"):
-// a name, not a directory, and not one of a run directory's own files (an export, a rollout or a
-// plot written over a run's checkpoint or progress.csv would destroy the run). Throws
-// std::invalid_argument saying which.
-void check_output_path(const std::string& path, const std::string& option);
 
 namespace testing {
 // Fault injection for tests: called before each write, fsync, rename and append above with the

@@ -1,7 +1,7 @@
 #pragma once
 // TensorBoard event files: a run directory's progress, one event per iteration, readable by
 // TensorBoard (`tensorboard --logdir runs`) and by its Python reader. The messages are protocol
-// buffers (Debian's protobuf; src/train/proto/tensorboard_event.proto holds the fields used,
+// buffers (Debian's protobuf; src/proto/tensorboard_event.proto holds the fields used,
 // numbered as TensorBoard's schema numbers them); each is framed as a TFRecord: its length (8
 // bytes, little-endian), the masked CRC-32C of those 8 bytes, the message, its masked CRC-32C
 // (Boost.CRC computes the CRC).
@@ -13,9 +13,6 @@
 #include <vector>
 
 namespace saferl {
-
-// the event file in a run directory (TensorBoard finds files with "tfevents" in their name)
-inline constexpr const char* kTensorBoardFile = "events.out.tfevents.saferl";
 
 struct TensorBoardScalar {
   std::string tag;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "saferl/train/config.hpp"
+#include "saferl/config/config.hpp"
 
 namespace saferl {
 

@@ -1,4 +1,4 @@
-#include "saferl/train/bench.hpp"
+#include "saferl/tools/bench.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>

@@ -8,9 +8,9 @@
 #include <functional>
 #include <string>
 
+#include "saferl/config/config.hpp"
 #include "saferl/nn/mlp.hpp"
 #include "saferl/rl/sampler.hpp"
-#include "saferl/train/config.hpp"
 
 namespace saferl {
 
