@@ -90,7 +90,7 @@ saferl_layer(NAME core SOURCES
   src/core/cpo_dual.cpp
   src/core/line_search.cpp
   src/core/seeds.cpp)
-saferl_layer(NAME io SOURCES src/io/external.cpp src/io/files.cpp)
+saferl_layer(NAME io SOURCES src/io/csv.cpp src/io/external.cpp src/io/files.cpp)
 saferl_layer(NAME nn USES core SOURCES
   src/nn/activation.cpp
   src/nn/mlp.cpp
@@ -117,6 +117,7 @@ saferl_layer(NAME envs USES core LIBRARIES mujoco::mujoco SOURCES
   src/envs/paper/gather.cpp
   ${SAFERL_EMBEDDED_MODELS})
 saferl_layer(NAME rl USES core nn envs SOURCES
+  src/rl/actor.cpp
   src/rl/normalizer.cpp
   src/rl/sampler.cpp
   src/rl/advantages.cpp
@@ -131,6 +132,7 @@ saferl_layer(NAME config USES core io nn envs rl algos LIBRARIES yaml-cpp SOURCE
 saferl_layer(NAME run USES core io nn envs rl algos config
   LIBRARIES saferl_proto $<BUILD_INTERFACE:Boost::headers> SOURCES
   src/run/run_directory.cpp
+  src/run/progress.cpp
   src/run/checkpoint.cpp
   src/run/tensorboard.cpp)
 saferl_layer(NAME train USES core io nn envs rl algos config run SOURCES src/train/trainer.cpp)

@@ -18,7 +18,9 @@
 #include <saferl/envs/env.hpp>
 #include <saferl/io/files.hpp>
 #include <saferl/render.hpp>
+#include <saferl/rl/actor.hpp>
 #include <saferl/rl/sampler.hpp>
+#include <saferl/run/progress.hpp>
 #include <saferl/tools/export.hpp>
 #include <saferl/train/trainer.hpp>
 #include <saferl/version.hpp>
@@ -315,19 +317,11 @@ class PyObjectEnv final : public saferl::Env {
 
 // progress.csv's last row as {column: value} (numbers as floats, the policy hash as text)
 py::dict last_progress_row(const std::string& run_dir) {
-  std::istringstream in(saferl::read_file((std::filesystem::path(run_dir) / "progress.csv").string()));
-  std::string header, line, last;
-  std::getline(in, header);
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  const auto split = [](const std::string& text) {
-    std::vector<std::string> out;
-    std::stringstream ss(text);
-    for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
-    if (!text.empty() && text.back() == ',') out.emplace_back();
-    return out;
-  };
-  const std::vector<std::string> names = split(header), values = split(last);
+  const saferl::CsvTable progress = saferl::read_progress(run_dir);
+  std::size_t last = progress.rows();
+  while (last > 0 && progress.fields(last - 1).empty()) --last;
+  const std::vector<std::string>& names = progress.columns();
+  const std::vector<std::string> values = last > 0 ? progress.fields(last - 1) : std::vector<std::string>{};
   py::dict row;
   for (std::size_t i = 0; i < names.size() && i < values.size(); ++i) {
     const std::string& v = values[i];
@@ -398,16 +392,15 @@ class PyPolicy {
                                   std::to_string(obs.cols()));
     if (!obs.allFinite()) throw std::invalid_argument("act: observations must be finite");
     const Eigen::MatrixXd columns = obs.transpose();
-    Eigen::MatrixXd normalized(columns.rows(), columns.cols());
-    trained_.normalizer.apply(columns, normalized);
     saferl::PolicyWorkspace ws;
-    Eigen::MatrixXd actions = trained_.policy->mean(normalized, ws);
-    if (!deterministic) {
+    saferl::PolicyActor actor(*trained_.policy, trained_.normalizer, ws);
+    Eigen::MatrixXd actions(trained_.policy->action_size(), columns.cols());
+    if (deterministic) {
+      actor.act_mean(columns, actions);
+    } else {
       std::mt19937_64 rng(seed);
       std::normal_distribution<double> normal;
-      const Eigen::VectorXd std_dev = trained_.policy->log_std().array().exp();
-      for (Eigen::Index c = 0; c < actions.cols(); ++c)
-        for (Eigen::Index r = 0; r < actions.rows(); ++r) actions(r, c) += std_dev(r) * normal(rng);
+      actor.act(columns, [&] { return normal(rng); }, actions);
     }
     return actions.transpose();
   }

@@ -12,8 +12,10 @@
 #include <sstream>
 #include <utility>
 
+#include <saferl/io/csv.hpp>
 #include <saferl/io/files.hpp>
 #include <saferl/run/checkpoint.hpp>
+#include <saferl/run/progress.hpp>
 #include <saferl/train/trainer.hpp>
 
 #include "error_message.hpp"
@@ -337,6 +339,34 @@ TEST(Files, ConfigIsParsedOnceAndExactly) {
   EXPECT_EQ(resolve_config(layered).seed, 6u);
   EXPECT_EQ(resolve_config({"", "", {{"--env", "env", "AntCircle"}}, {{"--set", "env", "PointGather"}}}).cost_limit.at(0),
             0.1);
+}
+
+// Tests the one reader of saferl's CSV files: fields by column name, empty fields and absent
+// columns as NaN, a trailing empty field kept, a field that is not a number named with its row
+// and column, Windows line ends refused, and the trainer's whole-row check on progress rows.
+TEST(Csv, TablesAreReadByColumnName) {
+  EXPECT_EQ(split_csv_line("a,,b,"), (std::vector<std::string>{"a", "", "b", ""}));
+  EXPECT_TRUE(split_csv_line("").empty());
+  const CsvTable t("iteration,kl,policy_hash\n1,0.5,00ff\n2,,ab\n3,x,zz\n\n", "p.csv");
+  EXPECT_EQ(t.rows(), 4u);
+  EXPECT_EQ(t.columns(), (std::vector<std::string>{"iteration", "kl", "policy_hash"}));
+  EXPECT_EQ(t.number(0, "kl"), 0.5);
+  EXPECT_TRUE(std::isnan(t.number(1, "kl")));
+  EXPECT_TRUE(std::isnan(t.number(0, "absent")));
+  EXPECT_EQ(t.text(1, "policy_hash"), "ab");
+  EXPECT_EQ(t.column("absent"), CsvTable::npos);
+  EXPECT_NE(testing::error_message<std::runtime_error>([&] { t.number(2, "kl"); }).find("p.csv: row 3, column kl: 'x'"),
+            std::string::npos);
+  EXPECT_EQ(progress_row_defect(t, 0), "");
+  EXPECT_EQ(progress_row_defect(t, 1), "");
+  EXPECT_EQ(progress_row_defect(t, 2), "has 'x' in its kl column");
+  EXPECT_EQ(progress_row_defect(t, 3), "has 0 fields for its header's 3 (cut short)");
+  EXPECT_EQ(progress_rows(t), 3u);
+  const CsvTable hash("policy_hash\nzz\n", "h.csv");
+  EXPECT_EQ(progress_row_defect(hash, 0), "has 'zz' in its policy_hash column");
+  EXPECT_NE(testing::error_message<std::invalid_argument>([] { CsvTable("a,b\r\n1,2\r\n", "w.csv"); })
+                .find("w.csv has Windows line ends"),
+            std::string::npos);
 }
 
 // Tests that every environment's default copies split its batch into whole episodes, up to 1% of

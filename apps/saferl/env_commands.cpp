@@ -10,7 +10,8 @@
 
 #include <saferl/envs/env.hpp>
 #include <saferl/io/files.hpp>
-#include <saferl/train/trainer.hpp>
+#include <saferl/rl/actor.hpp>
+#include <saferl/run/run_directory.hpp>
 
 namespace saferl::cli {
 
@@ -55,7 +56,8 @@ int run_rollout(const RolloutOptions& options) {
   // a run's policy sees what it was trained on (with Saute: the budget)
   const std::unique_ptr<Env> env = trained ? make_run_env(trained->config) : make_env(env_name);
   PolicyWorkspace ws;
-  Eigen::MatrixXd normalized;
+  std::optional<PolicyActor> actor;
+  if (trained) actor.emplace(*trained->policy, trained->normalizer, ws);
   const EnvSpec& spec = env->spec();
   // written beside the file and published whole at the end (saferl/io/files.hpp): an
   // interrupted or failed run leaves no half file and the previous one as it was
@@ -84,10 +86,9 @@ int run_rollout(const RolloutOptions& options) {
     // the first reset is seeded, later ones continue the environment's stream (as Gymnasium)
     if (episode == 0) env->reset(options.seed, obs); else env->reset(obs);
     for (int step = 0;; ++step) {
-      if (trained) {
-        normalized.resize(spec.observation_size, 1);
-        trained->normalizer.apply(obs, normalized);
-        act = trained->policy->mean(normalized, ws).col(0).cwiseMax(spec.action_low).cwiseMin(spec.action_high);
+      if (actor) {
+        actor->act_mean(obs, act);
+        act = act.cwiseMax(spec.action_low).cwiseMin(spec.action_high);
       } else {
         for (int i = 0; i < spec.action_size; ++i)
           act(i) = spec.action_low(i) + (spec.action_high(i) - spec.action_low(i)) * unit(action_rng);

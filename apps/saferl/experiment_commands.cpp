@@ -23,6 +23,7 @@
 #include <saferl/io/external.hpp>
 #include <saferl/io/files.hpp>
 #include <saferl/run/checkpoint.hpp>
+#include <saferl/run/progress.hpp>
 #include <saferl/tools/curves.hpp>
 #include <saferl/train/trainer.hpp>
 
@@ -37,40 +38,9 @@ struct Series {
   bool has_shaped = false;
 };
 
-std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string f; std::getline(hs, f, ',');) header.push_back(f);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    std::map<std::string, std::string> row;
-    std::stringstream ls(line);
-    std::size_t i = 0;
-    for (std::string f; std::getline(ls, f, ',') && i < header.size(); ++i) row[header[i]] = f;
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-double number(const std::map<std::string, std::string>& row, const std::string& key) {
-  const auto it = row.find(key);
-  if (it == row.end() || it->second.empty()) return std::nan("");
-  char* end = nullptr;
-  const double v = std::strtod(it->second.c_str(), &end);
-  if (end == it->second.c_str() || *end != '\0')
-    throw std::runtime_error("column " + key + ": '" + it->second + "' is not a number");
-  return v;
-}
-
-// a field every row must have, named when it is missing
-const std::string& field(const std::map<std::string, std::string>& row, const std::string& key, const std::string& file) {
-  const auto it = row.find(key);
-  if (it == row.end()) throw std::runtime_error(file + " has no column " + key);
-  return it->second;
+// the table's column `name`, named when the file has none
+void require_column(const CsvTable& table, const std::string& name) {
+  if (!table.has(name)) throw std::runtime_error(table.source() + " has no column " + name);
 }
 
 // the plot's scratch directory, removed however the plot ends
@@ -143,17 +113,18 @@ int run_plot(const PlotOptions& o) {
   gp << terminal(1200, 450);
   if (!o.trajectory.empty()) {
     // Figure 5: the path of the agent, the target circle, the x_lim boundaries
-    const auto rows = read_csv(o.trajectory);
+    const CsvTable rows(read_file(o.trajectory), o.trajectory);
+    for (const char* column : {"episode", "x", "y"}) require_column(rows, column);
     const std::string data = (work / "path.dat").string();
     std::string path_data;
     double extent = 1;
     std::string last_episode;
-    for (const auto& r : rows) {
-      const std::string& episode = field(r, "episode", o.trajectory);
+    for (std::size_t i = 0; i < rows.rows(); ++i) {
+      const std::string& episode = rows.text(i, "episode");
       if (episode != last_episode && !last_episode.empty()) path_data += "\n\n";
       last_episode = episode;
-      path_data += field(r, "x", o.trajectory) + ' ' + field(r, "y", o.trajectory) + '\n';
-      extent = std::max({extent, std::abs(number(r, "x")), std::abs(number(r, "y"))});
+      path_data += rows.text(i, "x") + ' ' + rows.text(i, "y") + '\n';
+      extent = std::max({extent, std::abs(rows.number(i, "x")), std::abs(rows.number(i, "y"))});
     }
     write_file_atomically(data, path_data);
     // the task's geometry: PointCircle d = 15, x_lim = 2.5 unless given in the title's env
@@ -186,30 +157,26 @@ int run_plot(const PlotOptions& o) {
     std::string label = fs::path(dir).filename().string();
     if (label.empty()) label = fs::path(dir).parent_path().filename().string();
     if (const auto p = label.rfind("-seed"); p != std::string::npos) label = label.substr(0, p);
-    const std::string progress = (fs::path(dir) / "progress.csv").string();
-    if (!fs::exists(progress)) throw std::invalid_argument(dir + " is not a run directory (no progress.csv)");
-    const auto rows = read_csv(progress);
+    if (!fs::exists(fs::path(dir) / kProgressFile))
+      throw std::invalid_argument(dir + " is not a run directory (no progress.csv)");
+    const CsvTable rows = read_progress(dir);
     const TrainConfig config = read_run_config(dir);
     Series& s = groups[label];
     s.limit = 0;
     for (double l : config.cost_limit) s.limit += l;
     std::vector<double> r, c, sh;
-    try {
-      for (const auto& row : rows) {
-        // the curves are drawn against the iteration column: a file whose rows are not iterations
-        // 1, 2, ... in order (a damaged or hand-edited one) is named, not drawn by row position
-        const double iteration = number(row, "iteration");
-        if (iteration != static_cast<double>(r.size() + 1))
-          throw std::runtime_error("row " + std::to_string(r.size() + 1) + " is iteration " + field(row, "iteration", progress) +
-                                   ": the rows must be iterations 1, 2, ... in order");
-        r.push_back(number(row, "episode_return"));
-        c.push_back(number(row, "episode_cost"));
-        sh.push_back(number(row, "episode_cost_shaped"));
-        if (row.count("episode_cost_shaped")) s.has_shaped = true;
-      }
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(progress + ": " + e.what());
+    require_column(rows, "iteration");
+    for (std::size_t i = 0; i < rows.rows(); ++i) {
+      // the curves are drawn against the iteration column: a file whose rows are not iterations
+      // 1, 2, ... in order (a damaged or hand-edited one) is named, not drawn by row position
+      if (rows.number(i, "iteration") != static_cast<double>(i + 1))
+        throw std::runtime_error(rows.source() + ": row " + std::to_string(i + 1) + " is iteration " +
+                                 rows.text(i, "iteration") + ": the rows must be iterations 1, 2, ... in order");
+      r.push_back(rows.number(i, "episode_return"));
+      c.push_back(rows.number(i, "episode_cost"));
+      sh.push_back(rows.number(i, "episode_cost_shaped"));
     }
+    if (rows.has("episode_cost_shaped")) s.has_shaped = true;
     s.returns.push_back(r);
     s.costs.push_back(c);
     s.shaped.push_back(sh);
@@ -349,25 +316,26 @@ int run_report(const ReportOptions& o) {
     std::string label = fs::path(dir).filename().string();
     if (label.empty()) label = fs::path(dir).parent_path().filename().string();
     if (const auto p = label.rfind("-seed"); p != std::string::npos) label = label.substr(0, p);
-    const auto rows = read_csv((fs::path(dir) / "progress.csv").string());
+    const CsvTable rows = read_progress(dir);
     Group& g = groups[label];
     g.dirs.push_back(dir);
     std::vector<double> r, c, sh;
     double wall = 0;
-    for (const auto& row : rows) {
-      r.push_back(number(row, "episode_return"));
-      c.push_back(number(row, "episode_cost"));
-      sh.push_back(number(row, "episode_cost_shaped"));
-      if (row.count("episode_cost_shaped")) g.has_shaped = true;
-      wall += number(row, "time_sample_s") + number(row, "time_update_s");
+    for (std::size_t i = 0; i < rows.rows(); ++i) {
+      r.push_back(rows.number(i, "episode_return"));
+      c.push_back(rows.number(i, "episode_cost"));
+      sh.push_back(rows.number(i, "episode_cost_shaped"));
+      wall += rows.number(i, "time_sample_s") + rows.number(i, "time_update_s");
     }
+    if (rows.has("episode_cost_shaped")) g.has_shaped = true;
     g.returns.push_back(final_share_mean(r));
     g.costs.push_back(final_share_mean(c));
     g.shaped.push_back(final_share_mean(sh));
     g.walls.push_back(wall);
-    if (rows.size() < g.iterations) {
-      g.iterations = rows.size();
-      g.steps = rows.empty() ? "0" : field(rows.back(), "env_steps", dir);
+    if (rows.rows() < g.iterations) {
+      require_column(rows, "env_steps");
+      g.iterations = rows.rows();
+      g.steps = rows.rows() == 0 ? "0" : rows.text(rows.rows() - 1, "env_steps");
     }
   }
 

@@ -9,10 +9,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <vector>
+
+#include <saferl/run/progress.hpp>
 
 namespace saferl::cli {
 namespace {
@@ -45,19 +45,6 @@ int terminal_width() {
   return 100;
 }
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream s(line);
-  for (std::string cell; std::getline(s, cell, ',');) out.push_back(cell);
-  return out;
-}
-
-double number(const std::vector<std::string>& header, const std::vector<std::string>& row, const char* name) {
-  for (std::size_t i = 0; i < header.size() && i < row.size(); ++i)
-    if (header[i] == name) return row[i].empty() ? NAN : std::strtod(row[i].c_str(), nullptr);
-  return NAN;
-}
-
 }  // namespace
 
 bool stdout_is_terminal() {
@@ -86,29 +73,31 @@ std::string progress_line(int iteration, int target, double env_steps, double st
   return line;
 }
 
-ProgressBar::ProgressBar(std::string progress_csv, int start_iteration, int target_iterations, double cost_limit)
-    : path_(std::move(progress_csv)),
+ProgressBar::ProgressBar(std::string run_dir, int start_iteration, int target_iterations, double cost_limit)
+    : run_dir_(std::move(run_dir)),
       start_(start_iteration),
       target_(target_iterations),
       limit_(cost_limit),
       started_(std::chrono::steady_clock::now()) {}
 
 void ProgressBar::update() {
-  std::ifstream in(path_);
-  std::string header_line, line, last;
-  if (!std::getline(in, header_line)) return;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  if (last.empty()) return;
-  const std::vector<std::string> header = split(header_line), row = split(last);
-  const int iteration = static_cast<int>(number(header, row, "iteration"));
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  const int done = iteration - start_;
-  const double remaining = done > 0 ? elapsed / done * (target_ - iteration) : NAN;
-  const double line_rate = number(header, row, "steps_per_second");
-  const std::string text =
-      progress_line(iteration, target_, number(header, row, "env_steps"), line_rate, elapsed, remaining,
-                    number(header, row, "episode_return"), number(header, row, "episode_cost"), limit_, terminal_width());
+  std::string text;
+  try {
+    const CsvTable progress = read_progress(run_dir_);
+    std::size_t last = progress.rows();
+    while (last > 0 && progress.fields(last - 1).empty()) --last;
+    if (last == 0) return;
+    const std::size_t row = last - 1;
+    const int iteration = static_cast<int>(progress.number(row, "iteration"));
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    const int done = iteration - start_;
+    const double remaining = done > 0 ? elapsed / done * (target_ - iteration) : NAN;
+    text = progress_line(iteration, target_, progress.number(row, "env_steps"), progress.number(row, "steps_per_second"),
+                         elapsed, remaining, progress.number(row, "episode_return"),
+                         progress.number(row, "episode_cost"), limit_, terminal_width());
+  } catch (const std::exception&) {
+    return;  // a file this cannot read is the trainer's to name; the line stays as it was
+  }
   std::printf("\r%s\x1b[K", text.c_str());
   std::fflush(stdout);
   drawn_ = true;
@@ -183,12 +172,11 @@ std::vector<std::string> sweep_status(const std::vector<SweepRun>& runs, int par
 }
 
 int progress_rows(const std::string& run_dir) {
-  std::ifstream in(run_dir + "/progress.csv");
-  std::string line;
-  int rows = -1;  // the header
-  while (std::getline(in, line))
-    if (!line.empty()) ++rows;
-  return std::max(rows, 0);
+  try {
+    return static_cast<int>(saferl::progress_rows(read_progress(run_dir)));
+  } catch (const std::exception&) {
+    return 0;  // not written yet (or not readable): no rows to show
+  }
 }
 
 int terminal_columns() { return terminal_width(); }

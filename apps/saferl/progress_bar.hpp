@@ -11,15 +11,15 @@ bool stdout_is_terminal();
 
 class ProgressBar {
  public:
-  // a run's progress.csv, its target iteration count and cost limits' sum; started now
-  ProgressBar(std::string progress_csv, int start_iteration, int target_iterations, double cost_limit);
+  // a run directory, its target iteration count and cost limits' sum; started now
+  ProgressBar(std::string run_dir, int start_iteration, int target_iterations, double cost_limit);
   // redraws the line from progress.csv's last row
   void update();
   // ends the line
   void finish();
 
  private:
-  std::string path_;
+  std::string run_dir_;
   int start_, target_;
   double limit_;
   std::chrono::steady_clock::time_point started_;

@@ -7,7 +7,8 @@
 
 #include <saferl/io/files.hpp>
 #include <saferl/render.hpp>
-#include <saferl/train/trainer.hpp>
+#include <saferl/rl/actor.hpp>
+#include <saferl/run/run_directory.hpp>
 
 namespace saferl::cli {
 
@@ -44,7 +45,9 @@ int run_render(const RenderCommandOptions& o) {
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   PolicyWorkspace ws;
-  Eigen::MatrixXd normalized(spec.observation_size, 1);
+  std::optional<PolicyActor> actor;
+  if (trained) actor.emplace(*trained->policy, trained->normalizer, ws);
+  const auto draw = [&] { return normal(rng); };
   Eigen::VectorXd obs(spec.observation_size), act(spec.action_size), costs(spec.cost_count());
   FrameNote note;
   note.title = spec.name + (trained ? " (" + trained->config.algo + ")" : std::string(" (random actions)"));
@@ -59,11 +62,10 @@ int run_render(const RenderCommandOptions& o) {
     note.episode_costs = Eigen::VectorXd::Zero(spec.cost_count());
     video.write(renderer.render(*env, &note));
     for (int step = 1;; ++step) {
-      if (trained) {
-        trained->normalizer.apply(obs, normalized);
-        act = trained->policy->mean(normalized, ws).col(0);
-        if (!o.deterministic)
-          for (int j = 0; j < spec.action_size; ++j) act(j) += std::exp(trained->policy->log_std()(j)) * normal(rng);
+      if (actor && o.deterministic) {
+        actor->act_mean(obs, act);
+      } else if (actor) {
+        actor->act(obs, draw, act);
       } else {
         for (int j = 0; j < spec.action_size; ++j)
           act(j) = spec.action_low(j) + (spec.action_high(j) - spec.action_low(j)) * unit(rng);

@@ -51,7 +51,7 @@ int finish(Trainer& trainer, std::ostream* log, const Communicator& comm) {
   if (log != nullptr && !comm.distributed() && stdout_is_terminal()) {
     double limit = 0.0;
     for (double d : trainer.config().cost_limit) limit += d;
-    bar.emplace(trainer.run_dir() + "/progress.csv", trainer.iteration(), trainer.config().iterations, limit);
+    bar.emplace(trainer.run_dir(), trainer.iteration(), trainer.config().iterations, limit);
     log = nullptr;
   }
   const bool done = trainer.run(log, &stop_flag, bar ? std::function<void()>([&] { bar->update(); }) : nullptr);

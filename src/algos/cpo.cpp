@@ -62,29 +62,18 @@ class Cpo final : public Algorithm {
 
   UpdateStats update(GaussianPolicy& policy, const UpdateInput& in) override {
     TrustRegion tr(policy, in, options_);
-    const Eigen::Index m = in.cost_advantages.cols();
     // b_i per episode, consistent with c_i (the authors'), or per step against c_i per episode
     // (the most-used peer's: its linear model sees a step change the cost L times less than it does)
     const double L = per_step_gradient_ ? 1.0 : in.mean_episode_length;
-    const Eigen::VectorXd g = tr.surrogate_gradient(in.reward_advantages);
-    Eigen::MatrixXd B(g.size(), m), W(g.size(), m);
-    for (Eigen::Index i = 0; i < m; ++i) {
-      B.col(i) = L * tr.surrogate_gradient(in.cost_advantages.col(i));
-      W.col(i) = tr.solve(B.col(i));
-    }
-    const Eigen::VectorXd v = tr.solve(g);
-    const double q = g.dot(v);
-    const Eigen::VectorXd r = B.transpose() * v;
-    const Eigen::MatrixXd S_cg = B.transpose() * W;
-    const Eigen::MatrixXd S = 0.5 * (S_cg + S_cg.transpose());  // inexact CG is not symmetric
+    const Model model = linear_model(tr, in, L);
     const Eigen::VectorXd c = constraint_values(in);
-    const double delta = options_.target_kl;
-
-    // the linear cost model's values of b_i'H^-1 g and b_i'H^-1 b_j: the sample's, or the
-    // sample's less the noise's share (row i: constraint i)
-    Eigen::VectorXd r_model = r;
-    Eigen::MatrixXd S_model = S;
+    // the extension (cost_noise): the linear cost model's b_i'H^-1 g and b_i'H^-1 b_j less the
+    // sampling noise's share (row i: constraint i), estimated from the two halves of the batch.
+    // (Written here, not as a function of its own: there the compiler fuses its multiply-adds
+    // differently, and every cost_noise run would change in its last bits.)
+    NoiseShare noise{model.r, model.S};
     if (cost_noise_estimate_) {
+      const Eigen::Index m = in.cost_advantages.cols(), n = model.g.size();
       // +2 a on the first half of this share's columns, -2 a on the second: the gradient of the
       // surrogate with it is the difference of the two half batches' gradients
       const auto halves = [](const Eigen::Ref<const Eigen::VectorXd>& a) {
@@ -93,7 +82,7 @@ class Cpo final : public Algorithm {
         return d;
       };
       const Eigen::VectorXd dg = tr.surrogate_gradient(halves(in.reward_advantages));
-      Eigen::MatrixXd D(g.size(), m), WD(g.size(), m);
+      Eigen::MatrixXd D(n, m), WD(n, m);
       for (Eigen::Index i = 0; i < m; ++i) {
         D.col(i) = L * tr.surrogate_gradient(halves(in.cost_advantages.col(i)));
         WD.col(i) = tr.solve(D.col(i));
@@ -103,60 +92,139 @@ class Cpo final : public Algorithm {
       const Eigen::VectorXd r_noise = 0.25 * WD.transpose() * dg;
       for (Eigen::Index i = 0; i < m; ++i) {
         // an estimate is itself noisy: never let it claim more than 95% of s_i
-        const double keep = S_noise(i, i) > 0.95 * S(i, i) ? 0.95 * S(i, i) / S_noise(i, i) : 1.0;
-        r_model(i) -= keep * r_noise(i);
-        S_model.row(i) -= keep * S_noise.row(i);
+        const double keep = S_noise(i, i) > 0.95 * model.S(i, i) ? 0.95 * model.S(i, i) / S_noise(i, i) : 1.0;
+        noise.r(i) -= keep * r_noise(i);
+        noise.S.row(i) -= keep * S_noise.row(i);
       }
     }
-    bool corrected = false;
+    const Choice choice = choose_step(model, noise, c);
+    const Eigen::VectorXd full_step = choice.step.g_coefficient * model.v - model.W * choice.step.b_coefficients;
+    // how much more the sample's b_i predicts for the full step than the model does
+    const Eigen::VectorXd optimism =
+        choice.step.g_coefficient * (model.r - noise.r) - (model.S - noise.S) * choice.step.b_coefficients;
+    Eigen::VectorXd rises;
+    double improvement = 0.0, kl = 0.0;
+    const LineSearchResult ls =
+        search(tr, policy, in, L, c, choice, full_step, choice.corrected ? optimism : Eigen::VectorXd(), rises,
+               improvement, kl);
+
+    UpdateStats stats = line_search_stats(ls, kl, improvement, policy);
+    const CpoStep& step = choice.step;
+    stats.cpo_case = static_cast<int>(step.kind);
+    stats.kl_multiplier = step.lambda;
+    stats.nu = step.nu;
+    stats.q = model.q;
+    stats.r = model.r;
+    stats.s = model.S.diagonal();
+    stats.c = c;
+    stats.model_objective = step.objective;
+    stats.model_trust_region = step.trust_region_value;
+    stats.model_constraints = step.constraint_values;
+    const Eigen::Index m = c.size();
+    const Eigen::VectorXd linear =
+        choice.corrected ? Eigen::VectorXd(step.g_coefficient * noise.r - noise.S * step.b_coefficients)
+                         : Eigen::VectorXd(model.B.transpose() * full_step);
+    stats.cost_change_linear = ls.accepted ? Eigen::VectorXd(ls.fraction * linear) : Eigen::VectorXd::Zero(m);
+    stats.cost_change_surrogate = ls.accepted ? rises : Eigen::VectorXd::Zero(m);
+    proposition_2(tr, in, policy.parameters(), ls.accepted ? kl / options_.kl_scale : 0.0, stats);
+    if (cost_noise_estimate_) {
+      stats.cost_noise_share = (model.S - noise.S).diagonal().cwiseQuotient(model.S.diagonal());
+      stats.cost_change_optimism = ls.accepted ? Eigen::VectorXd(ls.fraction * optimism) : Eigen::VectorXd::Zero(m);
+    }
+    return stats;
+  }
+
+ private:
+  // the paper's linear model at theta_k: g, B (columns b_i, times L), H^-1 g and H^-1 B, and
+  // eq. (12)'s q = g'H^-1 g, r = B'H^-1 g, S = B'H^-1 B
+  struct Model {
+    Eigen::VectorXd g, v, r;
+    Eigen::MatrixXd B, W, S;
+    double q = 0.0;
+  };
+  static Model linear_model(TrustRegion& tr, const UpdateInput& in, double L) {
+    const Eigen::Index m = in.cost_advantages.cols();
+    Model model;
+    model.g = tr.surrogate_gradient(in.reward_advantages);
+    model.B.resize(model.g.size(), m);
+    model.W.resize(model.g.size(), m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      model.B.col(i) = L * tr.surrogate_gradient(in.cost_advantages.col(i));
+      model.W.col(i) = tr.solve(model.B.col(i));
+    }
+    model.v = tr.solve(model.g);
+    model.q = model.g.dot(model.v);
+    model.r = model.B.transpose() * model.v;
+    const Eigen::MatrixXd S_cg = model.B.transpose() * model.W;
+    model.S = 0.5 * (S_cg + S_cg.transpose());  // inexact CG is not symmetric
+    return model;
+  }
+
+  // the linear cost model's r and S less the sampling noise's share (cost_noise), or as they are
+  struct NoiseShare {
+    Eigen::VectorXd r;
+    Eigen::MatrixXd S;
+  };
+
+  // the step of (11): the paper's (Theorem 2, the dual (12), recovery (14)), or with
+  // cost_noise = correct the one of the model less the noise; with recovery_fraction < 1 a
+  // softer recovery
+  struct Choice {
+    CpoStep step;
+    bool corrected = false;  // solved on the model less the noise
+  };
+  Choice choose_step(const Model& model, const NoiseShare& noise, const Eigen::VectorXd& c) const {
+    const double delta = options_.target_kl;
     const auto solve = [&](const Eigen::VectorXd& constraints) {
-      if (cost_noise_correct_ && q > 0.0) {
+      if (cost_noise_correct_ && model.q > 0.0) {
         try {
-          CpoStep model_step = solve_cpo_step_with_model(q, r, S, constraints, delta, r_model, S_model);
-          corrected = true;
-          return model_step;
+          return Choice{solve_cpo_step_with_model(model.q, model.r, model.S, constraints, delta, noise.r, noise.S), true};
         } catch (const std::invalid_argument&) {
           // H^-1 g (numerically) in the span of H^-1 B: the model cannot be expressed; plain step
         }
       }
-      corrected = false;
-      return solve_cpo_step(std::max(q, 0.0), r, S, constraints, delta);
+      return Choice{solve_cpo_step(std::max(model.q, 0.0), model.r, model.S, constraints, delta), false};
     };
-    CpoStep step = solve(c);
-    if (step.kind == CpoCase::infeasible_recovery && recovery_fraction_ < 1.0) {
+    Choice choice = solve(c);
+    if (choice.step.kind == CpoCase::infeasible_recovery && recovery_fraction_ < 1.0) {
       // A softer recovery: of the steps that lower each c_i by recovery_fraction of what the
       // recovery step (14) lowers it by, the one that serves the reward best. For one constraint,
       // c' = kappa sqrt(2 delta / s) s: a feasible problem (B = 2 delta (1 - kappa^2) > 0) whose
       // step keeps kappa of the recovery's predicted decrease and spends the rest of the trust
       // region on g. Where that problem is itself infeasible, the recovery step stands.
-      const Eigen::VectorXd softened = recovery_fraction_ * (c - step.constraint_values);
-      const bool was_corrected = corrected;
-      CpoStep soft = solve(softened);
-      if (soft.kind != CpoCase::infeasible_recovery) {
-        soft.kind = CpoCase::infeasible_recovery;  // still the infeasible case: its line search
-        soft.constraint_values += c - softened;     // the model's c + B'x, for c
-        step = soft;
-      } else {
-        corrected = was_corrected;
+      const Eigen::VectorXd softened = recovery_fraction_ * (c - choice.step.constraint_values);
+      Choice soft = solve(softened);
+      if (soft.step.kind != CpoCase::infeasible_recovery) {
+        soft.step.kind = CpoCase::infeasible_recovery;  // still the infeasible case: its line search
+        soft.step.constraint_values += c - softened;     // the model's c + B'x, for c
+        choice = soft;
       }
     }
-    const Eigen::VectorXd full_step = step.g_coefficient * v - W * step.b_coefficients;
-    // how much more the sample's b_i predicts for the full step than the model does
-    const Eigen::VectorXd optimism = step.g_coefficient * (r - r_model) - (S - S_model) * step.b_coefficients;
-    const double step_norm2 = full_step.squaredNorm();
+    return choice;
+  }
 
-    const bool recovery = step.kind == CpoCase::infeasible_recovery;
+  // Algorithm 1's backtracking line search on the sample surrogates (see the top of the file);
+  // `optimism` (empty unless corrected) is taken off each cost surrogate's rise in proportion to
+  // the fraction of the step a candidate takes. Leaves the last candidate's rises, reward
+  // improvement and KL in the out-parameters.
+  LineSearchResult search(TrustRegion& tr, GaussianPolicy& policy, const UpdateInput& in, double L,
+                          const Eigen::VectorXd& c, const Choice& choice, const Eigen::VectorXd& full_step,
+                          const Eigen::VectorXd& optimism, Eigen::VectorXd& rises, double& improvement,
+                          double& kl) const {
+    const Eigen::Index m = c.size();
+    const bool recovery = choice.step.kind == CpoCase::infeasible_recovery;
+    const bool corrected = choice.corrected;
     // Algorithm 1 asks the objective to improve only where pi_k is feasible (cases 2 and 3): in
     // case 1 the exact optimum of (11) may lower the reward on the way back to feasibility, and
     // the authors' code checks no objective in cases 0 and 1 either
     const bool require_improvement = (c.array() < 0.0).all();
+    const double step_norm2 = full_step.squaredNorm();
     const Eigen::VectorXd& theta_k = tr.theta_k();
     const double reward_before = tr.surrogate(theta_k, in.reward_advantages);
     Eigen::VectorXd cost_before(m);
     for (Eigen::Index i = 0; i < m; ++i) cost_before(i) = tr.surrogate(theta_k, in.cost_advantages.col(i));
-    double improvement = 0.0, kl = 0.0;
-    Eigen::VectorXd rises = Eigen::VectorXd::Zero(m);  // of the last candidate evaluated
-    const LineSearchResult ls = tr.line_search(policy, full_step, [&](const Eigen::VectorXd& theta) {
+    rises = Eigen::VectorXd::Zero(m);  // of the last candidate evaluated
+    return tr.line_search(policy, full_step, [&](const Eigen::VectorXd& theta) {
       kl = tr.kl(theta);
       if (!(kl <= options_.target_kl)) return false;
       improvement = tr.surrogate(theta, in.reward_advantages) - reward_before;
@@ -176,32 +244,8 @@ class Cpo final : public Algorithm {
       }
       return !recovery || worst <= c.maxCoeff();
     });
-
-    UpdateStats stats = line_search_stats(ls, kl, improvement, policy);
-    stats.cpo_case = static_cast<int>(step.kind);
-    stats.kl_multiplier = step.lambda;
-    stats.nu = step.nu;
-    stats.q = q;
-    stats.r = r;
-    stats.s = S.diagonal();
-    stats.c = c;
-    stats.model_objective = step.objective;
-    stats.model_trust_region = step.trust_region_value;
-    stats.model_constraints = step.constraint_values;
-    const Eigen::VectorXd linear =
-        corrected ? Eigen::VectorXd(step.g_coefficient * r_model - S_model * step.b_coefficients)
-                  : Eigen::VectorXd(B.transpose() * full_step);
-    stats.cost_change_linear = ls.accepted ? Eigen::VectorXd(ls.fraction * linear) : Eigen::VectorXd::Zero(m);
-    stats.cost_change_surrogate = ls.accepted ? rises : Eigen::VectorXd::Zero(m);
-    proposition_2(tr, in, policy.parameters(), ls.accepted ? kl / options_.kl_scale : 0.0, stats);
-    if (cost_noise_estimate_) {
-      stats.cost_noise_share = (S - S_model).diagonal().cwiseQuotient(S.diagonal());
-      stats.cost_change_optimism = ls.accepted ? Eigen::VectorXd(ls.fraction * optimism) : Eigen::VectorXd::Zero(m);
-    }
-    return stats;
   }
 
- private:
   // Proposition 2's two terms for the step to theta (docs/training.md): the discounted surrogate
   // of the change and the worst case sqrt(2 KL) gamma eps / (1 - gamma)^2 (KL summed over the
   // action's dimensions: the paper's)

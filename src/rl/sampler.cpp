@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <random>
 #include <stdexcept>
 
 #include "saferl/core/parallel.hpp"
+#include "saferl/rl/actor.hpp"
 
 namespace saferl {
 
@@ -91,17 +91,15 @@ void Sampler::sample(const GaussianPolicy& policy, const ObservationNormalizer& 
     start[static_cast<std::size_t>(i)] = copy_start(total_steps, range_.total, range_.first + i) - offset;
 
   std::vector<CopyResult> results(static_cast<std::size_t>(copies));
-  const Eigen::ArrayXd std_dev = policy.log_std().array().exp();
-  const double log_constant = -policy.log_std().sum() - act_size * 0.5 * std::log(2.0 * std::numbers::pi);
-
   auto run_copy = [&](Eigen::Index i, PolicyWorkspace& ws) {
     Env& env = *envs_[static_cast<std::size_t>(i)];
     CopyResult& out = results[static_cast<std::size_t>(i)];
     const auto global = static_cast<std::uint64_t>(range_.first + i);  // seeds follow the global copy
     std::mt19937_64 noise_rng(mix_seed(seed, static_cast<std::uint64_t>(iteration), 2 * global + 1));
     std::normal_distribution<double> normal(0.0, 1.0);
+    const auto draw = [&] { return normal(noise_rng); };
+    PolicyActor actor(policy, normalizer, ws);
     Eigen::VectorXd obs(obs_size), next(obs_size), costs(m), action(act_size), clipped(act_size);
-    Eigen::MatrixXd normalized(obs_size, 1);
     env.reset(mix_seed(seed, static_cast<std::uint64_t>(iteration), 2 * global), obs);
     const Eigen::Index begin = start[static_cast<std::size_t>(i)], end = start[static_cast<std::size_t>(i) + 1];
     double episode_return = 0.0;
@@ -110,16 +108,9 @@ void Sampler::sample(const GaussianPolicy& policy, const ObservationNormalizer& 
     out.episode_start.push_back(begin);
     for (Eigen::Index col = begin; col < end; ++col) {
       batch.observations.col(col) = obs;
-      normalizer.apply(obs, normalized);
-      const Eigen::MatrixXd& mean = policy.mean(normalized, ws);
-      double squared = 0.0;
-      for (int j = 0; j < act_size; ++j) {
-        const double eps = normal(noise_rng);
-        action(j) = mean(j, 0) + std_dev(j) * eps;
-        squared += eps * eps;
-      }
+      const double squared = actor.act(obs, draw, action);
       batch.actions.col(col) = action;
-      batch.log_likelihoods(col) = log_constant - 0.5 * squared;
+      batch.log_likelihoods(col) = actor.log_constant() - 0.5 * squared;
       // the environment gets the action clipped to its box (unless clip_actions_ is off); the
       // batch keeps the sample
       clipped = clip_actions_ ? Eigen::VectorXd(action.cwiseMax(spec.action_low).cwiseMin(spec.action_high)) : action;
@@ -200,19 +191,16 @@ Sampler::EvaluationResult Sampler::evaluate(const GaussianPolicy& policy,
   PolicyWorkspace ws;
   std::mt19937_64 noise_rng(mix_seed(seed, 0xe7a1));
   std::normal_distribution<double> normal(0.0, 1.0);
+  const auto draw = [&] { return normal(noise_rng); };
+  PolicyActor actor(policy, normalizer, ws);
   Eigen::VectorXd obs(spec.observation_size), costs(spec.cost_count()), action(spec.action_size);
-  Eigen::MatrixXd normalized(spec.observation_size, 1);
-  const Eigen::ArrayXd std_dev = policy.log_std().array().exp();
   for (int e = 0; e < episodes; ++e) {
     env.reset(mix_seed(seed, static_cast<std::uint64_t>(e), 0xe7a1), obs);
     double ret = 0.0;
     Eigen::VectorXd cost = Eigen::VectorXd::Zero(spec.cost_count());
     int length = 0;
     while (true) {
-      normalizer.apply(obs, normalized);
-      const Eigen::MatrixXd& mean = policy.mean(normalized, ws);
-      for (int j = 0; j < spec.action_size; ++j)
-        action(j) = mean(j, 0) + (deterministic ? 0.0 : std_dev(j) * normal(noise_rng));
+      if (deterministic) actor.act_mean(obs, action); else actor.act(obs, draw, action);
       action = action.cwiseMax(spec.action_low).cwiseMin(spec.action_high);
       const StepOutcome s = env.step(action, obs, costs);
       ret += s.logged_reward();

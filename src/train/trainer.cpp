@@ -24,6 +24,7 @@
 #include "saferl/io/files.hpp"
 #include "saferl/rl/advantages.hpp"
 #include "saferl/run/checkpoint.hpp"
+#include "saferl/run/progress.hpp"
 #include "saferl/run/tensorboard.hpp"
 
 namespace saferl {
@@ -185,14 +186,6 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, const std::
 
 namespace {
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream in(line);
-  for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
 // a progress row as TensorBoard scalars: every column holding a finite number but the iteration
 // (the event's step) and the policy's hash (not a number), each under its tag (tensorboard_tag)
 std::vector<TensorBoardScalar> progress_scalars(const std::vector<std::string>& columns,
@@ -217,7 +210,7 @@ void Trainer::rewrite_progress() const {
   // shaping turned off) is refused, since rewriting would lose it.
   const std::string path = (fs::path(run_dir_) / kProgressFile).string();
   const std::string header = progress_header();
-  const std::vector<std::string> columns = split_csv(header);
+  const std::vector<std::string> columns = split_csv_line(header);
   std::vector<std::vector<std::string>> rows;
   std::string kept = header + "\n";
   // the rows must be the checkpoint's: iterations 1..k, one whole numeric row each
@@ -228,19 +221,11 @@ void Trainer::rewrite_progress() const {
   };
   if (iteration_ > 0 && !fs::exists(path)) damaged("is missing");
   if (fs::exists(path)) {
-    const std::string text = read_file(path);
-    if (text.find('\r') != std::string::npos)
-      throw std::invalid_argument(path + " has Windows line ends (\\r\\n), not the ones saferl wrote: convert them "
-                                  "back (dos2unix) to resume");
-    std::stringstream in(text);
-    std::string line;
-    if (!std::getline(in, line) || line.empty()) {
-      if (iteration_ > 0) damaged("is empty");
-    }
-    const std::vector<std::string> old_columns = split_csv(line);
-    const auto iteration_column =
-        static_cast<std::size_t>(std::find(old_columns.begin(), old_columns.end(), "iteration") - old_columns.begin());
-    if (iteration_ > 0 && iteration_column == old_columns.size()) damaged("has no iteration column");
+    const CsvTable old = read_progress(run_dir_);
+    const std::vector<std::string>& old_columns = old.columns();
+    if (old_columns.empty() && iteration_ > 0) damaged("is empty");
+    const std::size_t iteration_column = old.column("iteration");
+    if (iteration_ > 0 && iteration_column == CsvTable::npos) damaged("has no iteration column");
     std::vector<int> position(old_columns.size(), -1);
     // columns renamed since: CPO's trust-region multiplier was "lambda"
     static const std::map<std::string, std::string> renamed = {{"lambda", "kl_multiplier"}};
@@ -254,25 +239,11 @@ void Trainer::rewrite_progress() const {
       position[j] = static_cast<int>(it - columns.begin());
     }
     for (int row = 0; row < iteration_; ++row) {
+      const auto r = static_cast<std::size_t>(row);
       const std::string where = "row " + std::to_string(row + 1);
-      if (!std::getline(in, line) || line.empty()) damaged("holds " + std::to_string(row) + " whole rows");
-      const std::vector<std::string> fields = split_csv(line);
-      if (fields.size() != old_columns.size())
-        damaged(where + " has " + std::to_string(fields.size()) + " fields for its header's " +
-                std::to_string(old_columns.size()) + (fields.size() < old_columns.size() ? " (cut short)" : ""));
-      for (std::size_t j = 0; j < fields.size(); ++j) {
-        const std::string& f = fields[j];
-        if (f.empty()) continue;
-        bool ok = true;
-        if (old_columns[j] == "policy_hash") {
-          ok = f.find_first_not_of("0123456789abcdef") == std::string::npos;
-        } else {
-          char* end = nullptr;
-          std::strtod(f.c_str(), &end);
-          ok = end == f.c_str() + f.size();
-        }
-        if (!ok) damaged(where + " has '" + f + "' in its " + old_columns[j] + " column");
-      }
+      if (r >= old.rows() || old.fields(r).empty()) damaged("holds " + std::to_string(row) + " whole rows");
+      if (const std::string defect = progress_row_defect(old, r); !defect.empty()) damaged(where + " " + defect);
+      const std::vector<std::string>& fields = old.fields(r);
       if (fields[iteration_column] != std::to_string(row + 1))
         damaged(where + " is iteration " + fields[iteration_column]);
       std::vector<std::string> out(columns.size());
@@ -893,7 +864,7 @@ void Trainer::write_progress(const IterationRecord& record) const {
   if (config_.tensorboard)
     append_to_file((fs::path(run_dir_) / kTensorBoardFile).string(),
                    tensorboard_scalars(tensorboard_wall_time(), iteration_,
-                                       progress_scalars(split_csv(progress_header()), split_csv(row))));
+                                       progress_scalars(split_csv_line(progress_header()), split_csv_line(row))));
 }
 
 void Trainer::write_log_line(const IterationRecord& r, std::ostream& log) const {
