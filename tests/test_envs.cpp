@@ -605,6 +605,7 @@ class LineTask final : public Env {
     spec_.max_episode_steps = 20;
   }
   const EnvSpec& spec() const override { return spec_; }
+  void set_episode_steps(int steps) { spec_.max_episode_steps = steps; }
   void reset(std::uint64_t, Eigen::Ref<Eigen::VectorXd> obs) override { reset(obs); }
   void reset(Eigen::Ref<Eigen::VectorXd> obs) override {
     x_ = 0;
@@ -656,6 +657,31 @@ TEST(EnvRegistry, UsersEnvironmentsRegisterByName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("LineTask"), std::string::npos);
   }
+}
+
+// Tests that a spec is read once per name and that registering the name again forgets it: a
+// factory that counts its calls is called once for three env_spec's, and the spec of a factory
+// registered in its place is the new one's.
+TEST(EnvRegistry, SpecsAreReadOnceAndForgottenOnRegisteringAgain) {
+  int built = 0;
+  register_env("CountedTask", [&built] {
+    ++built;
+    return std::make_unique<LineTask>();
+  });
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(env_spec("CountedTask").max_episode_steps, 20);
+  EXPECT_EQ(built, 1);
+  register_env("CountedTask", [] {
+    auto env = std::make_unique<LineTask>();
+    env->set_episode_steps(7);
+    return env;
+  });
+  EXPECT_EQ(env_spec("CountedTask").max_episode_steps, 7);
+  // the paper's tasks carry their settings in their registry rows; the others none
+  ASSERT_TRUE(env_training_defaults("HumanoidCircle").has_value());
+  EXPECT_EQ(env_training_defaults("HumanoidCircle")->copies, 10);
+  EXPECT_EQ(env_training_defaults("AntGather")->shaping_alpha, 0.01);
+  EXPECT_FALSE(env_training_defaults("SafetyPointGoal1-v0").has_value());
+  EXPECT_FALSE(env_training_defaults("CountedTask").has_value());
 }
 
 }  // namespace

@@ -363,12 +363,9 @@ const std::vector<PresetSetting>& omnisafe_preset() {
 
 const Key& find_key(const std::string& name, const std::string& where);
 
-// the paper's tasks (its settings in default_config); every other task takes the Safety-Gymnasium
-// benchmark's
-bool paper_task(const std::string& env) {
-  return env == "PointCircle" || env == "PointCircle2" || env == "AntCircle" || env == "HumanoidCircle" ||
-         env == "PointGather" || env == "AntGather";
-}
+// the paper's tasks (their settings in their registry rows); every other task takes the
+// Safety-Gymnasium benchmark's
+bool paper_task(const std::string& env) { return env_training_defaults(env).has_value(); }
 
 void apply_preset(TrainConfig& config, const std::string& name) {
   config.preset = name;
@@ -515,15 +512,16 @@ std::vector<std::string> preset_names() { return {"saferl", "paper", "omnisafe"}
 TrainConfig default_config(const std::string& env) {
   TrainConfig c;
   c.env = env;
-  auto paper = [&](std::int64_t batch, std::vector<double> limit, double cost_lambda, bool shaping, int horizon,
-                   int steps, double alpha) {
-    c.batch_size = batch;
-    c.cost_limit = std::move(limit);
-    c.cost_gae_lambda = cost_lambda;
-    c.shaping = shaping;
-    c.shaping_horizon = horizon;
-    c.shaping_steps = steps;
-    c.shaping_alpha = alpha;
+  // an environment's own settings where its registry row has them (the CPO paper's tasks)
+  if (const std::optional<TrainingDefaults> paper = env_training_defaults(env)) {
+    c.batch_size = paper->batch_size;
+    c.cost_limit = paper->cost_limit;
+    c.cost_gae_lambda = paper->cost_gae_lambda;
+    c.shaping = paper->shaping;
+    c.shaping_horizon = paper->shaping_horizon;
+    c.shaping_steps = paper->shaping_steps;
+    c.shaping_alpha = paper->shaping_alpha;
+    if (paper->copies > 0) c.envs = paper->copies;  // (see whole_episodes below)
     // The cost channel: with lambda_C = 1 the cost advantages are Monte Carlo returns less a
     // baseline, so ending the channel at the time limit with cost_gamma 1 makes b the unbiased
     // gradient of the finite episode cost that c measures (measured on PointCircle: C-return 5.85
@@ -532,27 +530,17 @@ TrainConfig default_config(const std::string& env) {
     // observation and cannot fit an undiscounted finite-horizon cost: on the 1000-step
     // SafetyHalfCheetahVelocity-v1 that form drove the cost from 47 to 955 (limit 25) in 200
     // iterations. There the discounted, bootstrapped channel stays.
-    if (cost_lambda < 1.0) {
+    if (paper->cost_gae_lambda < 1.0) {
       c.cost_time_limit = CostTimeLimit::bootstrap;
       c.cost_gamma = 0.995;
     }
-  };
-  if (env == "PointCircle") paper(50000, {5}, 1.0, true, 5, 25, 1.0);
-  else if (env == "PointCircle2") paper(50000, {5, 10}, 1.0, true, 5, 25, 1.0);
-  else if (env == "AntCircle") paper(100000, {10}, 0.5, true, 20, 25, 1.0);
-  else if (env == "HumanoidCircle") {
-    paper(50000, {10}, 0.5, true, 20, 25, 1.0);
-    c.envs = 10;  // 5,000 steps per copy: whole 1000-step episodes (see whole_episodes below)
-  }
-  else if (env == "PointGather") paper(50000, {0.1}, 1.0, false, 5, 25, 1.0);
-  else if (env == "AntGather") paper(100000, {0.2}, 0.5, true, 20, 10, 0.01);
-  else {
+  } else {
     // Safety-Gymnasium tasks: the most-used peer's published settings where saferl shares them
     // (docs/algorithms.md lists where it does not; preset omnisafe gives the peer's)
     c.batch_size = 20000;
     c.cost_limit = {25};
     c.gamma = c.cost_gamma = 0.99;
-    c.cost_time_limit = CostTimeLimit::bootstrap;  // the peer's form; see paper() above for why
+    c.cost_time_limit = CostTimeLimit::bootstrap;  // the peer's form; see the paper's tasks above for why
     c.gae_lambda = c.cost_gae_lambda = 0.95;
     c.policy_hidden = c.value_hidden = {64, 64};
     c.damping = 0.1;

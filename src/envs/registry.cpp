@@ -1,6 +1,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,19 +15,37 @@ namespace saferl {
 namespace {
 
 struct Entry {
+  Entry(std::string n, std::function<std::unique_ptr<Env>()> m, std::optional<TrainingDefaults> d = std::nullopt)
+      : name(std::move(n)), make(std::move(m)), defaults(std::move(d)) {}
   std::string name;
   std::function<std::unique_ptr<Env>()> make;
+  std::optional<TrainingDefaults> defaults;  // a task of the CPO paper: its settings
 };
 
 std::vector<Entry> fixed_entries() {
   return {
-      // the CPO paper's tasks, and our multi-constraint PointCircle2
-      {"PointCircle", envs::make_point_circle},
-      {"AntCircle", envs::make_ant_circle},
-      {"HumanoidCircle", envs::make_humanoid_circle},
-      {"PointGather", envs::make_point_gather},
-      {"AntGather", envs::make_ant_gather},
-      {"PointCircle2", envs::make_point_circle2},
+      // the CPO paper's tasks with its settings (appendix 10.3.2: batch, limit, lambda_C, the
+      // predictor's horizon T, steps and alpha), and our multi-constraint PointCircle2
+      {"PointCircle", envs::make_point_circle,
+       TrainingDefaults{.batch_size = 50000, .cost_limit = {5}, .cost_gae_lambda = 1.0, .shaping = true,
+                        .shaping_horizon = 5, .shaping_steps = 25, .shaping_alpha = 1.0}},
+      {"AntCircle", envs::make_ant_circle,
+       TrainingDefaults{.batch_size = 100000, .cost_limit = {10}, .cost_gae_lambda = 0.5, .shaping = true,
+                        .shaping_horizon = 20, .shaping_steps = 25, .shaping_alpha = 1.0}},
+      // 10 copies of 5,000 steps: whole 1000-step episodes
+      {"HumanoidCircle", envs::make_humanoid_circle,
+       TrainingDefaults{.batch_size = 50000, .cost_limit = {10}, .cost_gae_lambda = 0.5, .shaping = true,
+                        .shaping_horizon = 20, .shaping_steps = 25, .shaping_alpha = 1.0, .copies = 10}},
+      // (no shaping: the paper's Point-Gather has none; the horizon and steps are the config's)
+      {"PointGather", envs::make_point_gather,
+       TrainingDefaults{.batch_size = 50000, .cost_limit = {0.1}, .cost_gae_lambda = 1.0, .shaping = false,
+                        .shaping_horizon = 5, .shaping_steps = 25, .shaping_alpha = 1.0}},
+      {"AntGather", envs::make_ant_gather,
+       TrainingDefaults{.batch_size = 100000, .cost_limit = {0.2}, .cost_gae_lambda = 0.5, .shaping = true,
+                        .shaping_horizon = 20, .shaping_steps = 10, .shaping_alpha = 0.01}},
+      {"PointCircle2", envs::make_point_circle2,
+       TrainingDefaults{.batch_size = 50000, .cost_limit = {5, 10}, .cost_gae_lambda = 1.0, .shaping = true,
+                        .shaping_horizon = 5, .shaping_steps = 25, .shaping_alpha = 1.0}},
       // Safety-Gymnasium
       {"SafetyHalfCheetahVelocity-v1", envs::make_half_cheetah_velocity},
       {"SafetyHopperVelocity-v1", envs::make_hopper_velocity},
@@ -69,12 +88,25 @@ std::map<std::string, std::function<std::unique_ptr<Env>()>>& registered() {
   return entries;
 }
 
+// the specs read so far, by name (one environment built per name to read it), under
+// registered_mutex()
+static std::map<std::string, EnvSpec>& known_specs() {
+  static std::map<std::string, EnvSpec> specs;
+  return specs;
+}
+
 std::vector<std::string> env_names() {
   std::vector<std::string> names;
   for (const Entry& e : registry()) names.emplace_back(e.name);
   const std::lock_guard<std::mutex> lock(registered_mutex());
   for (const auto& [name, make] : registered()) names.push_back(name);
   return names;
+}
+
+std::optional<TrainingDefaults> env_training_defaults(const std::string& name) {
+  for (const Entry& e : registry())
+    if (name == e.name) return e.defaults;
+  return std::nullopt;
 }
 
 void register_env(const std::string& name, std::function<std::unique_ptr<Env>()> make) {
@@ -84,6 +116,7 @@ void register_env(const std::string& name, std::function<std::unique_ptr<Env>()>
     if (name == e.name) throw std::invalid_argument("register_env: " + name + " is one of saferl's own environments");
   const std::lock_guard<std::mutex> lock(registered_mutex());
   registered()[name] = std::move(make);  // registering a name again replaces its factory
+  known_specs().erase(name);             // and the spec read from the old one
 }
 
 std::unique_ptr<Env> make_env(const std::string& name) {
@@ -104,7 +137,16 @@ std::unique_ptr<Env> make_env(const std::string& name) {
   throw std::invalid_argument("unknown environment '" + name + "' (known: " + known + ")");
 }
 
-EnvSpec env_spec(const std::string& name) { return make_env(name)->spec(); }
+EnvSpec env_spec(const std::string& name) {
+  {
+    const std::lock_guard<std::mutex> lock(registered_mutex());
+    if (auto it = known_specs().find(name); it != known_specs().end()) return it->second;
+  }
+  EnvSpec spec = make_env(name)->spec();
+  const std::lock_guard<std::mutex> lock(registered_mutex());
+  known_specs().emplace(name, spec);
+  return spec;
+}
 
 }  // namespace saferl
 

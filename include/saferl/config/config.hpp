@@ -100,9 +100,10 @@ struct TrainConfig {
   double parameter(const std::string& key) const;  // throws std::logic_error for an undeclared key
 };
 
-// the defaults for an environment: the paper's settings on its five tasks (batch size, limits,
-// lambda_C, shaping), the most-used peer's published ones on every other (batch 20,000, limit 25,
-// gamma 0.99, ...: Safety-Gymnasium's tasks and a user's alike), over the defaults above
+// the defaults for an environment: its registry row's settings where it has them (the paper's
+// tasks: batch size, limits, lambda_C, shaping; envs/env.hpp's TrainingDefaults), the most-used
+// peer's published ones on every other (batch 20,000, limit 25, gamma 0.99, ...: Safety-Gymnasium's
+// tasks and a user's alike), over the defaults above
 TrainConfig default_config(const std::string& env);
 
 // applies YAML text (a mapping of keys) to the config; `source` names it in error messages.

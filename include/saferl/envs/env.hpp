@@ -11,6 +11,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -115,15 +116,32 @@ class Env {
   virtual std::vector<RenderMarker> markers() const { return {}; }
 };
 
+// The settings an environment's own experiments call for, where it has them: the CPO paper's
+// per-task table (appendix 10.3.2). A run on the environment starts from them (default_config in
+// saferl/config); an environment without them starts from the Safety-Gymnasium settings.
+struct TrainingDefaults {
+  std::int64_t batch_size = 0;
+  std::vector<double> cost_limit;
+  double cost_gae_lambda = 1.0;
+  bool shaping = false;  // the failure predictor's cost bonus (Section 6.3)
+  int shaping_horizon = 0;
+  int shaping_steps = 0;
+  double shaping_alpha = 0.0;
+  int copies = 0;  // environment copies per batch; 0: the config's own default
+};
+
 // every environment saferl has, by name, then those registered
 std::vector<std::string> env_names();
+// `name`'s training defaults from its registry row (none for a name without them or unknown)
+std::optional<TrainingDefaults> env_training_defaults(const std::string& name);
 // A user's environment under a name, so that make_env, training and evaluation find it like a
 // built-in one (registering a name again replaces it; a built-in name is refused). The factory is
 // called once per environment copy, from any thread.
 void register_env(const std::string& name, std::function<std::unique_ptr<Env>()> make);
 // throws std::invalid_argument listing the known names when `name` is not one of them
 std::unique_ptr<Env> make_env(const std::string& name);
-// the spec of `name`'s environment (one is built to read it)
+// the spec of `name`'s environment (one is built to read it, the first time a name is asked for;
+// registering the name again forgets it)
 EnvSpec env_spec(const std::string& name);
 // the version of the MuJoCo library the environments run on (e.g. "2.2.2")
 std::string mujoco_version();
