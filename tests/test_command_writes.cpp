@@ -49,10 +49,7 @@ std::string contents(const fs::path& p) { return fs::exists(p) ? read_file(p.str
 // `saferl train --env PointCircle --iterations N --batch-size B --threads 1 --quiet --out OUT`
 cli::TrainOptions point_circle(const char* iterations, const char* batch_size, const std::string& out) {
   cli::TrainOptions o;
-  o.env = "PointCircle";
-  o.iterations = iterations;
-  o.batch_size = batch_size;
-  o.threads = "1";
+  o.flags = {{"env", {"PointCircle"}}, {"iterations", {iterations}}, {"batch_size", {batch_size}}, {"threads", {"1"}}};
   o.quiet = true;
   o.out = out;
   return o;

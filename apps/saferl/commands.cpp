@@ -116,13 +116,12 @@ void define_commands(CLI::App& app, Commands& c) {
 
   c.train_cmd = app.add_subcommand(
         "train", "train a policy (defaults: CPO on PointCircle with the paper's settings)");
-  c.train_cmd->add_option("--env", c.train.env, "environment (default PointCircle)");
-  c.train_cmd->add_option("--algo", c.train.algo, algo_list + " (default cpo; saferl algos describes them)");
-  c.train_cmd->add_option("--seed", c.train.seed, "random seed");
-  c.train_cmd->add_option("--iterations", c.train.iterations, "training iterations");
-  c.train_cmd->add_option("--batch-size", c.train.batch_size, "environment steps per iteration");
-  c.train_cmd->add_option("--cost-limit", c.train.cost_limit, "limit per cost");
-  c.train_cmd->add_option("--threads", c.train.threads, "sampler threads (0: all)");
+  for (const NamedFlag& f : kTrainFlags) {
+    const std::string help =
+        config_key_help(f.key) + f.note + (std::string(f.key) == "algo" ? ": " + algo_list : std::string());
+    CLI::Option* option = c.train_cmd->add_option(f.flag, c.train.flags[f.key], help);
+    if (!f.list) option->expected(1);
+  }
   c.train_cmd->add_option("--out", c.train.out, "run directory (default runs/ENV-ALGO-seedS)");
   c.train_cmd->add_option("--config", c.train.config_file, "YAML file of config keys");
   c.train_cmd->add_option("--set", c.train.set, "key=value for any config key (repeatable)");

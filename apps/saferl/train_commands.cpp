@@ -67,23 +67,21 @@ int finish(Trainer& trainer, std::ostream* log, const Communicator& comm) {
   return 0;
 }
 
+// the flag's value as its key's (a list as YAML's [a, b]), or none when it was not given
+std::optional<ConfigAssignment> flag_assignment(const TrainOptions& o, const NamedFlag& f) {
+  const auto it = o.flags.find(f.key);
+  if (it == o.flags.end() || it->second.empty()) return std::nullopt;
+  if (!f.list) return ConfigAssignment{f.flag, f.key, it->second.back()};
+  std::string list = "[";
+  for (std::size_t i = 0; i < it->second.size(); ++i) list += (i ? ", " : "") + it->second[i];
+  return ConfigAssignment{f.flag, f.key, list + "]"};
+}
+
 // the named flags as assignments, in the order the help lists them
 std::vector<ConfigAssignment> flag_assignments(const TrainOptions& o) {
   std::vector<ConfigAssignment> flags;
-  const auto add = [&](const char* flag, const char* key, const std::optional<std::string>& value) {
-    if (value) flags.push_back({flag, key, *value});
-  };
-  add("--env", "env", o.env);
-  add("--algo", "algo", o.algo);
-  add("--seed", "seed", o.seed);
-  add("--iterations", "iterations", o.iterations);
-  add("--batch-size", "batch_size", o.batch_size);
-  add("--threads", "threads", o.threads);
-  if (!o.cost_limit.empty()) {
-    std::string list = "[";
-    for (std::size_t i = 0; i < o.cost_limit.size(); ++i) list += (i ? ", " : "") + o.cost_limit[i];
-    flags.push_back({"--cost-limit", "cost_limit", list + "]"});
-  }
+  for (const NamedFlag& f : kTrainFlags)
+    if (auto a = flag_assignment(o, f)) flags.push_back(std::move(*a));
   return flags;
 }
 
@@ -108,24 +106,26 @@ int run_train(const TrainOptions& o, const Communicator& comm) {
   auto ranks = [&] { return comm.distributed() ? " on " + std::to_string(comm.size()) + " ranks" : std::string(); };
   if (!o.resume.empty()) {
     // a run continues with its own settings: the target and the thread count may change
-    std::vector<std::string> refused;
-    if (o.env) refused.push_back("--env");
-    if (o.algo) refused.push_back("--algo");
-    if (o.seed) refused.push_back("--seed");
-    if (o.batch_size) refused.push_back("--batch-size");
-    if (!o.cost_limit.empty()) refused.push_back("--cost-limit");
+    std::vector<std::string> refused, allowed;
+    for (const NamedFlag& f : kTrainFlags) {
+      if (f.on_resume) allowed.emplace_back(f.flag);
+      else if (flag_assignment(o, f)) refused.emplace_back(f.flag);
+    }
     if (!o.config_file.empty()) refused.push_back("--config");
     if (!o.set.empty()) refused.push_back("--set");
     if (!o.out.empty()) refused.push_back("--out");
     if (!refused.empty()) {
       std::string list;
       for (const std::string& f : refused) list += (list.empty() ? "" : ", ") + f;
+      std::string ok;
+      for (const std::string& f : allowed) ok += f + ", ";
       throw std::invalid_argument("--resume continues a run with the settings in its config.yaml: " + list +
-                                  " cannot be given with it (allowed: --iterations, --threads, --quiet)");
+                                  " cannot be given with it (allowed: " + ok + "--quiet)");
     }
     std::vector<ConfigAssignment> changes;
-    if (o.iterations) changes.push_back({"--iterations", "iterations", *o.iterations});
-    if (o.threads) changes.push_back({"--threads", "threads", *o.threads});
+    for (const NamedFlag& f : kTrainFlags)
+      if (f.on_resume)
+        if (auto a = flag_assignment(o, f)) changes.push_back(std::move(*a));
     auto trainer = Trainer::resume(o.resume, changes, comm);
     if (comm.is_root())
       std::cout << "resuming " << o.resume << " at iteration " << trainer->iteration() << " of "

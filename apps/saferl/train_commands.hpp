@@ -2,7 +2,7 @@
 // `saferl train` and `saferl eval`.
 
 #include <cstdint>
-#include <optional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -11,16 +11,28 @@
 
 namespace saferl::cli {
 
-// Flags hold their text as given: they go through the config's key table like --set, so that a
-// flag and its key are checked and written alike (numbers exactly, ranges named by the flag).
+// train's named flags: each sets one config key, its help the key's (config_key_help), and goes
+// through the key table like --set, so that a flag and its key are checked and written alike
+// (numbers exactly, ranges named by the flag)
+struct NamedFlag {
+  const char* flag;
+  const char* key;
+  bool list;       // several values (--cost-limit 5 10), one per cost
+  bool on_resume;  // may come with --resume (a run's target and thread count may change)
+  const char* note;  // added to the key's help
+};
+inline constexpr NamedFlag kTrainFlags[] = {
+    {"--env", "env", false, false, " (default PointCircle)"},
+    {"--algo", "algo", false, false, " (default cpo)"},
+    {"--seed", "seed", false, false, ""},
+    {"--iterations", "iterations", false, true, ""},
+    {"--batch-size", "batch_size", false, false, ""},
+    {"--cost-limit", "cost_limit", true, false, " (one per constrained cost)"},
+    {"--threads", "threads", false, true, ""},
+};
+
 struct TrainOptions {
-  std::optional<std::string> env;  // unset: the config file's, else PointCircle
-  std::optional<std::string> algo;
-  std::optional<std::string> seed;
-  std::optional<std::string> iterations;
-  std::optional<std::string> batch_size;
-  std::vector<std::string> cost_limit;
-  std::optional<std::string> threads;
+  std::map<std::string, std::vector<std::string>> flags;  // by key: the values given (none: unset)
   std::string out;
   std::string config_file;
   std::vector<std::string> set;

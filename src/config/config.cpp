@@ -509,6 +509,8 @@ const Key& find_key(const std::string& name, const std::string& where) {
 
 std::vector<std::string> preset_names() { return {"saferl", "paper", "omnisafe"}; }
 
+const std::string& config_key_help(const std::string& key) { return find_key(key, "config_key_help").help; }
+
 TrainConfig default_config(const std::string& env) {
   TrainConfig c;
   c.env = env;

@@ -100,6 +100,10 @@ struct TrainConfig {
   double parameter(const std::string& key) const;  // throws std::logic_error for an undeclared key
 };
 
+// a key's help, as the key table writes it (the CLI's named flags use it); std::invalid_argument
+// for a key that does not exist
+const std::string& config_key_help(const std::string& key);
+
 // the defaults for an environment: its registry row's settings where it has them (the paper's
 // tasks: batch size, limits, lambda_C, shaping; envs/env.hpp's TrainingDefaults), the most-used
 // peer's published ones on every other (batch 20,000, limit 25, gamma 0.99, ...: Safety-Gymnasium's
