@@ -69,8 +69,8 @@ class Cpo final : public Algorithm {
     const Eigen::VectorXd c = constraint_values(in);
     // the extension (cost_noise): the linear cost model's b_i'H^-1 g and b_i'H^-1 b_j less the
     // sampling noise's share (row i: constraint i), estimated from the two halves of the batch.
-    // (Written here, not as a function of its own: there the compiler fuses its multiply-adds
-    // differently, and every cost_noise run would change in its last bits.)
+    // (Written here, not as a function of its own: compiled as one, its results differed in
+    // their last bits, and so did every cost_noise run; the cause was not pinned down.)
     NoiseShare noise{model.r, model.S};
     if (cost_noise_estimate_) {
       const Eigen::Index m = in.cost_advantages.cols(), n = model.g.size();

@@ -524,14 +524,10 @@ TrainConfig default_config(const std::string& env) {
     c.shaping_steps = paper->shaping_steps;
     c.shaping_alpha = paper->shaping_alpha;
     if (paper->copies > 0) c.envs = paper->copies;  // (see whole_episodes below)
-    // The cost channel: with lambda_C = 1 the cost advantages are Monte Carlo returns less a
-    // baseline, so ending the channel at the time limit with cost_gamma 1 makes b the unbiased
-    // gradient of the finite episode cost that c measures (measured on PointCircle: C-return 5.85
-    // -> 5.18 for limit 5, predicted cost change -0.90 -> -0.15 per step against -0.02 and -0.003
-    // realised). With lambda_C < 1 the advantages lean on V_C, which sees no time-to-go in the
-    // observation and cannot fit an undiscounted finite-horizon cost: on the 1000-step
-    // SafetyHalfCheetahVelocity-v1 that form drove the cost from 47 to 955 (limit 25) in 200
-    // iterations. There the discounted, bootstrapped channel stays.
+    // The cost channel: ended at the time limit with cost_gamma 1 where lambda_C = 1 (b is then
+    // the gradient of the finite episode cost c measures); discounted and bootstrapped where
+    // lambda_C < 1 (V_C, blind to the time left, cannot fit a finite-horizon cost). Measured in
+    // docs/training.md, "The cost channel at the time limit".
     if (paper->cost_gae_lambda < 1.0) {
       c.cost_time_limit = CostTimeLimit::bootstrap;
       c.cost_gamma = 0.995;
