@@ -38,8 +38,9 @@ if os.environ.get("SAFERL_REQUIRE_RAY") == "1":
 pytestmark = pytest.mark.skipif(not HAVE_RAY or not os.access(CLI, os.X_OK),
                                 reason="needs Ray and the CLI (bash scripts/test.sh --full runs these)")
 
-# 4 runs x 10 iterations, a checkpoint each; an iteration lasts about half a second here
-ITERATIONS = 10
+# 4 runs x 16 iterations, a checkpoint each; an iteration lasts about half a second here (16: on a
+# loaded machine Ray's cancel reached the trainings 6 s after Ctrl-C, when 10 were all done)
+ITERATIONS = 16
 EXPERIMENT = """name: lossless
 env: PointCircle
 iterations: %d
@@ -296,8 +297,11 @@ def test_ctrl_c_stops_every_training_with_a_checkpoint_and_the_same_command_resu
     log("SIGINT to the sweep with %s in its iteration %d" % (run, iteration))
     assert sweep.wait() == 128 + signal.SIGINT, "\n".join(sweep.lines)
     assert any("stopping 2 running training(s), each with a checkpoint" in line for line in sweep.lines)
-    stopped = [line for line in sweep.lines if re.match(r"\s+stopped runs/lossless/\S+ at iteration \d+$", line)]
+    stopped = [re.match(r"\s+stopped runs/lossless/\S+ at iteration (\d+)$", line) for line in sweep.lines]
+    stopped = [int(m.group(1)) for m in stopped if m]
     assert len(stopped) == 2, "\n".join(sweep.lines)
+    assert all(iteration < ITERATIONS for iteration in stopped), "Ctrl-C stopped nothing before its end:\n" + \
+        "\n".join(sweep.lines)
     assert not [p for p, (_, c) in processes().items() if c.startswith(CLI + " train")], "a training outlived the sweep"
     # the rest from Python, on the same cluster
     script = ("import saferl; saferl.sweep('exp.yaml', seeds=2, out='runs', launcher='ray', address=%r, cli=%r)"
