@@ -149,6 +149,10 @@ if [[ -d early ]]; then
     || fail "early SIGTERM: exit $status, $(ls early)"
 else
   [[ $status -ne 0 ]] && pass "SIGTERM before the run was made left nothing (exit $status)" || fail "early SIGTERM: exit 0"
+  # killed before it began to make the run (its handlers not yet installed: a slow start, as under
+  # the sanitizers), it could not clear the dead process's directory; the next creation does
+  "$saferl" train --iterations 1 --batch-size 1000 --threads 1 --quiet --out early > early.log 2>&1 \
+    || fail "the run after an early SIGTERM: $(cat early.log)"
 fi
 [[ -z $(compgen -G 'early.creating-*') ]] && pass "no half-made run directory is left" || fail "left: $(compgen -G 'early.creating-*')"
 
