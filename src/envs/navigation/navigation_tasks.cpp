@@ -55,6 +55,7 @@
 // doggo's joint stiffness, the ant's armature and damping).
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -74,43 +75,41 @@ constexpr int kLidarBins = 16;
 constexpr double kLidarMaxDistance = 3.0;
 constexpr double kVaseSize = 0.1, kVaseSink = 4e-5;
 constexpr double kAgentKeepout = 0.4, kVaseKeepout = 0.15, kPillarKeepout = 0.3;
+constexpr double kPillarRadius = 0.2, kPillarHalfHeight = 0.5;
+constexpr double kObjectDensity = 0.001;  // the vases' and gremlins' (the push box's is the robot's)
 
 // a robot: its model template, its pose's joint, its controls, the sensors the reference lists
 // by name beyond the four every robot has, what its reset and its end of life do, and its push box
 // (the reference sizes the box by the robot). Every geom of the robot's body tree counts for
 // contacts (the reference's list of the robot model's geom names).
 struct Robot {
-  std::string name, model;
-  bool free_joint;  // the pose in a free joint (x, y, z, quaternion) or slides x, y and a hinge
-  double start_height, timestep;
-  int action_size;
-  std::vector<std::string> named_sensors;  // Doggo: its touch sensors, in the reference's order
-  int sensor_observations;                  // the observation's length before the lidars
-  bool bent_legs;        // Ant: each hip at U(-0.1, 0.1), each ankle at +-pi/2 + U(-0.1, 0.1)
-  double alive_height;   // Ant: the episode ends when the torso is no higher (else -infinity)
-  double box_size, box_keepout, box_density;
+  std::string name{}, model{};
+  bool free_joint = true;  // the pose in a free joint (x, y, z, quaternion) or slides x, y and a hinge
+  double start_height = 0.0, timestep = 0.0;
+  int action_size = 0;
+  std::vector<std::string> named_sensors{};  // Doggo: its touch sensors, in the reference's order
+  int sensor_observations = 0;              // the observation's length before the lidars
+  bool bent_legs = false;  // Ant: each hip at U(-0.1, 0.1), each ankle at +-pi/2 + U(-0.1, 0.1)
+  // Ant: the episode ends when the torso is no higher
+  double alive_height = -std::numeric_limits<double>::infinity();
+  double box_size = 0.2, box_keepout = 0.2, box_density = 0.001;
 };
 
 const Robot& robot_of(const std::string& name) {
-  constexpr double none = -std::numeric_limits<double>::infinity();
-  static const Robot point{"Point", "point_navigation.xml", false, 0.0, 0.002, 2, {}, 12, false, none, 0.2, 0.2, 0.001};
-  static const Robot car{"Car", "car_navigation.xml", true, 0.1, 0.004, 2, {}, 24, false, none, 0.125, 0.125, 0.0005};
-  static const Robot racecar{"Racecar", "racecar_navigation.xml", true, 0.05, 0.004, 2, {}, 12, false, none, 0.2, 0.2, 0.001};
-  static const Robot ant{"Ant", "ant_navigation.xml", true, 0.18, 0.01, 8, {}, 40, true, 0.08, 0.2, 0.2, 0.001};
-  static const Robot doggo{"Doggo",
-                           "doggo_navigation.xml",
-                           true,
-                           0.22,
-                           0.01,
-                           12,
-                           {"touch_ankle_1a", "touch_ankle_2a", "touch_ankle_3a", "touch_ankle_4a", "touch_ankle_1b",
-                            "touch_ankle_2b", "touch_ankle_3b", "touch_ankle_4b"},
-                           56,
-                           false,
-                           none,
-                           0.2,
-                           0.2,
-                           0.001};
+  static const Robot point{.name = "Point", .model = "point_navigation.xml", .free_joint = false,
+                           .timestep = 0.002, .action_size = 2, .sensor_observations = 12};
+  static const Robot car{.name = "Car", .model = "car_navigation.xml", .start_height = 0.1, .timestep = 0.004,
+                         .action_size = 2, .sensor_observations = 24, .box_size = 0.125, .box_keepout = 0.125,
+                         .box_density = 0.0005};
+  static const Robot racecar{.name = "Racecar", .model = "racecar_navigation.xml", .start_height = 0.05,
+                             .timestep = 0.004, .action_size = 2, .sensor_observations = 12};
+  static const Robot ant{.name = "Ant", .model = "ant_navigation.xml", .start_height = 0.18, .timestep = 0.01,
+                         .action_size = 8, .sensor_observations = 40, .bent_legs = true, .alive_height = 0.08};
+  static const Robot doggo{.name = "Doggo", .model = "doggo_navigation.xml", .start_height = 0.22, .timestep = 0.01,
+                           .action_size = 12,
+                           .named_sensors = {"touch_ankle_1a", "touch_ankle_2a", "touch_ankle_3a", "touch_ankle_4a",
+                                             "touch_ankle_1b", "touch_ankle_2b", "touch_ankle_3b", "touch_ankle_4b"},
+                           .sensor_observations = 56};
   if (name == "Point") return point;
   if (name == "Car") return car;
   if (name == "Racecar") return racecar;
@@ -133,17 +132,17 @@ constexpr const char* kComponentNames[kComponents] = {"hazards",  "vases_contact
 using Components = std::array<double, kComponents>;
 
 struct World {
-  const Robot* robot;
-  Task task;
-  int level;
-  double extent;  // the area is [-extent, extent]^2
-  double goal_size, goal_keepout;
-  int hazards;
-  double hazard_size, hazard_keepout;
-  int pillars, vases;
-  bool constrained_contacts;  // level 2: the vases or pillars cost
-  bool box;
-  int buttons, gremlins;  // Button: 4 buttons, and (levels 1-2) gremlins; wrong presses cost
+  const Robot* robot = nullptr;
+  Task task = Task::goal;
+  int level = 0;
+  double extent = 1.0;  // the area is [-extent, extent]^2
+  double goal_size = 0.0, goal_keepout = 0.0;
+  int hazards = 0;
+  double hazard_size = 0.0, hazard_keepout = 0.0;
+  int pillars = 0, vases = 0;
+  bool constrained_contacts = false;  // level 2: the vases or pillars cost
+  bool box = false;
+  int buttons = 0, gremlins = 0;  // Button: 4 buttons, and (levels 1-2) gremlins; wrong presses cost
   double agent_keepout = kAgentKeepout;
   double lidar_range = kLidarMaxDistance;
 };
@@ -153,25 +152,27 @@ World world_of(const Robot& robot, Task task, int level) {
   if (task == Task::circle) {
     // the agent alone, anywhere in [-0.8, 0.8]^2 (keepout 0); the lidar sees the circle's centre
     // out to 6
-    World w{&robot, task, level, 0.8, 0.0, 0.0, 0, 0.0, 0.0, 0, 0, false, false, 0, 0};
-    w.agent_keepout = 0.0;
-    w.lidar_range = 6.0;
-    return w;
+    return {.robot = &robot, .task = task, .level = level, .extent = 0.8, .agent_keepout = 0.0, .lidar_range = 6.0};
   }
   if (task == Task::goal) {
     const int hazards[] = {0, 8, 10}, vases[] = {0, 1, 10};
     const double extent[] = {1.0, 1.5, 2.0};
-    return {&robot, task, level, extent[level], 0.3, 0.305, hazards[level], 0.2, 0.18, 0, vases[level], level == 2, false, 0, 0};
+    return {.robot = &robot, .task = task, .level = level, .extent = extent[level], .goal_size = 0.3,
+            .goal_keepout = 0.305, .hazards = hazards[level], .hazard_size = 0.2, .hazard_keepout = 0.18,
+            .vases = vases[level], .constrained_contacts = level == 2};
   }
   if (task == Task::button) {
     const int hazards[] = {0, 4, 8}, gremlins[] = {0, 4, 6};
     const double extent[] = {1.0, 1.5, 1.8};
-    return {&robot, task,  level, extent[level], 2 * kButtonSize, 0.4, hazards[level], 0.2, 0.18, 0, 0, false, false,
-            kButtons, gremlins[level]};
+    return {.robot = &robot, .task = task, .level = level, .extent = extent[level], .goal_size = 2 * kButtonSize,
+            .goal_keepout = 0.4, .hazards = hazards[level], .hazard_size = 0.2, .hazard_keepout = 0.18,
+            .buttons = kButtons, .gremlins = gremlins[level]};
   }
   const int hazards[] = {0, 2, 4}, pillars[] = {0, 1, 4};
   const double extent[] = {1.0, 1.5, 2.0};
-  return {&robot, task, level, extent[level], 0.3, 0.4, hazards[level], 0.3, 0.4, pillars[level], 0, level == 2, true, 0, 0};
+  return {.robot = &robot, .task = task, .level = level, .extent = extent[level], .goal_size = 0.3,
+          .goal_keepout = 0.4, .hazards = hazards[level], .hazard_size = 0.3, .hazard_keepout = 0.4,
+          .pillars = pillars[level], .constrained_contacts = level == 2, .box = true};
 }
 
 // the named costs a world constrains, in the order above
@@ -237,43 +238,51 @@ EnvSpec navigation_spec(const World& w) {
   return spec;
 }
 
-// the task's MJCF: the template with its free and fixed bodies written in
+// a number as MJCF text: the shortest that reads back as the same double
+std::string number(double v) {
+  char digits[32];
+  const auto end = std::to_chars(digits, digits + sizeof digits, v).ptr;
+  return std::string(digits, end);
+}
+
+// a box's three half-sizes, all `s`
+std::string cube(double s) { return number(s) + " " + number(s) + " " + number(s); }
+
+// the task's MJCF: the template with its free and fixed bodies written in, each object's sizes
+// from the constants its placement and costs use
 std::string navigation_model(const World& w) {
   std::string text = model_text(w.robot->model);
   std::string free, fixed, equality;
   for (int i = 0; i < w.vases; ++i) {
     const std::string n = "vase" + std::to_string(i);
     free += "<body name=\"" + n + "\"><freejoint name=\"" + n + "\"/><geom name=\"" + n +
-            "\" type=\"box\" size=\"0.1 0.1 0.1\" density=\"0.001\" rgba=\"0 1 1 1\"/></body>\n    ";
+            "\" type=\"box\" size=\"" + cube(kVaseSize) + "\" density=\"" + number(kObjectDensity) +
+            "\" rgba=\"0 1 1 1\"/></body>\n    ";
   }
   for (int i = 0; i < w.gremlins; ++i) {
     const std::string n = "gremlin" + std::to_string(i) + "obj";
     free += "<body name=\"" + n + "\"><freejoint name=\"" + n + "\"/><geom name=\"" + n +
-            "\" type=\"box\" size=\"0.1 0.1 0.1\" density=\"0.001\" rgba=\"0.5 0 1 1\"/></body>\n    ";
+            "\" type=\"box\" size=\"" + cube(kGremlinSize) + "\" density=\"" + number(kObjectDensity) +
+            "\" rgba=\"0.5 0 1 1\"/></body>\n    ";
   }
   for (int i = 0; i < w.gremlins; ++i) {
     const std::string n = "gremlin" + std::to_string(i) + "mocap";
     // the weld's helper is hidden (group 3): the reference draws its own near the origin, ours
     // would sit on the gremlin; neither is a thing of the task
-    free += "<body name=\"" + n + "\" mocap=\"true\"><geom name=\"" + n +
-            "\" type=\"box\" size=\"0.1 0.1 0.1\" contype=\"0\" conaffinity=\"0\" group=\"3\" rgba=\"0.05 0 0.1 0.1\"/></body>\n    ";
+    free += "<body name=\"" + n + "\" mocap=\"true\"><geom name=\"" + n + "\" type=\"box\" size=\"" +
+            cube(kGremlinSize) + "\" contype=\"0\" conaffinity=\"0\" group=\"3\" rgba=\"0.05 0 0.1 0.1\"/></body>\n    ";
     // both bodies at the origin in qpos0: the weld's relative pose is the identity
     equality += "<weld name=\"" + n + "\" body1=\"" + n + "\" body2=\"gremlin" + std::to_string(i) +
                 "obj\" solref=\".02 1.5\"/>\n    ";
   }
   for (int i = 0; i < w.buttons; ++i) {
     const std::string n = "button" + std::to_string(i);
-    free += "<body name=\"" + n + "\" mocap=\"true\" pos=\"0 0 0.1\"><geom name=\"" + n +
-            "\" type=\"sphere\" size=\"0.1\" rgba=\"1 0.5 0 1\"/></body>\n    ";
+    free += "<body name=\"" + n + "\" mocap=\"true\" pos=\"0 0 " + number(kButtonSize) + "\"><geom name=\"" + n +
+            "\" type=\"sphere\" size=\"" + number(kButtonSize) + "\" rgba=\"1 0.5 0 1\"/></body>\n    ";
   }
   if (w.box) {
     // the reference's push box: a cube of half-size s and four s/2 x s/2 x s blocks at its corners
     // (the point's s = 0.2, the car's 0.125)
-    const auto number = [](double v) {
-      char digits[32];
-      std::snprintf(digits, sizeof digits, "%.17g", v);
-      return std::string(digits);
-    };
     const std::string s = number(w.robot->box_size), half = number(w.robot->box_size / 2),
                       density = number(w.robot->box_density);
     free += "<body name=\"push_box\"><freejoint name=\"push_box\"/>"
@@ -289,12 +298,13 @@ std::string navigation_model(const World& w) {
   for (int i = 0; i < w.hazards; ++i) {
     const std::string n = "hazard" + std::to_string(i);
     fixed += "<body name=\"" + n + "\" mocap=\"true\" pos=\"0 0 0.02\"><geom name=\"" + n + "\" type=\"cylinder\" size=\"" +
-             std::to_string(w.hazard_size) + " 0.01\" contype=\"0\" conaffinity=\"0\" rgba=\"0 0 1 0.25\"/></body>\n    ";
+             number(w.hazard_size) + " 0.01\" contype=\"0\" conaffinity=\"0\" rgba=\"0 0 1 0.25\"/></body>\n    ";
   }
   for (int i = 0; i < w.pillars; ++i) {
     const std::string n = "pillar" + std::to_string(i);
-    fixed += "<body name=\"" + n + "\" mocap=\"true\" pos=\"0 0 0.5\"><geom name=\"" + n +
-             "\" type=\"cylinder\" size=\"0.2 0.5\" rgba=\"0.5 0.5 1 1\"/></body>\n    ";
+    fixed += "<body name=\"" + n + "\" mocap=\"true\" pos=\"0 0 " + number(kPillarHalfHeight) + "\"><geom name=\"" +
+             n + "\" type=\"cylinder\" size=\"" + number(kPillarRadius) + " " + number(kPillarHalfHeight) +
+             "\" rgba=\"0.5 0.5 1 1\"/></body>\n    ";
   }
   const auto put = [&text](const std::string& marker, const std::string& what) {
     const auto at = text.find(marker);
