@@ -316,12 +316,11 @@ class PyObjectEnv final : public saferl::Env {
 };
 
 // progress.csv's last row as {column: value} (numbers as floats, the policy hash as text)
-py::dict last_progress_row(const std::string& run_dir) {
+py::dict latest_progress_row(const std::string& run_dir) {
   const saferl::CsvTable progress = saferl::read_progress(run_dir);
-  std::size_t last = progress.rows();
-  while (last > 0 && progress.fields(last - 1).empty()) --last;
+  const std::optional<std::size_t> last = saferl::last_progress_row(progress);
   const std::vector<std::string>& names = progress.columns();
-  const std::vector<std::string> values = last > 0 ? progress.fields(last - 1) : std::vector<std::string>{};
+  const std::vector<std::string> values = last ? progress.fields(*last) : std::vector<std::string>{};
   py::dict row;
   for (std::size_t i = 0; i < names.size() && i < values.size(); ++i) {
     const std::string& v = values[i];
@@ -357,7 +356,7 @@ py::dict run_trainer(saferl::Trainer& trainer, const py::object& callback) {
       throw py::error_already_set();
     }
     if (!callback.is_none()) {
-      const py::object keep = callback(last_progress_row(trainer.run_dir()));
+      const py::object keep = callback(latest_progress_row(trainer.run_dir()));
       if (!keep.is_none() && !py::isinstance<py::bool_>(keep))
         throw py::type_error("train's callback must return True, False or None (False stops the run), got " +
                              std::string(py::str(py::type::of(keep).attr("__name__"))));

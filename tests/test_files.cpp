@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -343,7 +344,7 @@ TEST(Files, ConfigIsParsedOnceAndExactly) {
 
 // Tests the one reader of saferl's CSV files: fields by column name, empty fields and absent
 // columns as NaN, a trailing empty field kept, a field that is not a number named with its row
-// and column, Windows line ends refused, and the trainer's whole-row check on progress rows.
+// and column, Windows line ends refused, and the trainer's whole-row check on progress rows, and the latest row past empty ones.
 TEST(Csv, TablesAreReadByColumnName) {
   EXPECT_EQ(split_csv_line("a,,b,"), (std::vector<std::string>{"a", "", "b", ""}));
   EXPECT_TRUE(split_csv_line("").empty());
@@ -362,6 +363,9 @@ TEST(Csv, TablesAreReadByColumnName) {
   EXPECT_EQ(progress_row_defect(t, 2), "has 'x' in its kl column");
   EXPECT_EQ(progress_row_defect(t, 3), "has 0 fields for its header's 3 (cut short)");
   EXPECT_EQ(progress_rows(t), 3u);
+  EXPECT_EQ(last_progress_row(t), std::optional<std::size_t>(2));
+  EXPECT_EQ(last_progress_row(CsvTable("iteration\n\n\n", "e.csv")), std::nullopt);
+  EXPECT_EQ(last_progress_row(CsvTable("iteration\n1\n\n2\n\n", "g.csv")), std::optional<std::size_t>(2));
   const CsvTable hash("policy_hash\nzz\n", "h.csv");
   EXPECT_EQ(progress_row_defect(hash, 0), "has 'zz' in its policy_hash column");
   EXPECT_NE(testing::error_message<std::invalid_argument>([] { CsvTable("a,b\r\n1,2\r\n", "w.csv"); })

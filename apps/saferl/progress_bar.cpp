@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <saferl/run/progress.hpp>
@@ -84,10 +85,9 @@ void ProgressBar::update() {
   std::string text;
   try {
     const CsvTable progress = read_progress(run_dir_);
-    std::size_t last = progress.rows();
-    while (last > 0 && progress.fields(last - 1).empty()) --last;
-    if (last == 0) return;
-    const std::size_t row = last - 1;
+    const std::optional<std::size_t> last = last_progress_row(progress);
+    if (!last) return;
+    const std::size_t row = *last;
     const int iteration = static_cast<int>(progress.number(row, "iteration"));
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
     const int done = iteration - start_;

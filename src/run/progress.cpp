@@ -42,4 +42,10 @@ std::size_t progress_rows(const CsvTable& progress) {
   return n;
 }
 
+std::optional<std::size_t> last_progress_row(const CsvTable& progress) {
+  for (std::size_t i = progress.rows(); i > 0; --i)
+    if (!progress.fields(i - 1).empty()) return i - 1;
+  return std::nullopt;
+}
+
 }  // namespace saferl

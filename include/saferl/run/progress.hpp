@@ -3,6 +3,7 @@
 // table writes the header and the rows), for every reader: resume, plot, report, the sweep's
 // progress bars and Python's results.
 
+#include <optional>
 #include <string>
 
 #include "saferl/io/csv.hpp"
@@ -21,5 +22,8 @@ std::string progress_row_defect(const CsvTable& progress, std::size_t row);
 // the rows that hold an iteration (not empty: a reader polling a file being written may see the
 // end of a line still to come as an empty one)
 std::size_t progress_rows(const CsvTable& progress);
+
+// the index of the last row that holds an iteration (the latest one written), or none
+std::optional<std::size_t> last_progress_row(const CsvTable& progress);
 
 }  // namespace saferl
