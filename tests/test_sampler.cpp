@@ -9,7 +9,11 @@
 
 #include <saferl/config/config.hpp>
 #include <saferl/rl/sampler.hpp>
+#include <saferl/run/progress.hpp>
 #include <saferl/tools/bench.hpp>
+#include <saferl/train/trainer.hpp>
+
+#include "temp_dir.hpp"
 
 namespace saferl {
 namespace {
@@ -77,6 +81,95 @@ TEST(Bench, FlopCountsOfThePasses) {
   spec.layer_sizes = {3, 4, 1};
   EXPECT_DOUBLE_EQ(training_step_flops(spec), 2 * (2 * 3 * 4) + 3 * (2 * 4 * 1));
   EXPECT_DOUBLE_EQ(fisher_vector_product_flops(spec), 2 * (2 * 3 * 4) + 4 * (2 * 4 * 1));
+  EXPECT_DOUBLE_EQ(forward_flops(spec), 2 * 3 * 4 + 2 * 4 * 1);
+}
+
+// Tests the policy passes a trust-region update counts against what its algorithm must make:
+// the means at theta_k, one gradient per surrogate (TRPO the reward's; CPO the reward's and each
+// cost's), cg_iterations Fisher-vector products on the subsample per solve (one per gradient),
+// and one forward pass per line-search candidate (progress.csv's line_search_steps); a first-order
+// update counts none, and the bench leaves its policy arithmetic uncounted (NaN).
+TEST(Bench, TrustRegionUpdatesCountTheirPasses) {
+  const std::int64_t n = 3000;
+  for (const auto& [algo, surrogates] : std::vector<std::pair<std::string, int>>{{"trpo", 1}, {"cpo", 2}, {"ppo", 0}}) {
+    SCOPED_TRACE(algo);
+    TrainConfig c = default_config("PointCircle");
+    c.algo = algo;
+    c.iterations = 2;
+    c.batch_size = n;
+    c.threads = 1;
+    c.cg_residual_tol = 0.0;  // every CG iteration runs
+    const std::string dir = testing::temp_dir("passes-" + algo);
+    Trainer trainer(c, dir);
+    for (int i = 0; i < 2; ++i) {
+      trainer.iterate(nullptr);
+      const PolicyPasses& p = trainer.last_policy_passes();
+      const CsvTable progress = read_progress(dir);
+      const double tries = progress.number(*last_progress_row(progress), "line_search_steps");
+      const IterationFlops f = iteration_flops(c, trainer.sizes(), p);
+      if (surrogates == 0) {
+        EXPECT_EQ(p.forward + p.gradient + p.fisher, 0);
+        EXPECT_TRUE(std::isnan(f.policy) && std::isnan(f.policy_fisher));
+        EXPECT_TRUE(std::isfinite(f.value));
+        continue;
+      }
+      const Eigen::Index k = std::llround(c.fvp_fraction * static_cast<double>(n));
+      EXPECT_EQ(p.gradient, surrogates * n);
+      EXPECT_EQ(p.fisher, surrogates * c.cg_iterations * k);
+      EXPECT_EQ(p.forward, n * (1 + static_cast<Eigen::Index>(tries)));
+      const MlpSpec& mean = trainer.sizes().policy_mean;
+      EXPECT_DOUBLE_EQ(f.policy_fisher, fisher_vector_product_flops(mean) * static_cast<double>(p.fisher));
+      EXPECT_DOUBLE_EQ(f.policy, forward_flops(mean) * static_cast<double>(p.forward) +
+                                     training_step_flops(mean) * static_cast<double>(p.gradient));
+    }
+  }
+}
+
+// Tests the iteration's arithmetic by part, counted by hand for small networks: one constraint
+// (two critics), one predictor, Adam's whole minibatches, and the trust-region fit; and the
+// limit: steps at the simulator's rate plus each part at threads x its precision's rate.
+TEST(Bench, IterationArithmeticAndItsLimit) {
+  TrainConfig c;
+  c.batch_size = 1000;
+  c.value_epochs = 3;
+  c.value_minibatch = 300;  // 3 whole minibatches: 900 samples an epoch
+  c.shaping_steps = 2;
+  c.fit_precision = Precision::float32;
+  ModelSizes s;
+  s.constraints = 1;
+  s.predictors = 1;
+  s.policy_mean.layer_sizes = {3, 4, 2};  // forward 2*(12 + 8) = 40 FLOP a sample
+  s.value.layer_sizes = {3, 5, 1};        // forward 2*(15 + 5) = 40, a step 2*2*15 + 3*2*5 = 90
+  s.predictor.layer_sizes = {3, 2, 1};    // forward 2*(6 + 2) = 16, a step 2*2*6 + 3*2*2 = 36
+  PolicyPasses p;
+  p.forward = 4000;
+  p.gradient = 2000;
+  p.fisher = 600;
+  const IterationFlops f = iteration_flops(c, s, p);
+  EXPECT_DOUBLE_EQ(f.sampling, 40.0 * 1000);
+  EXPECT_DOUBLE_EQ(f.advantages, 2 * 40.0 * 1000);
+  EXPECT_DOUBLE_EQ(f.shaping, 16.0 * 1000 + 2 * 36.0 * 1000);
+  EXPECT_DOUBLE_EQ(f.policy, 40.0 * 4000 + (2 * 2 * 12 + 3 * 2 * 8) * 2000.0);
+  EXPECT_DOUBLE_EQ(f.policy_fisher, (2 * 2 * 12 + 4 * 2 * 8) * 600.0);
+  EXPECT_DOUBLE_EQ(f.value, 2 * 3 * 90.0 * 900);
+  EXPECT_EQ(f.value_precision, Precision::float32);
+  // the trust-region fit: the gradient over the batch, the forward pass on its 20% share, 11
+  // products on it (JVP + reverse: 2*2*15 + 4*2*5 = 100 a sample), one candidate; in double
+  c.value_fit = ValueFitMethod::trust_region;
+  const IterationFlops t = iteration_flops(c, s, p);
+  EXPECT_DOUBLE_EQ(t.value, 2 * (90.0 * 1000 + 40.0 * 200 + 11 * 100.0 * 200 + 40.0 * 1000));
+  EXPECT_EQ(t.value_precision, Precision::float64);
+  c.value_fit_in_policy_loop = true;
+  EXPECT_TRUE(std::isnan(iteration_flops(c, s, p).value));
+
+  c.value_fit = ValueFitMethod::adam;
+  c.value_fit_in_policy_loop = false;
+  c.fvp_precision = Precision::float32;
+  const IterationLimit limit = iteration_limit(c, f, 500.0, 1e6, 4e6, 2);
+  EXPECT_DOUBLE_EQ(limit.simulator, 1000 / 500.0);
+  EXPECT_DOUBLE_EQ(limit.arithmetic, (f.sampling + f.advantages + f.policy) / 2e6 +
+                                         (f.policy_fisher + f.shaping + f.value) / 8e6);
+  EXPECT_DOUBLE_EQ(limit.total(), limit.simulator + limit.arithmetic);
 }
 
 // the shortest of the runs, with at least the runs asked for and until their seconds add up

@@ -1,6 +1,7 @@
 // saferl bench: (a) bare simulator, (b) environment interface, (c) sampler with the policy,
 // (d) a full training iteration split into its parts, for each thread count; then the update's
-// two heavy kernels (Fisher-vector product, value fit) against the machine's matrix multiply.
+// two heavy kernels (Fisher-vector product, value fit) against the machine's matrix multiply, and
+// (e) the iteration against its limit: the simulator's rate plus its arithmetic at that multiply's.
 #include "bench_command.hpp"
 
 #include <algorithm>
@@ -34,12 +35,14 @@ struct Row {
   double bare, bare_processes, env, sampler;
   IterationTiming iteration;
   double iteration_rate;
+  IterationFlops flops;  // the measured iterations' mean
+  IterationLimit limit;
 };
 
 // the iteration's parts, averaged over `iterations` after a warm-up one, on this rank; `sizes`
-// gets the trainer's network sizes
+// gets the trainer's network sizes, `flops` the iterations' mean arithmetic
 IterationTiming measure_iterations(const TrainConfig& base, int threads, int iterations, const Communicator& comm,
-                                   ModelSizes& sizes) {
+                                   ModelSizes& sizes, IterationFlops& flops) {
   TrainConfig config = base;
   config.threads = threads;
   config.iterations = iterations + 1;
@@ -64,6 +67,14 @@ IterationTiming measure_iterations(const TrainConfig& base, int threads, int ite
       mean.policy += t.policy / iterations;
       mean.value += t.value / iterations;
       mean.update_wall += t.update_wall / iterations;
+      const IterationFlops f = iteration_flops(config, sizes, trainer.last_policy_passes());
+      flops.sampling += f.sampling / iterations;
+      flops.shaping += f.shaping / iterations;
+      flops.advantages += f.advantages / iterations;
+      flops.policy += f.policy / iterations;
+      flops.policy_fisher += f.policy_fisher / iterations;
+      flops.value += f.value / iterations;
+      flops.value_precision = f.value_precision;
     }
   }
   if (comm.is_root()) fs::remove_all(dir);
@@ -95,6 +106,12 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
                 config.env.c_str(), config.algo.c_str(), static_cast<long long>(config.batch_size), config.envs,
                 comm.size(), hardware);
 
+  // the matrix multiply's rate on one thread, before any other thread runs: the arithmetic limit's
+  double gemm = 0, gemm_float = 0;
+  if (root) {
+    gemm = matmul_rate(512, o.seconds);
+    gemm_float = matmul_rate(512, o.seconds, Precision::float32);
+  }
   std::vector<Row> rows;
   ModelSizes sizes;
   for (int threads : thread_counts) {
@@ -108,8 +125,16 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
     r.bare = comm.sum(bare_simulator_rate(config.env, o.seconds, threads));
     r.env = comm.sum(environment_rate(config.env, o.seconds, threads));
     r.sampler = comm.sum(sampler_rate(config, config.batch_size, threads, o.seconds, range));
-    r.iteration = measure_iterations(config, threads, o.iterations, comm, sizes);
+    r.iteration = measure_iterations(config, threads, o.iterations, comm, sizes, r.flops);
     r.iteration_rate = static_cast<double>(config.batch_size) / r.iteration.total();
+    // one process only: under mpirun the passes counted are this rank's share. The stepping's
+    // limit is bare mj_step's (a'), or whichever of (b) and (c) stepped faster: a kinematic robot
+    // (PointCircle's) steps without mj_step, and the random controls of (a') can make more
+    // contacts than a policy's first actions
+    if (comm.size() == 1)
+      r.limit = iteration_limit(config, r.flops, std::max({r.bare_processes, r.env, r.sampler}), gemm, gemm_float,
+                                threads);
+    else r.limit.simulator = r.limit.arithmetic = std::nan("");
     rows.push_back(r);
   }
 
@@ -138,15 +163,27 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
                   part(t.update(), t.total()).c_str(), part(t.shaping, t.total()).c_str(), part(t.advantages, t.total()).c_str(),
                   part(t.policy, t.total()).c_str(), part(t.value, t.total()).c_str());
     }
+    if (comm.size() == 1) {
+      std::printf("\n(e) the iteration against its limit: its steps at (a'), the simulator's limit (or at (b) or (c)\n"
+                  "    where faster), plus its matrix products at the matrix multiply's one-thread rate (below) times\n"
+                  "    the threads, in each part's precision; GFLOP per iteration counted from the update's passes\n");
+      std::printf("%7s %9s %9s %10s %10s %9s %9s %9s %9s %9s %9s\n", "threads", "limit s", "sim s", "arith s",
+                  "measured", "of limit", "GFLOP", "policy", "fisher", "values", "shaping");
+      for (const Row& r : rows) {
+        const IterationFlops& f = r.flops;
+        std::printf("%7d %9.3f %9.3f %10.3f %10.3f %8.1f%% %9.2f %9.2f %9.2f %9.2f %9.2f\n", r.threads,
+                    r.limit.total(), r.limit.simulator, r.limit.arithmetic, r.iteration.total(),
+                    100 * r.limit.total() / r.iteration.total(), f.total() * 1e-9, f.policy * 1e-9,
+                    f.policy_fisher * 1e-9, f.value * 1e-9, f.shaping * 1e-9);
+      }
+    }
   }
 
   // the update's kernels on one thread of rank 0, against the machine's matrix multiply
-  double gemm = 0, gemm_float = 0, fvp_rate = 0, fvp_float_rate = 0, fvp_flops = 0, value_flops = 0;
+  double fvp_rate = 0, fvp_float_rate = 0, fvp_flops = 0, value_flops = 0;
   double value_rate[2] = {0, 0};  // the value fit in double, in float
   Eigen::Index fisher_batch = 0;
   if (root) {
-    gemm = matmul_rate(512, o.seconds);
-    gemm_float = matmul_rate(512, o.seconds, Precision::float32);
     GaussianPolicy policy(GaussianPolicySpec{spec.observation_size, spec.action_size, config.policy_hidden,
                                              config.activation, config.initial_std, config.policy_output_scale});
     std::mt19937_64 rng(config.seed);
@@ -261,6 +298,10 @@ int run_bench(const BenchOptions& o, const Communicator& comm) {
         {"shaping_steps", same(config.shaping_steps)},
         {"fvp_float_flops_s", same(fvp_float_rate)},
         {"value_fit", same(value_fit)},
+        {"iteration_flop", [](std::ostream& out, const Row& r) { out << r.flops.total(); }},
+        {"limit_s", [](std::ostream& out, const Row& r) { out << r.limit.total(); }},
+        {"limit_simulator_s", [](std::ostream& out, const Row& r) { out << r.limit.simulator; }},
+        {"limit_arithmetic_s", [](std::ostream& out, const Row& r) { out << r.limit.arithmetic; }},
     };
     std::ostringstream csv;
     csv.precision(10);

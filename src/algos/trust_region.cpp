@@ -73,6 +73,7 @@ TrustRegion::TrustRegion(const GaussianPolicy& policy, const UpdateInput& input,
     Chunk& chunk = chunks_[c];
     old_means_.middleCols(chunk.begin, chunk.size) = policy.mean(obs.middleCols(chunk.begin, chunk.size), chunk.ws);
   });
+  add_passes(&PolicyPasses::forward, n);
   old_log_std_ = policy.log_std();
   evaluate_means(theta_k_, old_means_);  // theta_k's surrogates need no forward pass
   Eigen::Index fisher_total = 0;
@@ -89,6 +90,11 @@ TrustRegion::TrustRegion(const GaussianPolicy& policy, const UpdateInput& input,
     fvp_weights_.push_back(static_cast<double>(size) / static_cast<double>(fisher_total));
   }
   fvp_outputs_.resize(fvps_.size());
+  fisher_columns_ = fisher_obs.cols();
+}
+
+void TrustRegion::add_passes(Eigen::Index PolicyPasses::*kind, Eigen::Index columns) const {
+  if (input_.passes != nullptr) input_.passes->*kind += columns;
 }
 
 Eigen::VectorXd TrustRegion::surrogate_gradient(const Eigen::Ref<const Eigen::VectorXd>& advantages) {
@@ -99,6 +105,7 @@ Eigen::VectorXd TrustRegion::surrogate_gradient(const Eigen::Ref<const Eigen::Ve
                       input_.log_likelihoods->segment(chunk.begin, chunk.size),
                       advantages.segment(chunk.begin, chunk.size), chunk.ws, &chunk.gradient);
   });
+  add_passes(&PolicyPasses::gradient, obs.cols());
   Eigen::VectorXd g = Eigen::VectorXd::Zero(policy_.parameter_count());
   for (const Chunk& chunk : chunks_) g += chunk.weight * chunk.gradient;
   input_.comm().sum(g);
@@ -110,6 +117,7 @@ Eigen::VectorXd TrustRegion::solve(const Eigen::VectorXd& v) {
   if (norm == 0.0) return Eigen::VectorXd::Zero(v.size());
   const LinearOperator H = [this](const Eigen::VectorXd& x, Eigen::VectorXd& out) {
     parallel_for(fvps_.size(), options_.threads, [&](std::size_t c, std::size_t) { fvps_[c]->apply(x, fvp_outputs_[c]); });
+    add_passes(&PolicyPasses::fisher, fisher_columns_);
     // the weights sum to one over every chunk of every rank, so the damping stays damping * x
     out = Eigen::VectorXd::Zero(x.size());
     for (std::size_t c = 0; c < fvps_.size(); ++c) out += fvp_weights_[c] * fvp_outputs_[c];
@@ -137,6 +145,7 @@ void TrustRegion::evaluate(const Eigen::VectorXd& theta) {
     Chunk& chunk = chunks_[c];
     means_.middleCols(chunk.begin, chunk.size) = trial_.mean(obs.middleCols(chunk.begin, chunk.size), chunk.ws);
   });
+  add_passes(&PolicyPasses::forward, obs.cols());
   evaluate_means(theta, means_);
 }
 

@@ -17,6 +17,7 @@
 #include "saferl/core/parallel.hpp"
 #include "saferl/envs/bare_simulation.hpp"
 #include "saferl/rl/sampler.hpp"
+#include "saferl/rl/value_function.hpp"
 
 namespace saferl {
 namespace {
@@ -201,5 +202,54 @@ double layer_flops(const MlpSpec& spec, double first, double other) {
 double fisher_vector_product_flops(const MlpSpec& spec) { return layer_flops(spec, 2, 4); }
 // forward, then dz a' (+ W' dz after the first layer)
 double training_step_flops(const MlpSpec& spec) { return layer_flops(spec, 2, 3); }
+double forward_flops(const MlpSpec& spec) { return layer_flops(spec, 1, 1); }
+
+IterationFlops iteration_flops(const TrainConfig& config, const ModelSizes& sizes, const PolicyPasses& passes) {
+  const auto n = static_cast<double>(config.batch_size);
+  const double critics = 1.0 + sizes.constraints;
+  IterationFlops f;
+  f.sampling = forward_flops(sizes.policy_mean) * n;
+  if (sizes.predictors > 0) {
+    // the predictions over the batch, then its fit: `shaping_steps` full-batch steps (none: the
+    // loss alone)
+    const double fit = config.shaping_steps > 0 ? config.shaping_steps * training_step_flops(sizes.predictor) * n
+                                                : forward_flops(sizes.predictor) * n;
+    f.shaping = sizes.predictors * (forward_flops(sizes.predictor) * n + fit);
+  }
+  f.advantages = critics * forward_flops(sizes.value) * n;
+  if (passes.forward > 0) {  // a trust-region update's (it evaluates the means at theta_k first)
+    f.policy = forward_flops(sizes.policy_mean) * static_cast<double>(passes.forward) +
+               training_step_flops(sizes.policy_mean) * static_cast<double>(passes.gradient);
+    f.policy_fisher = fisher_vector_product_flops(sizes.policy_mean) * static_cast<double>(passes.fisher);
+  } else {
+    f.policy = f.policy_fisher = std::nan("");
+  }
+  if (config.value_fit_in_policy_loop) {
+    f.value = std::nan("");
+  } else if (config.value_fit == ValueFitMethod::trust_region) {
+    // ValueFunction::fit_trust_region: the gradient over the batch, the forward pass over the
+    // Hessian's share, 10 CG products and one for the step's curvature on it, one candidate
+    const double share = std::max(1.0, std::floor(ValueFitOptions{}.trust_region_hessian_share * n));
+    f.value = critics * (training_step_flops(sizes.value) * n + forward_flops(sizes.value) * share +
+                         11.0 * fisher_vector_product_flops(sizes.value) * share + forward_flops(sizes.value) * n);
+  } else {
+    f.value_precision = config.fit_precision;
+    // whole minibatches, of at most the batch, each epoch (ValueFunction::fit)
+    const double minibatch = std::min<double>(config.value_minibatch, n);
+    f.value = critics * config.value_epochs * training_step_flops(sizes.value) * std::floor(n / minibatch) * minibatch;
+  }
+  return f;
+}
+
+IterationLimit iteration_limit(const TrainConfig& config, const IterationFlops& flops, double simulator_rate,
+                               double double_rate, double float_rate, int threads) {
+  const auto rate = [&](Precision p) { return threads * (p == Precision::float32 ? float_rate : double_rate); };
+  IterationLimit limit;
+  limit.simulator = static_cast<double>(config.batch_size) / simulator_rate;
+  limit.arithmetic = (flops.sampling + flops.advantages + flops.policy) / rate(Precision::float64) +
+                     flops.policy_fisher / rate(config.fvp_precision) +
+                     flops.shaping / rate(config.fit_precision) + flops.value / rate(flops.value_precision);
+  return limit;
+}
 
 }  // namespace saferl

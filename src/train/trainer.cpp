@@ -619,9 +619,14 @@ ModelSizes Trainer::sizes() const {
   ModelSizes s;
   s.policy_parameters = policy_->parameter_count();
   s.value_parameters = reward_value_->network().parameter_count();
+  s.policy_mean = policy_->mean_network().spec();
+  s.value = reward_value_->network().spec();
   s.constraints = static_cast<int>(cost_values_.size());
   s.predictors = static_cast<int>(predictors_.size());
-  if (!predictors_.empty()) s.predictor_parameters = predictors_.front()->network().parameter_count();
+  if (!predictors_.empty()) {
+    s.predictor_parameters = predictors_.front()->network().parameter_count();
+    s.predictor = predictors_.front()->network().spec();
+  }
   return s;
 }
 
@@ -683,6 +688,8 @@ void Trainer::iterate(std::ostream* log) {
   record.cost_limits = input.cost_limits;
   timing_.advantages = lap();
 
+  passes_ = PolicyPasses{};
+  input.passes = &passes_;
   record.stats = algorithm_->update(*policy_, input);
   timing_.policy = lap();
   fit(obs, returns, record);

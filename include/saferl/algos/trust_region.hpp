@@ -86,6 +86,8 @@ class TrustRegion {
   // the last candidate evaluated: one forward pass gives its KL and every surrogate
   void evaluate(const Eigen::VectorXd& theta);
   void evaluate_means(const Eigen::VectorXd& theta, const Eigen::MatrixXd& means);
+  // adds `columns` to the input's pass count of this kind, when it keeps one
+  void add_passes(Eigen::Index PolicyPasses::*kind, Eigen::Index columns) const;
 
   const GaussianPolicy& policy_;
   const UpdateInput& input_;
@@ -99,6 +101,7 @@ class TrustRegion {
   std::vector<std::unique_ptr<FisherVectorProduct>> fvps_;  // one per chunk of the subsample
   std::vector<double> fvp_weights_;
   std::vector<Eigen::VectorXd> fvp_outputs_;
+  Eigen::Index fisher_columns_ = 0;  // this share's columns of the subsample
   Eigen::VectorXd cached_theta_;
   Eigen::ArrayXd cached_ratio_;  // pi_theta(a|s) / pi_k(a|s) per sample
   double cached_kl_ = 0.0;

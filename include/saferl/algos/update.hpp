@@ -15,6 +15,14 @@ namespace saferl {
 // What an update sees of an iteration: the batch at theta_k (normalised observations), the
 // advantages, and the constraints in per-episode units. Under data-parallel training the batch
 // arrays hold this rank's share only; the episode costs, limits and length are the whole batch's.
+// The policy's passes over samples a trust-region update made, in columns (samples) of each kind
+// of pass; the bench turns them into floating-point operations (tools/bench.hpp)
+struct PolicyPasses {
+  Eigen::Index forward = 0;   // the mean at each sample
+  Eigen::Index gradient = 0;  // the mean and the reverse pass to the parameters
+  Eigen::Index fisher = 0;    // a Fisher-vector product's forward-mode and reverse passes
+};
+
 struct UpdateInput {
   const Communicator* communicator = nullptr;          // null: this process holds the whole batch
   Eigen::Index batch_offset = 0;                       // this share's first column in the whole batch
@@ -39,6 +47,8 @@ struct UpdateInput {
   // stage's minibatches, before the policy's step: the whole batch's column order, the
   // minibatch's start in it and its size (the trainer steps the critics on it).
   std::function<void(const std::vector<Eigen::Index>& order, Eigen::Index start, Eigen::Index size)> minibatch_hook;
+  // when set, a trust-region update adds the passes it makes to it (the first-order ones do not)
+  PolicyPasses* passes = nullptr;
 
   const Communicator& comm() const { return communicator != nullptr ? *communicator : single_process(); }
   Eigen::Index total() const { return batch_total > 0 ? batch_total : observations->cols(); }

@@ -11,6 +11,7 @@
 #include "saferl/config/config.hpp"
 #include "saferl/nn/mlp.hpp"
 #include "saferl/rl/sampler.hpp"
+#include "saferl/train/trainer.hpp"
 
 namespace saferl {
 
@@ -40,5 +41,36 @@ double matmul_rate(int n, double seconds, Precision precision = Precision::float
 // floating-point operations of the matrix products of one pass over one sample
 double fisher_vector_product_flops(const MlpSpec& spec);  // forward-mode JVP + reverse pass
 double training_step_flops(const MlpSpec& spec);          // forward + reverse pass (weights and inputs)
+double forward_flops(const MlpSpec& spec);                // forward pass
+
+// The matrix products' floating-point operations of one training iteration of `batch` steps,
+// by part: the policy update's from the passes it counted, the others as the trainer makes them
+// for `config` (the elementwise work beside the products, GAE, the Gaussian's likelihoods, the
+// normaliser, and the critics' predictions at the few cut-off steps are not counted). NaN for
+// what is not counted: a first-order update (it counts no passes) and critics stepped
+// inside its loop (value_fit_in_policy_loop). value_fit trust_region's line search is counted as
+// one candidate, its fewest.
+struct IterationFlops {
+  double sampling = 0;       // the policy's mean at each step
+  double shaping = 0;        // the failure predictors' predictions and fits (in fit_precision)
+  double advantages = 0;     // the critics' predictions
+  double policy = 0;         // the update's forward and gradient passes
+  double policy_fisher = 0;  // its Fisher-vector products (in fvp_precision)
+  double value = 0;          // the critics' fits, in value_precision
+  Precision value_precision = Precision::float64;  // fit_precision (trust_region: double)
+  double total() const { return sampling + shaping + advantages + policy + policy_fisher + value; }
+};
+IterationFlops iteration_flops(const TrainConfig& config, const ModelSizes& sizes, const PolicyPasses& passes);
+
+// The least seconds an iteration of `batch` steps can take on `threads` threads: its steps at
+// the simulator's limit `simulator_rate` (steps/s: bare mj_step in as many processes), plus its
+// products at `threads` times the one-thread matrix-multiply rate in each part's precision
+// (`double_rate`, `float_rate`, FLOP/s)
+struct IterationLimit {
+  double simulator = 0, arithmetic = 0;
+  double total() const { return simulator + arithmetic; }
+};
+IterationLimit iteration_limit(const TrainConfig& config, const IterationFlops& flops, double simulator_rate,
+                               double double_rate, double float_rate, int threads);
 
 }  // namespace saferl

@@ -32,13 +32,14 @@
 namespace saferl {
 
 // what one iteration moves around: the networks' sizes and how many of each (for the bench's
-// scaling model, scripts/scaling_model.py)
+// scaling model, scripts/scaling_model.py, and its arithmetic limit)
 struct ModelSizes {
   Eigen::Index policy_parameters = 0;
   Eigen::Index value_parameters = 0;      // each value network (1 + constraints of them)
   Eigen::Index predictor_parameters = 0;  // each failure predictor (one per constraint with shaping, else none)
   int constraints = 0;
   int predictors = 0;
+  MlpSpec policy_mean, value, predictor;  // their layers (predictor: none without shaping)
 };
 
 // wall-clock seconds of the parts of the last iteration (on this rank). With several threads and
@@ -83,6 +84,9 @@ class Trainer {
   const ObservationNormalizer& normalizer() const { return normalizer_; }
   const std::string& run_dir() const { return run_dir_; }
   const IterationTiming& last_timing() const { return timing_; }
+  // the policy's passes of the last iteration's update (a trust-region algorithm's; zero for the
+  // first-order ones, which do not count theirs)
+  const PolicyPasses& last_policy_passes() const { return passes_; }
   ModelSizes sizes() const;
   // this rank's share of each batch, and the whole batch's size
   Eigen::Index share_size() const { return sampler_->share_size(config_.batch_size); }
@@ -125,6 +129,7 @@ class Trainer {
   const Communicator& comm_;
   int threads_ = 1;
   IterationTiming timing_;
+  PolicyPasses passes_;
   EnvSpec spec_;
   std::unique_ptr<Sampler> sampler_;
   std::unique_ptr<GaussianPolicy> policy_;
