@@ -6,8 +6,8 @@
 #     and the example of a user's own task (examples/custom_task) built and trained the same way,
 #  3. the Python module installed with `pip install .` into a virtual environment (built on the
 #     mujoco package's MuJoCo), and its tests, the alignment of our environments with
-#     Safety-Gymnasium among them.
-# With --full (what CI runs, .ci/run), also:
+#     Safety-Gymnasium among them: each robot and each task once, at level 1 (conftest.py).
+# With --full (what CI runs, .ci/run), every robot x task x level of those, and also:
 #  4. the C++ tests under AddressSanitizer and UndefinedBehaviorSanitizer, the threaded parts under
 #     ThreadSanitizer (scripts/sanitize.sh),
 #  5. the fuzzers (scripts/fuzz.sh), for a bounded number of inputs each,
@@ -63,14 +63,20 @@ fi
 "$venv/bin/pip" install -q --upgrade pip
 "$venv/bin/pip" install -q -r tests/python/requirements.txt
 "$venv/bin/pip" install -q --no-deps -r tests/python/requirements-nodeps.txt
-"$venv/bin/pip" install -q .
+# in a build directory kept between runs, with the venv's build tools (no isolated environment
+# per install): a warm install recompiles only what changed
+"$venv/bin/pip" install -q --no-build-isolation -Cbuild-dir=build/python-module .
 # the report page's test loads it in a real headless browser
 bash scripts/install-deps.sh chromium
 # on every core (pytest-xdist): the alignment tests are single-threaded Python against the reference
 workers=(-n "$(nproc)" --dist worksteal --durations=15)
+# the default tier checks each robot and each task once, --full every robot x task x level
+# (tests/python/conftest.py)
+tier=(-m "not full")
+[[ $full -eq 1 ]] && tier=()
 stage "pytest"
 # (the cluster's tests are stage 6's, with the machine to themselves)
-(cd tests/python && "../../$venv/bin/python" -m pytest -q -p no:cacheprovider "${workers[@]}" \
+(cd tests/python && "../../$venv/bin/python" -m pytest -q -p no:cacheprovider "${workers[@]}" "${tier[@]}" \
   --ignore=test_ray_sweep.py --ignore=test_mpi_two_hosts.py .)
 
 if [[ $full -eq 0 ]]; then

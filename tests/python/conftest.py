@@ -1,5 +1,6 @@
 import dataclasses
 import os
+import re
 import sys
 import warnings
 
@@ -15,6 +16,8 @@ os.environ.setdefault("NPY_DISABLE_CPU_FEATURES", "AVX512_SKX")
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")
     import numpy as np
+
+import pytest  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(__file__))
 # the reference stack prints deprecation notes of packages we do not use
@@ -33,3 +36,39 @@ if sys.version_info >= (3, 11):
         return _get_field(cls, name, type_, *rest)
 
     dataclasses._get_field = _get_field_allowing_arrays
+
+
+# The tiers. `scripts/test.sh` (what a contributor runs) checks each robot and each task once:
+# the navigation tasks at level 1, every task family on the point robot and every other robot on
+# Goal, and of the layout-distribution tests (statistical, the slowest) the point's Goal1 alone;
+# `scripts/test.sh --full` (CI) runs every robot x task x level. The levels share their code, and
+# so do the robots across tasks, so the default tier reaches every line the full one does.
+_NAVIGATION = re.compile(r"Safety(Point|Car|Racecar|Ant|Doggo)(Goal|Push|Button|Circle)([012])-v0")
+
+
+def _in_default_tier(item):
+    params = getattr(item, "callspec", None)
+    params = params.params if params is not None else {}
+    name = item.originalname
+    if name == "test_button_layouts_come_from_the_reference_distribution":
+        return False
+    if name == "test_navigation_layouts_come_from_the_reference_distribution":
+        return (params.get("robot"), params.get("task"), params.get("level")) == ("Point", "Goal", 1)
+    if name == "test_circle_boundary_costs_match":
+        return params.get("robot") == "Point" and params.get("level") == 1
+    for value in params.values():
+        match = _NAVIGATION.fullmatch(value) if isinstance(value, str) else None
+        if match:
+            robot, task, level = match.groups()
+            return level == "1" and (robot == "Point" or task == "Goal")
+    return True
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "full: run by scripts/test.sh --full only (see conftest.py's tiers)")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if not _in_default_tier(item):
+            item.add_marker(pytest.mark.full)
