@@ -33,7 +33,14 @@ stage() { echo "== test.sh at ${SECONDS} s: $*"; }
 stage "Release build"
 bash scripts/build.sh
 stage "ctest"
-ctest --test-dir build --output-on-failure --parallel "$(nproc)"
+# the default tier leaves to --full the five slowest C++ tests (idle, 2 cores: 11-61 s each, 175 of
+# 470 CPU seconds): the file and signal scenarios of the CLI, the Lagrangian methods' trainings,
+# and the one-iteration runs of the three largest experiment files
+slow='^(cli\.files_and_names|ConstrainedTraining\.LagrangianMethodsHoldTheLimitWhilePpoDoesNot|'
+slow+='experiments\.(screen-cpo-button1|screen-cpo-goal1|navigation-point-tasks)_runs_one_iteration)$'
+ctest_tier=(-E "$slow")
+[[ $full -eq 1 ]] && ctest_tier=()
+ctest --test-dir build --output-on-failure --parallel "$(nproc)" "${ctest_tier[@]}"
 
 stage "the installed package: consumer and custom task"
 prefix=$(mktemp -d)

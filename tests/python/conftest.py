@@ -17,8 +17,6 @@ with warnings.catch_warnings():
     warnings.simplefilter("ignore")
     import numpy as np
 
-import pytest  # noqa: E402
-
 sys.path.insert(0, os.path.dirname(__file__))
 # the reference stack prints deprecation notes of packages we do not use
 warnings.filterwarnings("ignore")
@@ -71,4 +69,4 @@ def pytest_configure(config):
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if not _in_default_tier(item):
-            item.add_marker(pytest.mark.full)
+            item.add_marker("full")  # (by name: the scripts that import this file have no pytest)
