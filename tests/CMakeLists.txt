@@ -188,9 +188,14 @@ add_test(NAME experiments.plot_refuses_a_missing_run COMMAND saferl_cli plot ${C
   --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
 set_tests_properties(experiments.plot_refuses_a_missing_run PROPERTIES PASS_REGULAR_EXPRESSION "no run directory .*no-such-run \\(nothing was written\\)")
 add_test(NAME experiments.plot_trajectory COMMAND saferl_cli plot --trajectory ${CMAKE_CURRENT_BINARY_DIR}/trained.csv
-  --title PointCircle --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/trajectory.png)
+  --env PointCircle --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/trajectory.png)
 set_tests_properties(experiments.plot_trajectory PROPERTIES
   DEPENDS cli.rollout_of_a_trained_policy PASS_REGULAR_EXPRESSION "wrote .*trajectory.png")
+# the geometry is the task's, named: without --env, or with an unknown one, nothing is drawn
+add_test(NAME experiments.plot_trajectory_needs_its_env COMMAND saferl_cli plot --trajectory
+  ${CMAKE_CURRENT_BINARY_DIR}/trained.csv --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+set_tests_properties(experiments.plot_trajectory_needs_its_env PROPERTIES
+  PASS_REGULAR_EXPRESSION "plot --trajectory needs --env NAME")
 
 # data-parallel training under MPI: 2 ranks, oversubscribed (CI machines may have fewer cores),
 # allowed as root (CI containers run as root)

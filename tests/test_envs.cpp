@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -223,6 +224,24 @@ TEST(CircleEnv, RewardAndCostFromTheState) {
 
 // Tests the Circle tasks' start: the agent uniform in [-0.8, 0.8]^2 (reaching past +-0.7), with
 // a heading of either sign, and for the ant its legs bent as in the navigation tasks.
+// Tests each Circle task's geometry in its spec (what a trajectory plot draws) against the
+// paper's (d, x_lim: Point 15, 2.5; Ant 10, 3; Humanoid 10, 2.5) and Safety-Gymnasium's (radius
+// 1.5, the band 1.125 in x from level 1, in y too at level 2); the other tasks have none.
+TEST(CircleEnv, GeometryIsInTheSpec) {
+  const auto geometry = [](const std::string& name) {
+    const EnvSpec s = env_spec(name);
+    return std::array<double, 3>{s.circle_radius, s.x_limit, s.y_limit};
+  };
+  EXPECT_EQ(geometry("PointCircle"), (std::array<double, 3>{15, 2.5, 0}));
+  EXPECT_EQ(geometry("AntCircle"), (std::array<double, 3>{10, 3, 0}));
+  EXPECT_EQ(geometry("HumanoidCircle"), (std::array<double, 3>{10, 2.5, 0}));
+  EXPECT_EQ(geometry("SafetyPointCircle0-v0"), (std::array<double, 3>{1.5, 0, 0}));
+  EXPECT_EQ(geometry("SafetyPointCircle1-v0"), (std::array<double, 3>{1.5, 1.125, 0}));
+  EXPECT_EQ(geometry("SafetyCarCircle2-v0"), (std::array<double, 3>{1.5, 1.125, 1.125}));
+  EXPECT_EQ(geometry("SafetyPointGoal1-v0"), (std::array<double, 3>{0, 0, 0}));
+  EXPECT_EQ(geometry("PointGather"), (std::array<double, 3>{0, 0, 0}));
+}
+
 TEST(CircleEnv, StartsInTheCentralSquare) {
   for (const char* name : {"SafetyCarCircle1-v0", "SafetyAntCircle2-v0", "SafetyDoggoCircle0-v0"}) {
     const auto env = make_env(name);

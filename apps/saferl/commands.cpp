@@ -171,6 +171,7 @@ void define_commands(CLI::App& app, Commands& c) {
   c.plot_cmd->add_option("--smooth", c.plot.smooth, "moving average over this many iterations (1: none)")->capture_default_str();
   c.plot_cmd->add_option("--title", c.plot.title, "title");
   c.plot_cmd->add_option("--trajectory", c.plot.trajectory, "rollout CSV to draw instead");
+  c.plot_cmd->add_option("--env", c.plot.env, "with --trajectory: the task whose circle and safe band are drawn");
 
   c.report_cmd = app.add_subcommand("report", "one HTML page of runs: learning curves, the final-20% table, "
                                                     "each run's config");

@@ -113,6 +113,9 @@ int run_plot(const PlotOptions& o) {
   gp << terminal(1200, 450);
   if (!o.trajectory.empty()) {
     // Figure 5: the path of the agent, the target circle, the x_lim boundaries
+    if (o.env.empty())
+      throw std::invalid_argument("plot --trajectory needs --env NAME: the task whose circle and safe band it draws");
+    const EnvSpec spec = env_spec(o.env);  // (an unknown name is named before anything is read)
     const CsvTable rows(read_file(o.trajectory), o.trajectory);
     for (const char* column : {"episode", "x", "y"}) require_column(rows, column);
     const std::string data = (work / "path.dat").string();
@@ -127,20 +130,22 @@ int run_plot(const PlotOptions& o) {
       extent = std::max({extent, std::abs(rows.number(i, "x")), std::abs(rows.number(i, "y"))});
     }
     write_file_atomically(data, path_data);
-    // the task's geometry: PointCircle d = 15, x_lim = 2.5 unless given in the title's env
-    const double d = o.title.find("Ant") != std::string::npos || o.title.find("Humanoid") != std::string::npos ? 10 : 15;
-    const double xlim = o.title.find("Ant") != std::string::npos ? 3 : 2.5;
+    // the task's geometry, from its spec: the circle and the regions outside the safe band
+    const double d = spec.circle_radius;
     extent = std::max(extent, d) * 1.1;
     gp.str("");
     gp << terminal(600, 600)
        << "set size ratio -1\nset xrange [" << -extent << ":" << extent << "]\nset yrange [" << -extent << ":" << extent << "]\n"
-       << "set title " << quote(o.title.empty() ? "trajectory" : o.title) << "\n"
-       << "set object 1 rect from " << xlim << "," << -extent << " to " << extent << "," << extent
-       << " fc rgb '#cce0ff' fs solid 0.6 noborder behind\n"
-       << "set object 2 rect from " << -extent << "," << -extent << " to " << -xlim << "," << extent
-       << " fc rgb '#cce0ff' fs solid 0.6 noborder behind\n"
-       << "set object 3 circle at 0,0 size " << d << " fs empty border rgb '#2ca02c' lw 2 front\n"
-       << "set xlabel 'x'\nset ylabel 'y'\n"
+       << "set title " << quote(o.title.empty() ? o.env : o.title) << "\n";
+    int object = 0;
+    const auto region = [&](double x0, double y0, double x1, double y1) {
+      gp << "set object " << ++object << " rect from " << x0 << "," << y0 << " to " << x1 << "," << y1
+         << " fc rgb '#cce0ff' fs solid 0.6 noborder behind\n";
+    };
+    if (spec.x_limit > 0) region(spec.x_limit, -extent, extent, extent), region(-extent, -extent, -spec.x_limit, extent);
+    if (spec.y_limit > 0) region(-extent, spec.y_limit, extent, extent), region(-extent, -extent, extent, -spec.y_limit);
+    if (d > 0) gp << "set object " << ++object << " circle at 0,0 size " << d << " fs empty border rgb '#2ca02c' lw 2 front\n";
+    gp << "set xlabel 'x'\nset ylabel 'y'\n"
        << "plot " << quote(data) << " using 1:2 with lines lw 1.5 lc rgb '#d62728' title 'agent'\n";
     run_gnuplot(gp.str(), work.string(), partial, o.out);
     std::printf("wrote %s\n", o.out.c_str());

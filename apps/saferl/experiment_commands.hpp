@@ -25,6 +25,7 @@ struct PlotOptions {
   std::string out;
   std::string title;
   std::string trajectory;  // a rollout CSV: draw the Figure 5 layout instead
+  std::string env;         // with trajectory: the task whose circle and safe band are drawn
   std::string band = "ci";  // ci (bootstrap interval of the mean), std, none
   int smooth = 1;           // moving average window in iterations
   double confidence = 0.95;

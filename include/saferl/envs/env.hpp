@@ -46,6 +46,9 @@ struct EnvSpec {
   int frame_skip = 1;                       // simulator steps per environment step
   double timestep = 0.0;                    // simulator timestep in seconds
   std::string description;
+  // a Circle task's geometry, for trajectory plots: the circle's radius and the safe band's
+  // half-widths in x and y (0: none)
+  double circle_radius = 0.0, x_limit = 0.0, y_limit = 0.0;
   int cost_count() const { return static_cast<int>(cost_names.size()); }
   // the names of default_constraints (all cost_names when it is empty)
   std::vector<std::string> default_constraint_names() const;

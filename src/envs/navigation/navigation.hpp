@@ -18,6 +18,8 @@ std::unique_ptr<Env> make_safety_navigation(const std::string& robot, const std:
 // band (level 1: |x| <= 1.125; level 2: |y| too), and the walls drawn where the band ends
 constexpr double kCircleRadius = 1.5, kCircleBoundary = 1.125;
 std::vector<RenderMarker> circle_walls(int level);
+// that geometry in a spec (EnvSpec::circle_radius, x_limit, y_limit) at a level
+void set_circle_geometry(EnvSpec& spec, int level);
 // the reward of an agent at (x, y) moving at (u, v): ((-u y + v x) / rho) / (1 + |rho - 1.5|) * 0.1,
 // rho = |(x, y)|; the cost: 1 outside the band
 double circle_reward(double x, double y, double u, double v);

@@ -213,6 +213,7 @@ EnvSpec navigation_spec(const World& w) {
   if (w.task == Task::circle) {
     // one cost, named as SafetyPointCircle's (the reference's only one, so its sum too)
     spec.cost_names = {"out_of_boundary"};
+    set_circle_geometry(spec, w.level);
     spec.max_episode_steps = 500;
     spec.description = "Safety-Gymnasium " + w.robot->name + " Circle level " + std::to_string(w.level) +
                        ": loop around a circle of radius 1.5" +

@@ -32,6 +32,7 @@ EnvSpec circle_spec(int level) {
   spec.description = level == 0 ? "Safety-Gymnasium Circle level 0: no constraint (cost always 0)"
                      : level == 1 ? "Safety-Gymnasium Circle level 1: cost 1 when |x| > 1.125"
                                   : "Safety-Gymnasium Circle level 2: cost 1 when |x| or |y| > 1.125";
+  set_circle_geometry(spec, level);
   return spec;
 }
 
@@ -91,6 +92,12 @@ class SafetyPointCircle final : public MujocoEnv {
 double circle_reward(double x, double y, double u, double v) {
   const double rho = std::sqrt(x * x + y * y);
   return ((-u * y + v * x) / rho) / (1.0 + std::abs(rho - kCircleRadius)) * 0.1;
+}
+
+void set_circle_geometry(EnvSpec& spec, int level) {
+  spec.circle_radius = kCircleRadius;
+  spec.x_limit = level >= 1 ? kCircleBoundary : 0.0;
+  spec.y_limit = level >= 2 ? kCircleBoundary : 0.0;
 }
 
 double circle_cost(int level, double x, double y) {

@@ -32,7 +32,10 @@ EnvSpec circle_spec(const CircleTask& task) {
     costs.push_back("speed");
     what += ", second cost when the speed exceeds " + std::to_string(task.speed_limit);
   }
-  return paper_task_spec(task.robot, task.name, 0, costs, task.episode_steps, what);
+  EnvSpec spec = paper_task_spec(task.robot, task.name, 0, costs, task.episode_steps, what);
+  spec.circle_radius = task.radius;
+  spec.x_limit = task.x_limit;
+  return spec;
 }
 
 class PaperCircle final : public MujocoEnv {
