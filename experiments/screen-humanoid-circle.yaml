@@ -15,5 +15,8 @@ runs:
   std1: {}
   # the authors' observations are not normalised (rllab's environments without normalize())
   raw-obs: {normalize_observations: false}
+  # the normaliser, with each entry's std taken as at least 1: an entry almost always 0 (42 of
+  # the 66 contact forces) passes nearly raw instead of jumping to the clip when it moves
+  std-floor: {observation_std_floor: 1}
   # the authors' critics: a trust-region regression (their GaussianMLPBaseline), not Adam
   tr-critic: {value_fit: trust_region}

@@ -18,6 +18,10 @@
 #include <saferl/rl/failure_predictor.hpp>
 #include <saferl/rl/normalizer.hpp>
 #include <saferl/rl/value_function.hpp>
+#include <saferl/run/run_directory.hpp>
+#include <saferl/train/trainer.hpp>
+
+#include "temp_dir.hpp"
 
 namespace saferl {
 namespace {
@@ -112,6 +116,39 @@ TEST(Normalizer, RunningMomentsAndClipping) {
   norm.apply(probe, normed);
   EXPECT_NEAR(normed(0), 1.5 / std::sqrt(1.25 + 1e-8), 1e-9);
   EXPECT_EQ(normed(1), 3.0) << "clipped";
+}
+
+// Tests the std floor: an entry that was always 0 and then moves is divided by the floor, not by
+// sqrt(1e-8) up to the clip; an entry whose std is above the floor is as without it; the
+// floor 0 is the plain normaliser bit for bit; a negative floor is refused; the trained policy
+// read back from its run applies its config's floor.
+TEST(Normalizer, StdFloorKeepsNearlyConstantEntriesInRange) {
+  Eigen::MatrixXd x(2, 4);
+  x << 0, 0, 0, 0, 1, 2, 3, 4;
+  ObservationNormalizer plain(2), zero_floor(2, ObservationNormalizer::kDefaultClip, 0.0),
+      floored(2, ObservationNormalizer::kDefaultClip, 0.5);
+  for (ObservationNormalizer* n : {&plain, &zero_floor, &floored}) n->update(x);
+  Eigen::MatrixXd probe(2, 1), a(2, 1), b(2, 1), c(2, 1);
+  probe << 0.2, 4;
+  plain.apply(probe, a);
+  zero_floor.apply(probe, b);
+  floored.apply(probe, c);
+  EXPECT_EQ(a(0), 10.0) << "0.2 / 1e-4, clipped";
+  EXPECT_DOUBLE_EQ(c(0), 0.2 / 0.5);
+  EXPECT_EQ(c(1), a(1)) << "std 1.118 > 0.5: untouched";
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(plain.inverse_std(), zero_floor.inverse_std());
+  EXPECT_THROW(ObservationNormalizer(2, 10.0, -1.0), std::invalid_argument);
+
+  TrainConfig config = default_config("PointCircle");
+  config.iterations = 1;
+  config.batch_size = 500;
+  config.observation_std_floor = 3.0;
+  const std::string dir = testing::temp_dir("std-floor");
+  Trainer(config, dir).run(nullptr);
+  const TrainedPolicy trained = load_trained_policy(dir);
+  EXPECT_EQ(trained.normalizer.std_floor(), 3.0);
+  EXPECT_LE(trained.normalizer.inverse_std().maxCoeff(), 1.0 / 3.0);
 }
 
 // Tests the policy's initial output scale: the mean's last layer is that share of its Glorot draw

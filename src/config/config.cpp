@@ -432,6 +432,9 @@ const std::vector<Key>& keys() {
       number<double>("policy_output_scale", &TrainConfig::policy_output_scale, 1e-6, 1.0,
                      "initial scale of the policy mean's last layer (times its Glorot draw; 1: plain Glorot)"),
       flag("normalize_observations", &TrainConfig::normalize_observations, "running observation normalisation"),
+      number<double>("observation_std_floor", &TrainConfig::observation_std_floor, 0.0, 1e6,
+                     "the normaliser divides each entry by at least this std (0: none), so that an entry that is "
+                     "nearly always the same, a contact force almost always 0, is not blown up to the clip when it moves"),
       enum_choice<NetworkInit>("network_init", &TrainConfig::network_init,
              {{"glorot", NetworkInit::glorot}, {"fan_in", NetworkInit::fan_in}},
              "the policy's and critics' first parameters: Glorot-uniform weights, zero biases; or weights and biases "
@@ -623,7 +626,7 @@ std::vector<std::string> missing_run_keys(const std::string& yaml_text, const Tr
   static const std::set<std::string> added = {
       "clip_actions", "cost_window", "kl_mean_over_actions", "network_init", "preset", "value_fit_in_policy_loop",
       "value_max_grad_norm", "cost_margin", "cost_integral", "recovery_fraction", "cost_gradient", "policy_shuffle",
-      "cup_nu_max", "value_fit", "value_kl"};
+      "cup_nu_max", "value_fit", "value_kl", "observation_std_floor"};
   const YAML::Node root = parse_config_yaml(yaml_text, "config.yaml");
   std::set<std::string> present;
   for (const auto& item : root) present.insert(find_key(item.first.Scalar(), "config.yaml").name);

@@ -8,11 +8,22 @@ namespace {
 constexpr double kEpsilon = 1e-8;
 }
 
-ObservationNormalizer::ObservationNormalizer(int size, double clip)
+ObservationNormalizer::ObservationNormalizer(int size, double clip, double std_floor)
     : mean_(Eigen::VectorXd::Zero(size)),
       variance_(Eigen::VectorXd::Ones(size)),
       inverse_std_(Eigen::VectorXd::Ones(size)),
-      clip_(clip) {}
+      clip_(clip),
+      std_floor_(std_floor) {
+  // (inverse_std_ stays 1 until the first update: apply is the identity then, and so is export)
+  if (!(std_floor >= 0.0)) throw std::invalid_argument("ObservationNormalizer: the std floor must be >= 0");
+}
+
+void ObservationNormalizer::set_inverse_std() {
+  if (std_floor_ > 0.0)
+    inverse_std_ = (variance_.array() + kEpsilon).sqrt().max(std_floor_).inverse().matrix();
+  else
+    inverse_std_ = (variance_.array() + kEpsilon).rsqrt().matrix();
+}
 
 void ObservationNormalizer::update(const Eigen::Ref<const Eigen::MatrixXd>& batch) {
   update(batch, single_process());
@@ -38,7 +49,7 @@ void ObservationNormalizer::update(const Eigen::Ref<const Eigen::MatrixXd>& batc
   mean_ += delta * (n / total);
   variance_ = m2 / total;
   count_ = total;
-  inverse_std_ = (variance_.array() + kEpsilon).rsqrt().matrix();
+  set_inverse_std();
 }
 
 void ObservationNormalizer::apply(const Eigen::Ref<const Eigen::MatrixXd>& in,
@@ -57,7 +68,7 @@ void ObservationNormalizer::set_state(const Eigen::VectorXd& mean, const Eigen::
   mean_ = mean;
   variance_ = variance;
   count_ = count;
-  inverse_std_ = (variance_.array() + kEpsilon).rsqrt().matrix();
+  set_inverse_std();
 }
 
 }  // namespace saferl

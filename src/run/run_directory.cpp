@@ -142,7 +142,7 @@ TrainedPolicy load_trained_policy(const std::string& run_dir) {
                                                                    out.config.activation,
                                                                    out.config.initial_std});
   out.policy->set_parameters(checkpoint_finite(data, "policy", out.policy->parameter_count()));
-  out.normalizer = ObservationNormalizer(spec.observation_size);
+  out.normalizer = ObservationNormalizer(spec.observation_size, ObservationNormalizer::kDefaultClip, out.config.observation_std_floor);
   out.normalizer.set_state(checkpoint_finite(data, "normalizer.mean", spec.observation_size),
                            checkpoint_finite(data, "normalizer.variance", spec.observation_size, true),
                            checkpoint_finite(data, "normalizer.count", 1, true)(0));

@@ -322,7 +322,7 @@ void Trainer::build() {
   options.cost_gamma = config_.cost_gamma;
   options.cost_gae_lambda = config_.cost_gae_lambda;
   algorithm_ = make_algorithm(config_.algo, options);
-  normalizer_ = ObservationNormalizer(spec_.observation_size);
+  normalizer_ = ObservationNormalizer(spec_.observation_size, ObservationNormalizer::kDefaultClip, config_.observation_std_floor);
 }
 
 bool Trainer::run(std::ostream* log, const std::atomic<bool>* stop, const std::function<void()>& after_iteration) {

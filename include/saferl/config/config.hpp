@@ -42,6 +42,7 @@ struct TrainConfig {
   double initial_std = 1.0;
   double policy_output_scale = 0.01;  // the mean's last layer at 0.01 of Glorot: a centred first policy
   bool normalize_observations = true;
+  double observation_std_floor = 0.0;  // the normaliser's least std of an entry (0: none)
   // the networks' first draw (nn/mlp.hpp): Glorot with zero biases, or PyTorch's fan-in uniform
   NetworkInit network_init = NetworkInit::glorot;
   // training hands the environment the sampled action clipped to its box (false: the sample)

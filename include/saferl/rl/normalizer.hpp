@@ -1,6 +1,9 @@
 #pragma once
 // Running mean and variance of observations (Chan et al.'s parallel update), applied as
-// (x - mean) / sqrt(var + eps) and clipped. Its statistics are part of a trained policy.
+// (x - mean) / sqrt(var + eps) and clipped; with a std floor f > 0, (x - mean) / max(sqrt(var +
+// eps), f), so that an entry that is nearly always the same (a contact force that is almost
+// always 0) is not blown up to the clip when it moves. Its statistics are part of a trained
+// policy; the floor is its run's config.
 
 #include <Eigen/Core>
 
@@ -10,7 +13,8 @@ namespace saferl {
 
 class ObservationNormalizer {
  public:
-  explicit ObservationNormalizer(int size = 0, double clip = 10.0);
+  static constexpr double kDefaultClip = 10.0;
+  explicit ObservationNormalizer(int size = 0, double clip = kDefaultClip, double std_floor = 0.0);
 
   // folds a batch (one observation per column) into the statistics
   void update(const Eigen::Ref<const Eigen::MatrixXd>& batch);
@@ -23,15 +27,19 @@ class ObservationNormalizer {
   double count() const { return count_; }
   const Eigen::VectorXd& mean() const { return mean_; }
   const Eigen::VectorXd& variance() const { return variance_; }
-  // what apply multiplies by: 1 / sqrt(variance + 1e-8)
+  // what apply multiplies by: 1 / sqrt(variance + 1e-8), or 1 / max(sqrt(variance + 1e-8), floor)
   const Eigen::VectorXd& inverse_std() const { return inverse_std_; }
   double clip() const { return clip_; }
+  double std_floor() const { return std_floor_; }
   void set_state(const Eigen::VectorXd& mean, const Eigen::VectorXd& variance, double count);
 
  private:
+  void set_inverse_std();
+
   Eigen::VectorXd mean_, variance_, inverse_std_;
   double count_ = 0.0;
   double clip_;
+  double std_floor_ = 0.0;
 };
 
 }  // namespace saferl
