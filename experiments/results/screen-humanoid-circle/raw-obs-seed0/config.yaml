@@ -1,7 +1,7 @@
 env: HumanoidCircle
 algo: cpo
 seed: 0
-iterations: 100
+iterations: 1000
 batch_size: 50000
 envs: 10
 threads: 1
