@@ -456,6 +456,9 @@ PYBIND11_MODULE(_saferl, m) {
       .def_readonly("frame_skip", &saferl::EnvSpec::frame_skip)
       .def_readonly("timestep", &saferl::EnvSpec::timestep)
       .def_readonly("description", &saferl::EnvSpec::description)
+      .def_readonly("circle_radius", &saferl::EnvSpec::circle_radius, "a Circle task's circle (0: none)")
+      .def_readonly("x_limit", &saferl::EnvSpec::x_limit, "a Circle task's safe band, |x| <= x_limit (0: none)")
+      .def_readonly("y_limit", &saferl::EnvSpec::y_limit, "and |y| <= y_limit (0: none)")
       .def_property_readonly("dt", &saferl::EnvSpec::control_dt);
   m.def("env_spec", &saferl::env_spec, py::arg("name"));
 

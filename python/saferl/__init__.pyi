@@ -19,6 +19,9 @@ class EnvSpec:
     timestep: float
     dt: float
     description: str
+    circle_radius: float
+    x_limit: float
+    y_limit: float
 
 def env_names() -> List[str]: ...
 def env_spec(name: str) -> EnvSpec: ...

@@ -44,8 +44,15 @@ def test_gymnasium_check_env_passes():
 
 
 def test_every_environment_is_registered():
+    """Every built-in environment, as a fresh interpreter lists them (this process may also hold
+    tasks another test registered from Python after Gymnasium's plugin ran: not in its registry)."""
+    import subprocess
+    import sys
+
+    listed = subprocess.run([sys.executable, "-c", "import saferl; print('\\n'.join(saferl.env_names()))"],
+                            capture_output=True, text=True, check=True).stdout.split()
     registered = {k for k in gymnasium.registry if k.startswith("saferl/")}
-    assert registered == {f"saferl/{n}" for n in saferl.env_names()}
+    assert len(listed) > 60 and registered == {f"saferl/{n}" for n in listed}
 
 
 @pytest.mark.parametrize("first", ["import saferl, gymnasium", "import gymnasium, saferl",

@@ -37,6 +37,17 @@ def test_every_environment_follows_the_gymnasium_api():
         assert set(info["costs"]) == set(env.cost_names)
 
 
+def test_a_circle_tasks_geometry_is_in_its_spec():
+    """What a trajectory plot draws: the circle and the safe band, the paper's and
+    Safety-Gymnasium's; a task without them has zeros."""
+    point = saferl.env_spec("PointCircle")
+    assert (point.circle_radius, point.x_limit, point.y_limit) == (15.0, 2.5, 0.0)
+    level2 = saferl.env_spec("SafetyPointCircle2-v0")
+    assert (level2.circle_radius, level2.x_limit, level2.y_limit) == (1.5, 1.125, 1.125)
+    goal = saferl.env_spec("SafetyPointGoal1-v0")
+    assert (goal.circle_radius, goal.x_limit, goal.y_limit) == (0.0, 0.0, 0.0)
+
+
 def test_same_seed_same_trajectory_other_seed_differs():
     def trajectory(seed):
         env = saferl.make("SafetyAntVelocity-v1")
