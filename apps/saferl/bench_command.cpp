@@ -39,6 +39,12 @@ struct Row {
   IterationLimit limit;
 };
 
+// adds x's members m / n to mean's: one iteration's share of a mean over n
+template <class T, class... Member>
+void add_share(T& mean, const T& x, int n, Member T::*... m) {
+  ((mean.*m += x.*m / n), ...);
+}
+
 // the iteration's parts, averaged over `iterations` after a warm-up one, on this rank; `sizes`
 // gets the trainer's network sizes, `flops` the iterations' mean arithmetic
 IterationTiming measure_iterations(const TrainConfig& base, int threads, int iterations, const Communicator& comm,
@@ -60,20 +66,12 @@ IterationTiming measure_iterations(const TrainConfig& base, int threads, int ite
     trainer.iterate(nullptr);  // warm-up
     for (int i = 0; i < iterations; ++i) {
       trainer.iterate(nullptr);
-      const IterationTiming& t = trainer.last_timing();
-      mean.sample += t.sample / iterations;
-      mean.shaping += t.shaping / iterations;
-      mean.advantages += t.advantages / iterations;
-      mean.policy += t.policy / iterations;
-      mean.value += t.value / iterations;
-      mean.update_wall += t.update_wall / iterations;
+      add_share(mean, trainer.last_timing(), iterations, &IterationTiming::sample, &IterationTiming::shaping,
+                &IterationTiming::advantages, &IterationTiming::policy, &IterationTiming::value,
+                &IterationTiming::update_wall);
       const IterationFlops f = iteration_flops(config, sizes, trainer.last_policy_passes());
-      flops.sampling += f.sampling / iterations;
-      flops.shaping += f.shaping / iterations;
-      flops.advantages += f.advantages / iterations;
-      flops.policy += f.policy / iterations;
-      flops.policy_fisher += f.policy_fisher / iterations;
-      flops.value += f.value / iterations;
+      add_share(flops, f, iterations, &IterationFlops::sampling, &IterationFlops::shaping, &IterationFlops::advantages,
+                &IterationFlops::policy, &IterationFlops::policy_fisher, &IterationFlops::value);
       flops.value_precision = f.value_precision;
     }
   }
