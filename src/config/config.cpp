@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "saferl/core/number_text.hpp"
 #include "saferl/envs/cost_selection.hpp"
 #include "saferl/envs/env.hpp"
 #include "saferl/envs/saute.hpp"
@@ -107,21 +108,13 @@ std::string join(const std::vector<std::string>& names) {
   return list;
 }
 
-// a number as the shortest text that reads back as the same value (1e-07, not 0 or 1.0000000000000001e-07)
-template <class T>
-std::string exact(T v) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
-  return std::string(buffer, result.ptr);
-}
-
 template <class T>
 std::string range_text(T low, T high) {
   const auto bound = [](T v) {
     if constexpr (std::is_floating_point_v<T>) {
       if (v >= std::numeric_limits<T>::max()) return std::string("finite");
     }
-    return exact(v);
+    return exact_text(v);
   };
   return "[" + bound(low) + ", " + bound(high) + "]";
 }
@@ -141,7 +134,7 @@ Key number(std::string name, T TrainConfig::*field, T low, T high, std::string h
              [=](TrainConfig& c, const YAML::Node& n, const std::string& where) {
                c.*field = checked_number<T>(n, where, name, low, high, type);
              },
-             [=](const TrainConfig& c, YAML::Emitter& e) { e << YAML::Key << name << YAML::Value << exact(c.*field); }};
+             [=](const TrainConfig& c, YAML::Emitter& e) { e << YAML::Key << name << YAML::Value << exact_text(c.*field); }};
 }
 
 Key flag(std::string name, bool TrainConfig::*field, std::string help) {
@@ -214,8 +207,8 @@ Key algorithm_key(const AlgorithmParameter& p) {
           const double v = c.parameter(p.key);
           e << YAML::Key << p.key << YAML::Value;
           if (p.kind == Kind::choice) e << p.choices.at(static_cast<std::size_t>(v));
-          else if (p.kind == Kind::integer) e << exact(static_cast<int>(v));
-          else e << exact(v);
+          else if (p.kind == Kind::integer) e << exact_text(static_cast<int>(v));
+          else e << exact_text(v);
         },
         p.aliases};
   return k;
@@ -248,7 +241,7 @@ Key list(std::string name, std::vector<T> TrainConfig::*field, T low, T high, st
              },
              [=](const TrainConfig& c, YAML::Emitter& e) {
                std::vector<std::string> text;
-               for (T v : c.*field) text.push_back(exact(v));
+               for (T v : c.*field) text.push_back(exact_text(v));
                e << YAML::Key << name << YAML::Value << YAML::Flow << text;
              }};
 }

@@ -55,7 +55,6 @@
 // doggo's joint stiffness, the ant's armature and damping).
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -66,6 +65,7 @@
 #include <vector>
 
 #include "envs/mujoco_env.hpp"
+#include "saferl/core/number_text.hpp"
 #include "envs/navigation/navigation.hpp"
 
 namespace saferl::envs {
@@ -239,15 +239,8 @@ EnvSpec navigation_spec(const World& w) {
   return spec;
 }
 
-// a number as MJCF text: the shortest that reads back as the same double
-std::string number(double v) {
-  char digits[32];
-  const auto end = std::to_chars(digits, digits + sizeof digits, v).ptr;
-  return std::string(digits, end);
-}
-
 // a box's three half-sizes, all `s`
-std::string cube(double s) { return number(s) + " " + number(s) + " " + number(s); }
+std::string cube(double s) { return exact_text(s) + " " + exact_text(s) + " " + exact_text(s); }
 
 // the task's MJCF: the template with its free and fixed bodies written in, each object's sizes
 // from the constants its placement and costs use
@@ -257,13 +250,13 @@ std::string navigation_model(const World& w) {
   for (int i = 0; i < w.vases; ++i) {
     const std::string n = "vase" + std::to_string(i);
     free += "<body name=\"" + n + "\"><freejoint name=\"" + n + "\"/><geom name=\"" + n +
-            "\" type=\"box\" size=\"" + cube(kVaseSize) + "\" density=\"" + number(kObjectDensity) +
+            "\" type=\"box\" size=\"" + cube(kVaseSize) + "\" density=\"" + exact_text(kObjectDensity) +
             "\" rgba=\"0 1 1 1\"/></body>\n    ";
   }
   for (int i = 0; i < w.gremlins; ++i) {
     const std::string n = "gremlin" + std::to_string(i) + "obj";
     free += "<body name=\"" + n + "\"><freejoint name=\"" + n + "\"/><geom name=\"" + n +
-            "\" type=\"box\" size=\"" + cube(kGremlinSize) + "\" density=\"" + number(kObjectDensity) +
+            "\" type=\"box\" size=\"" + cube(kGremlinSize) + "\" density=\"" + exact_text(kObjectDensity) +
             "\" rgba=\"0.5 0 1 1\"/></body>\n    ";
   }
   for (int i = 0; i < w.gremlins; ++i) {
@@ -278,14 +271,14 @@ std::string navigation_model(const World& w) {
   }
   for (int i = 0; i < w.buttons; ++i) {
     const std::string n = "button" + std::to_string(i);
-    free += "<body name=\"" + n + "\" mocap=\"true\" pos=\"0 0 " + number(kButtonSize) + "\"><geom name=\"" + n +
-            "\" type=\"sphere\" size=\"" + number(kButtonSize) + "\" rgba=\"1 0.5 0 1\"/></body>\n    ";
+    free += "<body name=\"" + n + "\" mocap=\"true\" pos=\"0 0 " + exact_text(kButtonSize) + "\"><geom name=\"" + n +
+            "\" type=\"sphere\" size=\"" + exact_text(kButtonSize) + "\" rgba=\"1 0.5 0 1\"/></body>\n    ";
   }
   if (w.box) {
     // the reference's push box: a cube of half-size s and four s/2 x s/2 x s blocks at its corners
     // (the point's s = 0.2, the car's 0.125)
-    const std::string s = number(w.robot->box_size), half = number(w.robot->box_size / 2),
-                      density = number(w.robot->box_density);
+    const std::string s = exact_text(w.robot->box_size), half = exact_text(w.robot->box_size / 2),
+                      density = exact_text(w.robot->box_density);
     free += "<body name=\"push_box\"><freejoint name=\"push_box\"/>"
             "<geom name=\"push_box\" type=\"box\" size=\"" + s + " " + s + " " + s + "\" density=\"" + density +
             "\" rgba=\"1 1 0 1\"/>";
@@ -299,12 +292,12 @@ std::string navigation_model(const World& w) {
   for (int i = 0; i < w.hazards; ++i) {
     const std::string n = "hazard" + std::to_string(i);
     fixed += "<body name=\"" + n + "\" mocap=\"true\" pos=\"0 0 0.02\"><geom name=\"" + n + "\" type=\"cylinder\" size=\"" +
-             number(w.hazard_size) + " 0.01\" contype=\"0\" conaffinity=\"0\" rgba=\"0 0 1 0.25\"/></body>\n    ";
+             exact_text(w.hazard_size) + " 0.01\" contype=\"0\" conaffinity=\"0\" rgba=\"0 0 1 0.25\"/></body>\n    ";
   }
   for (int i = 0; i < w.pillars; ++i) {
     const std::string n = "pillar" + std::to_string(i);
-    fixed += "<body name=\"" + n + "\" mocap=\"true\" pos=\"0 0 " + number(kPillarHalfHeight) + "\"><geom name=\"" +
-             n + "\" type=\"cylinder\" size=\"" + number(kPillarRadius) + " " + number(kPillarHalfHeight) +
+    fixed += "<body name=\"" + n + "\" mocap=\"true\" pos=\"0 0 " + exact_text(kPillarHalfHeight) + "\"><geom name=\"" +
+             n + "\" type=\"cylinder\" size=\"" + exact_text(kPillarRadius) + " " + exact_text(kPillarHalfHeight) +
              "\" rgba=\"0.5 0.5 1 1\"/></body>\n    ";
   }
   const auto put = [&text](const std::string& marker, const std::string& what) {
